@@ -1,0 +1,18 @@
+# riftlab (build/bin/riftlab): the application. Owns the platform (GLFW window | OSMesa), ImGui, the hidapi thread
+# (through riftlab_hid) and the config file; the math lives in riftlab_tracker, the drawing in riftlab_render.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(riftlab_app_lib STATIC
+    cmd_demo.cpp cmd_render.cpp cmd_record.cpp cmd_sim.cpp cmd_info.cpp cmd_calibrate.cpp
+    cmd_eval_orientation.cpp cmd_eval_prediction.cpp cmd_eval_position.cpp
+)
+target_include_directories(riftlab_app_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(riftlab_app_lib PUBLIC riftlab_tracker riftlab_log CLI11::CLI11 nlohmann_json::nlohmann_json
+                      PRIVATE riftlab_warnings)
+
+# CLI11 and nlohmann/json are header-only and slow to parse: parse them once.
+target_precompile_headers(riftlab_app_lib PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
+
+add_executable(riftlab main.cpp)
+target_link_libraries(riftlab PRIVATE riftlab_app_lib riftlab_warnings)

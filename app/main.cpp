@@ -1,0 +1,64 @@
+// riftlab: head tracking for the Oculus Rift DK1 (LaValle et al., ICRA 2014) and the lab to tune it.
+#include <algorithm>
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+
+namespace {
+
+// `riftlab` and `riftlab --headless ...` run the demo: insert the subcommand when none is named.
+std::vector<std::string> withDefaultCommand(int argc, char** argv, const CLI::App& app) {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    const bool first_is_flag = !args.empty() && !args[0].empty() && args[0][0] == '-';
+    const bool asks_top_level = !args.empty() && (args[0] == "-h" || args[0] == "--help" || args[0] == "--version");
+    bool names_command = false;
+    if (!args.empty() && !first_is_flag) {
+        for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+            if (sub->check_name(args[0])) names_command = true;
+        }
+    }
+    if (args.empty() || (first_is_flag && !asks_top_level)) args.insert(args.begin(), "demo");
+    (void)names_command;  // an unknown word is left for CLI11 to report
+    return args;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace riftlab::app;
+    CLI::App app{"riftlab: head tracking for the Oculus Rift DK1, and the lab to tune it.\n"
+                 "With no subcommand, runs the demo (simulated head and headless rendering when there is no Rift "
+                 "or display).", "riftlab"};
+    app.set_version_flag("--version", "riftlab 0.1.0");
+    app.require_subcommand(1, 1);
+    CommandContext ctx;
+
+    addDemoCommand(app, ctx);
+    addRenderCommand(app, ctx);
+    addRecordCommand(app, ctx);
+    addSimCommand(app, ctx);
+    addInfoCommand(app, ctx);
+    addCalibrateCommand(app, ctx);
+    CLI::App* eval = app.add_subcommand("eval", "Evaluate the tracker on recorded or simulated logs");
+    eval->require_subcommand(1, 1);
+    addEvalOrientationCommand(*eval, ctx);
+    addEvalPredictionCommand(*eval, ctx);
+    addEvalPositionCommand(*eval, ctx);
+
+    std::vector<std::string> args = withDefaultCommand(argc, argv, app);
+    std::reverse(args.begin(), args.end());  // CLI11 takes the vector form in reverse order
+    try {
+        app.parse(args);
+    } catch (const CLI::ParseError& e) {
+        const int code = app.exit(e);
+        return code == 0 ? kExitOk : kExitUsage;
+    } catch (const std::exception& e) {
+        std::cerr << "riftlab: error: " << e.what() << "\n";
+        return kExitFailure;
+    }
+    return ctx.exit_code;
+}

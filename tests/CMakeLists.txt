@@ -1,0 +1,26 @@
+# Test executables, one per area (tests/<area>/CMakeLists.txt). Labels: unit (fast, always), slow (long replays),
+# gl (OSMesa golden images), broad (needs ../shared/data/broad; registered only when it exists).
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(riftlab_tests_main STATIC support/tests_main.cpp)
+target_include_directories(riftlab_tests_main PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(riftlab_tests_main PUBLIC Catch2::Catch2 riftlab_tracker)
+target_compile_definitions(riftlab_tests_main PUBLIC
+    RIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RIFTLAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    RIFTLAB_BROAD_DIR="${RIFTLAB_BROAD_DIR}")
+
+# riftlab_add_tests(NAME LABELS "unit;..." SOURCES ... LIBS ...): one Catch2 executable, each TEST_CASE a ctest test.
+function(riftlab_add_tests name)
+    cmake_parse_arguments(T "" "" "LABELS;SOURCES;LIBS" ${ARGN})
+    add_executable(${name} ${T_SOURCES})
+    target_link_libraries(${name} PRIVATE riftlab_tests_main riftlab_warnings ${T_LIBS})
+    catch_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(area fusion log predict device render render_gl app reliability)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+        add_subdirectory(${area})
+    endif()
+endforeach()

@@ -1,0 +1,59 @@
+// Rotation helpers on unit quaternions (Eigen, Hamilton convention, q maps vectors of the local frame into the
+// reference frame). Angles in rad. Pure functions; the paper's q(v, theta) is quatFromAxisAngle.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace riftlab::tracker {
+
+// Paper eq. (1): rotation of theta rad about the unit axis v.
+inline Eigen::Quaterniond quatFromAxisAngle(const Eigen::Vector3d& unit_axis, double theta) {
+    const double h = 0.5 * theta;
+    const double s = std::sin(h);
+    return Eigen::Quaterniond(std::cos(h), unit_axis.x() * s, unit_axis.y() * s, unit_axis.z() * s);
+}
+
+// exp map: rotation vector (axis * angle, rad) to unit quaternion; exact for any angle, stable near zero.
+inline Eigen::Quaterniond quatFromRotationVector(const Eigen::Vector3d& rv) {
+    const double theta = rv.norm();
+    const double h = 0.5 * theta;
+    // sin(h)/theta with a Taylor series near zero (relative error < 1e-16 below 1e-4 rad).
+    const double k = theta < 1e-4 ? 0.5 - theta * theta / 48.0 : std::sin(h) / theta;
+    return Eigen::Quaterniond(std::cos(h), rv.x() * k, rv.y() * k, rv.z() * k);
+}
+
+// log map: unit quaternion to rotation vector with angle in [0, pi] (q and -q give the same result).
+inline Eigen::Vector3d rotationVectorFromQuat(const Eigen::Quaterniond& q_in) {
+    Eigen::Quaterniond q = q_in;
+    if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+    const Eigen::Vector3d v = q.vec();
+    const double s = v.norm();
+    if (s < 1e-12) return 2.0 * v;  // first order; exact to rounding at this size
+    const double theta = 2.0 * std::atan2(s, q.w());
+    return v * (theta / s);
+}
+
+// Angle of the rotation a^-1 * b, rad in [0, pi]; q and -q count as the same rotation.
+inline double angleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+    const double d = std::abs(a.coeffs().dot(b.coeffs()));
+    return 2.0 * std::acos(std::min(1.0, d / (a.norm() * b.norm())));
+}
+
+// The same rotation with w >= 0, for stable printing and comparison.
+inline Eigen::Quaterniond canonical(const Eigen::Quaterniond& q) {
+    return q.w() < 0.0 ? Eigen::Quaterniond(-q.w(), -q.x(), -q.y(), -q.z()) : q;
+}
+
+// Skew-symmetric matrix with hat(a) * b = a x b.
+inline Eigen::Matrix3d hat(const Eigen::Vector3d& a) {
+    Eigen::Matrix3d m;
+    m << 0, -a.z(), a.y(),
+         a.z(), 0, -a.x(),
+         -a.y(), a.x(), 0;
+    return m;
+}
+
+inline bool isFinite(const Eigen::Quaterniond& q) { return q.coeffs().allFinite(); }
+
+}  // namespace riftlab::tracker
