@@ -4,8 +4,10 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstdio>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tracker/expected.hpp"
@@ -32,13 +34,58 @@ struct ImuLog {
     GroundTruthFrame gt_frame = GroundTruthFrame::kNone;
     std::string mag_unit = "gauss";  // "gauss" (DK1, riftlab default) or "uT" (BROAD)
     std::vector<LogRecord> records;
+    // Reader notes: an unterminated last line that does not parse (a writer killed mid-line) is dropped and counted
+    // here instead of failing the whole file.
+    int dropped_truncated_lines = 0;
+    // `# key=value` metadata lines of the file, in order (mag_unit and gt_frame are also applied to the fields above).
+    std::vector<std::pair<std::string, std::string>> metadata;
 };
 
 // Reads a riftlab CSV or a BROAD file (plain or gzip, detected from the content). Errors name the file, line and
-// column: missing column, non-numeric value, time going backwards, truncated gzip.
+// column: missing column, non-numeric value, non-finite sensor value, wrong field count, time going backwards,
+// truncated or corrupt gzip, empty file. Never crashes on any input.
 Expected<ImuLog> readImuLog(const std::string& path);
 
-// Writes the whole log in the riftlab CSV format.
+// The same from bytes already in memory (plain text or gzip); `name` is used in error messages and as ImuLog::name.
+Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string& name);
+
+// Writes the whole log in the riftlab CSV format (through ImuLogWriter).
 Expected<void> writeImuLog(const std::string& path, const ImuLog& log);
+
+// Streaming writer of the riftlab CSV format: every append() writes one complete line and flushes it, so after a
+// kill the file is readable up to the last completed line (the reader drops a truncated last line). Numbers are
+// written in the shortest form that reads back to the same double. Not thread-safe; one writer per file.
+class ImuLogWriter {
+public:
+    ImuLogWriter() = default;
+    ~ImuLogWriter();
+    ImuLogWriter(const ImuLogWriter&) = delete;
+    ImuLogWriter& operator=(const ImuLogWriter&) = delete;
+    ImuLogWriter(ImuLogWriter&& other) noexcept;
+    ImuLogWriter& operator=(ImuLogWriter&& other) noexcept;
+
+    // Creates (truncates) the file and writes the metadata line and the header. Fails with kIo/kNotFound when the
+    // file cannot be created, kInvalidArgument when already open.
+    Expected<void> open(const std::string& path, const std::string& mag_unit = "gauss",
+                        GroundTruthFrame gt_frame = GroundTruthFrame::kWorld);
+    // Writes one record as one line and flushes. kIo on a write failure, kInvalidArgument when not open.
+    Expected<void> append(const LogRecord& record);
+    // Flushes and closes; safe to call twice. kIo when the final flush fails.
+    Expected<void> close();
+    bool isOpen() const { return file_ != nullptr; }
+    long recordsWritten() const { return records_; }
+
+private:
+    std::FILE* file_ = nullptr;
+    std::string path_;
+    std::string line_;  // reused buffer
+    long records_ = 0;
+};
+
+// The riftlab CSV header line (no newline), the column order ImuLogWriter writes.
+std::string riftlabCsvHeader();
+
+// "world", "enu" or "none".
+const char* groundTruthFrameName(GroundTruthFrame frame);
 
 }  // namespace riftlab::tracker::log
