@@ -16,3 +16,8 @@ target_precompile_headers(riftlab_app_lib PRIVATE <CLI/CLI.hpp> <nlohmann/json.h
 
 add_executable(riftlab main.cpp)
 target_link_libraries(riftlab PRIVATE riftlab_app_lib riftlab_warnings)
+
+# Config file, progress bar and tuning UI (app/ui: riftlab_app_config, riftlab_ui) and the --source factory.
+add_subdirectory(ui)
+target_sources(riftlab_app_lib PRIVATE sources/source_factory.cpp)
+target_link_libraries(riftlab_app_lib PUBLIC riftlab_ui)

@@ -1,0 +1,495 @@
+#include "app/config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace riftlab::app {
+
+namespace {
+
+using nlohmann::json;
+
+// Descriptor builders. Each entry names the field once (get and set are generated from the same expression), so
+// a parameter is never listed twice.
+#define RIFTLAB_BOOL(KEY, FIELD, DESC)                                                            \
+    ParamDescriptor {                                                                             \
+        KEY, ParamType::kBool, "", 0, 1, {}, 0, DESC,                                             \
+            [](const AppConfig& c) -> ParamValue { return bool(c.FIELD); },                       \
+            [](AppConfig& c, const ParamValue& v) { c.FIELD = std::get<bool>(v); }                \
+    }
+#define RIFTLAB_INT(KEY, FIELD, UNIT, LO, HI, DESC)                                               \
+    ParamDescriptor {                                                                             \
+        KEY, ParamType::kInt, UNIT, LO, HI, {}, 0, DESC,                                          \
+            [](const AppConfig& c) -> ParamValue { return static_cast<std::int64_t>(c.FIELD); },  \
+            [](AppConfig& c, const ParamValue& v) {                                               \
+                c.FIELD = static_cast<decltype(c.FIELD)>(std::get<std::int64_t>(v));              \
+            }                                                                                     \
+    }
+#define RIFTLAB_DOUBLE(KEY, FIELD, UNIT, LO, HI, DESC)                                            \
+    ParamDescriptor {                                                                             \
+        KEY, ParamType::kDouble, UNIT, LO, HI, {}, 0, DESC,                                       \
+            [](const AppConfig& c) -> ParamValue { return static_cast<double>(c.FIELD); },        \
+            [](AppConfig& c, const ParamValue& v) {                                               \
+                c.FIELD = static_cast<decltype(c.FIELD)>(std::get<double>(v));                    \
+            }                                                                                     \
+    }
+#define RIFTLAB_STRING(KEY, FIELD, DESC)                                                          \
+    ParamDescriptor {                                                                             \
+        KEY, ParamType::kString, "", 0, 0, {}, 0, DESC,                                           \
+            [](const AppConfig& c) -> ParamValue { return c.FIELD; },                             \
+            [](AppConfig& c, const ParamValue& v) { c.FIELD = std::get<std::string>(v); }         \
+    }
+#define RIFTLAB_ARRAY(KEY, FIELD, N, UNIT, LO, HI, DESC)                                          \
+    ParamDescriptor {                                                                             \
+        KEY, ParamType::kDoubleArray, UNIT, LO, HI, {}, N, DESC,                                  \
+            [](const AppConfig& c) -> ParamValue { return c.FIELD; },                             \
+            [](AppConfig& c, const ParamValue& v) { c.FIELD = std::get<std::vector<double>>(v); } \
+    }
+
+std::vector<ParamDescriptor> buildDescriptors() {
+    std::vector<ParamDescriptor> d = {
+        // --- app ---
+        RIFTLAB_BOOL("app.ui_visible", app.ui_visible, "show the tuning overlay at start (F1 toggles it)"),
+        RIFTLAB_INT("app.headless_frames", app.headless_frames, "frames", 1, 1000000,
+                    "frames a headless demo renders when --frames is not given"),
+        RIFTLAB_DOUBLE("app.frame_rate_hz", app.frame_rate_hz, "Hz", 1, 1000,
+                       "frame rate of a headless run (simulated time per frame = 1 / rate)"),
+        RIFTLAB_INT("app.window_width_px", app.window_width_px, "px", 64, 16384, "desktop window width"),
+        RIFTLAB_INT("app.window_height_px", app.window_height_px, "px", 64, 16384, "desktop window height"),
+        RIFTLAB_BOOL("app.fullscreen_on_rift", app.fullscreen_on_rift,
+                     "open full screen on a 1280x800 monitor (the Rift) when one is connected"),
+        RIFTLAB_DOUBLE("app.plot_window_s", app.plot_window_s, "s", 0.5, 120, "time span of the scrolling plots"),
+        RIFTLAB_STRING("app.sim_scenario", app.sim_scenario,
+                       "scenario of the simulated head that --source auto uses without a Rift"),
+        // --- fusion (tracker/fusion: FusionParams) ---
+        RIFTLAB_BOOL("fusion.mag_enabled", fusion.mag_enabled, "use the magnetometer for yaw correction (paper sec. 6)"),
+        // --- magnetometer calibration (written by `riftlab calibrate`) ---
+        RIFTLAB_BOOL("mag_calibration.valid", mag_calibration.valid, "a calibration has been accepted"),
+        RIFTLAB_ARRAY("mag_calibration.offset", mag_calibration.offset, 3, "gauss", -10, 10,
+                      "hard-iron offset subtracted from the raw field"),
+        RIFTLAB_ARRAY("mag_calibration.matrix", mag_calibration.matrix, 9, "", -100, 100,
+                      "soft-iron correction, row-major 3x3 (corrected = M (raw - offset))"),
+        RIFTLAB_DOUBLE("mag_calibration.residual", mag_calibration.residual, "gauss", 0, 10,
+                       "RMS residual of the accepted fit"),
+    };
+    return d;
+}
+
+#undef RIFTLAB_BOOL
+#undef RIFTLAB_INT
+#undef RIFTLAB_DOUBLE
+#undef RIFTLAB_STRING
+#undef RIFTLAB_ARRAY
+
+std::string numberText(double x) {
+    if (std::isfinite(x) && x == std::floor(x) && std::abs(x) < 1e15) {
+        return std::to_string(static_cast<long long>(x));
+    }
+    std::ostringstream os;
+    os << std::setprecision(10) << x;
+    return os.str();
+}
+
+std::string typeName(ParamType t) {
+    switch (t) {
+        case ParamType::kBool: return "true or false";
+        case ParamType::kInt: return "an integer";
+        case ParamType::kDouble: return "a number";
+        case ParamType::kChoice: return "a name";
+        case ParamType::kString: return "a string";
+        case ParamType::kDoubleArray: return "an array of numbers";
+    }
+    return "?";
+}
+
+std::string describeJson(const json& j) {
+    std::string dumped = j.dump();
+    if (dumped.size() > 40) dumped = dumped.substr(0, 37) + "...";
+    return std::string(j.type_name()) + " " + dumped;
+}
+
+std::string unitSuffix(const ParamDescriptor& d) { return d.unit.empty() ? "" : " " + d.unit; }
+
+// Levenshtein distance, for "did you mean" on unknown keys.
+std::size_t editDistance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+        }
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+std::string suggestion(std::string_view key) {
+    std::size_t best = std::string::npos;
+    std::string best_key;
+    for (const ParamDescriptor& d : paramDescriptors()) {
+        const std::size_t dist = editDistance(key, d.key);
+        if (dist < best) {
+            best = dist;
+            best_key = d.key;
+        }
+    }
+    if (best != std::string::npos && best <= std::max<std::size_t>(2, key.size() / 4)) {
+        return " (did you mean '" + best_key + "'?)";
+    }
+    return "";
+}
+
+std::string sectionOf(const std::string& key) { return key.substr(0, key.find('.')); }
+std::string nameOf(const std::string& key) { return key.substr(key.find('.') + 1); }
+
+// JSON value -> ParamValue of the descriptor's type, or an error message.
+Expected<ParamValue> fromJson(const ParamDescriptor& d, const json& j) {
+    auto wrongType = [&] {
+        return makeError(ErrorCode::kInvalidArgument,
+                         d.key + " must be " + typeName(d.type) + (d.type == ParamType::kDoubleArray
+                                                                         ? " (" + std::to_string(d.size) + " of them)"
+                                                                         : std::string()) +
+                             ", got " + describeJson(j));
+    };
+    switch (d.type) {
+        case ParamType::kBool:
+            if (!j.is_boolean()) return wrongType();
+            return validateValue(d, j.get<bool>());
+        case ParamType::kInt:
+            if (j.is_number_integer()) return validateValue(d, j.get<std::int64_t>());
+            if (j.is_number_float()) return validateValue(d, j.get<double>());  // rejected there unless integral
+            return wrongType();
+        case ParamType::kDouble:
+            if (!j.is_number()) return wrongType();
+            return validateValue(d, j.get<double>());
+        case ParamType::kChoice:
+        case ParamType::kString:
+            if (!j.is_string()) return wrongType();
+            return validateValue(d, j.get<std::string>());
+        case ParamType::kDoubleArray: {
+            if (!j.is_array()) return wrongType();
+            std::vector<double> v;
+            for (const json& e : j) {
+                if (!e.is_number()) return wrongType();
+                v.push_back(e.get<double>());
+            }
+            return validateValue(d, v);
+        }
+    }
+    return wrongType();
+}
+
+json toJson(const ParamValue& v) {
+    return std::visit([](const auto& x) -> json { return json(x); }, v);
+}
+
+// Byte offset -> "line L, column C" (1-based), for JSON syntax errors.
+std::string lineColumn(std::string_view text, std::size_t byte) {
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i < std::min(byte, text.size()); ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            col = 1;
+        } else {
+            ++col;
+        }
+    }
+    return std::to_string(line) + ":" + std::to_string(col);
+}
+
+}  // namespace
+
+const std::vector<ParamDescriptor>& paramDescriptors() {
+    static const std::vector<ParamDescriptor> table = buildDescriptors();
+    return table;
+}
+
+const ParamDescriptor* findParam(std::string_view key) {
+    for (const ParamDescriptor& d : paramDescriptors()) {
+        if (d.key == key) return &d;
+    }
+    return nullptr;
+}
+
+std::string formatValue(const ParamValue& v) {
+    struct Visitor {
+        std::string operator()(bool b) const { return b ? "true" : "false"; }
+        std::string operator()(std::int64_t i) const { return std::to_string(i); }
+        std::string operator()(double x) const { return numberText(x); }
+        std::string operator()(const std::string& s) const { return s; }
+        std::string operator()(const std::vector<double>& a) const {
+            std::string out = "[";
+            for (std::size_t i = 0; i < a.size(); ++i) out += (i ? ", " : "") + numberText(a[i]);
+            return out + "]";
+        }
+    };
+    return std::visit(Visitor{}, v);
+}
+
+std::string rangeText(const ParamDescriptor& d) {
+    switch (d.type) {
+        case ParamType::kBool: return "true or false";
+        case ParamType::kInt:
+        case ParamType::kDouble: return numberText(d.min) + " to " + numberText(d.max);
+        case ParamType::kChoice: {
+            std::string out = "one of: ";
+            for (std::size_t i = 0; i < d.choices.size(); ++i) out += (i ? ", " : "") + d.choices[i];
+            return out;
+        }
+        case ParamType::kString: return "any text";
+        case ParamType::kDoubleArray:
+            return std::to_string(d.size) + " numbers, each " + numberText(d.min) + " to " + numberText(d.max);
+    }
+    return "";
+}
+
+Expected<ParamValue> validateValue(const ParamDescriptor& d, const ParamValue& v) {
+    auto bad = [&](const std::string& why) {
+        return makeError(ErrorCode::kInvalidArgument, d.key + " = " + formatValue(v) + unitSuffix(d) + " " + why);
+    };
+    auto inRange = [&](double x) { return std::isfinite(x) && x >= d.min && x <= d.max; };
+    const std::string allowed = "(allowed: " + rangeText(d) + unitSuffix(d) + ")";
+    switch (d.type) {
+        case ParamType::kBool:
+            if (!std::holds_alternative<bool>(v)) return bad("is not true or false");
+            return v;
+        case ParamType::kInt: {
+            std::int64_t i = 0;
+            if (const auto* pi = std::get_if<std::int64_t>(&v)) {
+                i = *pi;
+            } else if (const auto* pd = std::get_if<double>(&v); pd && std::isfinite(*pd) && *pd == std::floor(*pd)
+                                                                 && std::abs(*pd) < 9e15) {
+                i = static_cast<std::int64_t>(*pd);
+            } else {
+                return bad("is not an integer " + allowed);
+            }
+            if (!inRange(static_cast<double>(i))) return bad("is out of range " + allowed);
+            return ParamValue{i};
+        }
+        case ParamType::kDouble: {
+            double x = 0.0;
+            if (const auto* pd = std::get_if<double>(&v)) {
+                x = *pd;
+            } else if (const auto* pi = std::get_if<std::int64_t>(&v)) {
+                x = static_cast<double>(*pi);
+            } else {
+                return bad("is not a number " + allowed);
+            }
+            if (!std::isfinite(x)) return bad("is not a finite number " + allowed);
+            if (!inRange(x)) return bad("is out of range " + allowed);
+            return ParamValue{x};
+        }
+        case ParamType::kChoice: {
+            const auto* s = std::get_if<std::string>(&v);
+            if (!s) return bad("is not a name " + allowed);
+            if (std::find(d.choices.begin(), d.choices.end(), *s) == d.choices.end()) {
+                return bad("is not a known name " + allowed);
+            }
+            return v;
+        }
+        case ParamType::kString:
+            if (!std::holds_alternative<std::string>(v)) return bad("is not a string");
+            return v;
+        case ParamType::kDoubleArray: {
+            const auto* a = std::get_if<std::vector<double>>(&v);
+            if (!a) return bad("is not an array of numbers " + allowed);
+            if (a->size() != d.size) {
+                return bad("has " + std::to_string(a->size()) + " numbers, needs " + std::to_string(d.size) + " " +
+                           allowed);
+            }
+            for (std::size_t i = 0; i < a->size(); ++i) {
+                if (!inRange((*a)[i])) {
+                    return bad("has element " + std::to_string(i) + " = " + numberText((*a)[i]) +
+                               " out of range " + allowed);
+                }
+            }
+            return v;
+        }
+    }
+    return bad("has an unknown type");
+}
+
+Expected<void> setFromText(AppConfig& config, std::string_view assignment) {
+    const std::size_t eq = assignment.find('=');
+    if (eq == std::string_view::npos) {
+        return makeError(ErrorCode::kInvalidArgument,
+                         "'" + std::string(assignment) + "' is not KEY=VALUE (e.g. app.frame_rate_hz=30)");
+    }
+    const std::string key(assignment.substr(0, eq));
+    const std::string text(assignment.substr(eq + 1));
+    const ParamDescriptor* d = findParam(key);
+    if (!d) return makeError(ErrorCode::kInvalidArgument, "unknown key '" + key + "'" + suggestion(key));
+    json j;
+    if (d->type == ParamType::kString || d->type == ParamType::kChoice) {
+        j = text;
+    } else if (d->type == ParamType::kDoubleArray) {
+        j = json::parse("[" + text + "]", nullptr, false);
+    } else {
+        j = json::parse(text, nullptr, false);
+    }
+    if (j.is_discarded()) {
+        return makeError(ErrorCode::kInvalidArgument,
+                         key + ": '" + text + "' is not " + typeName(d->type) + " (allowed: " + rangeText(*d) + ")");
+    }
+    Expected<ParamValue> v = fromJson(*d, j);
+    if (!v) return v.error();
+    d->set(config, *v);
+    return {};
+}
+
+std::string defaultConfigPath() {
+    const char* xdg = std::getenv("XDG_CONFIG_HOME");
+    if (xdg && *xdg) return std::string(xdg) + "/riftlab/config.json";
+    const char* home = std::getenv("HOME");
+    return std::string(home && *home ? home : ".") + "/.config/riftlab/config.json";
+}
+
+Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view origin) {
+    const std::string where(origin);
+    json doc;
+    try {
+        doc = json::parse(json_text);
+    } catch (const json::parse_error& e) {
+        // e.what() reads "[json.exception.parse_error.101] parse error at line L, column C: ..."; keep the reason.
+        std::string what = e.what();
+        const std::size_t colon = what.find(": ");
+        const std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
+        return makeError(ErrorCode::kParse,
+                         where + ":" + lineColumn(json_text, e.byte == 0 ? 0 : e.byte - 1) + ": not valid JSON: " +
+                             reason);
+    }
+    if (!doc.is_object()) {
+        return makeError(ErrorCode::kParse, where + ": the top level must be an object {\"section\": {...}}, got " +
+                                                describeJson(doc));
+    }
+    AppConfig config;
+    std::vector<std::string> problems;
+    std::map<std::string, bool> sections;
+    for (const ParamDescriptor& d : paramDescriptors()) sections[sectionOf(d.key)] = true;
+    for (auto it = doc.begin(); it != doc.end(); ++it) {
+        const std::string& section = it.key();
+        if (section == "version") {
+            if (!it.value().is_number_integer() || it.value().get<std::int64_t>() != 1) {
+                problems.push_back("version must be 1, got " + describeJson(it.value()));
+            }
+            continue;
+        }
+        if (!sections.count(section)) {
+            problems.push_back("unknown section '" + section + "'" + suggestion(section + ".") );
+            continue;
+        }
+        if (!it.value().is_object()) {
+            problems.push_back("section '" + section + "' must be an object, got " + describeJson(it.value()));
+            continue;
+        }
+        for (auto f = it.value().begin(); f != it.value().end(); ++f) {
+            const std::string key = section + "." + f.key();
+            const ParamDescriptor* d = findParam(key);
+            if (!d) {
+                problems.push_back("unknown key '" + key + "'" + suggestion(key));
+                continue;
+            }
+            Expected<ParamValue> v = fromJson(*d, f.value());
+            if (!v) {
+                problems.push_back(v.error().message);
+                continue;
+            }
+            d->set(config, *v);
+        }
+    }
+    if (!problems.empty()) {
+        std::string msg;
+        for (std::size_t i = 0; i < problems.size(); ++i) msg += (i ? "\n" : "") + where + ": " + problems[i];
+        return makeError(ErrorCode::kInvalidArgument, msg);
+    }
+    return config;
+}
+
+std::string serializeConfig(const AppConfig& config) {
+    json doc = json::object();
+    doc["version"] = 1;
+    for (const ParamDescriptor& d : paramDescriptors()) {
+        doc[sectionOf(d.key)][nameOf(d.key)] = toJson(d.get(config));
+    }
+    return doc.dump(2) + "\n";
+}
+
+Expected<AppConfig> loadConfig(const std::string& path, bool missing_ok) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+        if (missing_ok) return AppConfig{};
+        return makeError(ErrorCode::kNotFound, path + ": config file not found (write one with --save-config, or "
+                                                      "leave --config out to use the defaults)");
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return makeError(ErrorCode::kIo, path + ": cannot open the config file for reading");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parseConfig(text.str(), path);
+}
+
+Expected<void> saveConfig(const std::string& path, const AppConfig& config) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path target(path);
+    if (target.has_parent_path()) {
+        fs::create_directories(target.parent_path(), ec);
+        if (ec) {
+            return makeError(ErrorCode::kIo,
+                             path + ": cannot create the folder " + target.parent_path().string() + ": " + ec.message());
+        }
+    }
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) return makeError(ErrorCode::kIo, tmp + ": cannot open for writing");
+        out << serializeConfig(config);
+        out.flush();
+        if (!out) return makeError(ErrorCode::kIo, tmp + ": write failed");
+    }
+    fs::rename(tmp, target, ec);
+    if (ec) return makeError(ErrorCode::kIo, path + ": cannot replace the config file: " + ec.message());
+    return {};
+}
+
+std::string formatConfigTable(const AppConfig& config, bool markdown, bool include_advanced) {
+    const AppConfig defaults;
+    std::ostringstream os;
+    if (markdown) {
+        os << "| Key | Value | Default | Unit | Allowed | Description |\n|---|---|---|---|---|---|\n";
+        for (const ParamDescriptor& d : paramDescriptors()) {
+            if (d.advanced && !include_advanced) continue;
+            os << "| `" << d.key << "` | " << formatValue(d.get(config)) << " | " << formatValue(d.get(defaults))
+               << " | " << (d.unit.empty() ? "-" : d.unit) << " | " << rangeText(d) << " | " << d.description
+               << " |\n";
+        }
+        return os.str();
+    }
+    std::size_t wk = 3, wv = 5;
+    for (const ParamDescriptor& d : paramDescriptors()) {
+        wk = std::max(wk, d.key.size());
+        wv = std::max(wv, formatValue(d.get(config)).size() + d.unit.size() + 1);
+    }
+    for (const ParamDescriptor& d : paramDescriptors()) {
+        if (d.advanced && !include_advanced) continue;
+        const ParamValue cur = d.get(config);
+        const bool changed = formatValue(cur) != formatValue(d.get(defaults));
+        os << std::left << std::setw(static_cast<int>(wk) + 2) << d.key << std::setw(static_cast<int>(wv) + 2)
+           << (formatValue(cur) + unitSuffix(d)) << d.description << " [" << rangeText(d);
+        if (changed) os << "; default " << formatValue(d.get(defaults));
+        os << "]\n";
+    }
+    return os.str();
+}
+
+}  // namespace riftlab::app

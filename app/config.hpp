@@ -1,0 +1,103 @@
+// The application's configuration: one AppConfig aggregate of the tracker, predictor, neck/torso, renderer and app
+// parameters, a single descriptor table (key, type, unit, default, range, one-line description) that the config
+// file, the tuning UI and `riftlab demo --print-config` all read, and JSON load/save with validation.
+// Units: as in each params struct (SI; other units in the key names, e.g. `_ms`, `_deg`).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "tracker/expected.hpp"
+#include "tracker/fusion/fusion.hpp"
+
+namespace riftlab::app {
+
+// Settings of the application itself (not of the tracker or the renderer).
+struct AppSettings {
+    bool ui_visible = true;          // show the tuning overlay at start (toggle with F1 in a window)
+    int headless_frames = 120;       // frames a headless demo renders when --frames is not given
+    double frame_rate_hz = 60.0;     // Hz, frame rate of a headless run (the DK1 panel runs at 60 Hz)
+    int window_width_px = 1280;      // px, desktop window width (the DK1 panel is 1280x800)
+    int window_height_px = 800;      // px, desktop window height
+    bool fullscreen_on_rift = true;  // go full screen on a 1280x800 monitor when one is found
+    double plot_window_s = 5.0;      // s, time span of the scrolling plots
+    std::string sim_scenario = "looking_around";  // scenario of the simulated head used by --source auto
+};
+
+// Magnetometer calibration saved by `riftlab calibrate`: corrected = matrix * (raw - offset). Identity when unset.
+struct MagCalibrationConfig {
+    bool valid = false;                                          // true once a fit has been accepted
+    std::vector<double> offset = {0.0, 0.0, 0.0};                // hard-iron offset, in the magnetometer's unit
+    std::vector<double> matrix = {1, 0, 0, 0, 1, 0, 0, 0, 1};    // soft-iron correction, row-major 3x3, unitless
+    double residual = 0.0;                                       // RMS fit residual, in the magnetometer's unit
+};
+
+struct AppConfig {
+    AppSettings app;
+    tracker::FusionParams fusion;
+    MagCalibrationConfig mag_calibration;
+};
+
+// One value of a parameter, as read from or written to the file and the UI.
+using ParamValue = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
+
+enum class ParamType {
+    kBool,
+    kInt,
+    kDouble,
+    kChoice,       // a string out of `choices` (enums are stored by name)
+    kString,       // free text
+    kDoubleArray,  // `size` numbers, each within [min, max]
+};
+
+struct ParamDescriptor {
+    std::string key;          // "section.name", e.g. "fusion.mag_enabled"; the file nests sections
+    ParamType type = ParamType::kDouble;
+    std::string unit;         // "" when unitless; shown with the value
+    double min = 0.0;         // inclusive range for kInt, kDouble and each kDoubleArray element
+    double max = 0.0;
+    std::vector<std::string> choices;  // kChoice only
+    std::size_t size = 0;     // kDoubleArray only
+    std::string description;  // one line for the table, the docs and the UI tooltip
+    std::function<ParamValue(const AppConfig&)> get;
+    std::function<void(AppConfig&, const ParamValue&)> set;  // the value has been validated already
+    bool advanced = false;    // hidden from --print-config's short form and the UI's main panels
+};
+
+// The table: every parameter exactly once. The default of a parameter is get(AppConfig{}).
+const std::vector<ParamDescriptor>& paramDescriptors();
+const ParamDescriptor* findParam(std::string_view key);
+
+// Checks a value against a descriptor; on success returns it normalised (an integer given for a double becomes a
+// double). Errors name the key, the bad value and the allowed range or choices.
+Expected<ParamValue> validateValue(const ParamDescriptor& d, const ParamValue& v);
+
+// Sets one parameter from text (`--set key=value`): numbers, true/false, names or comma-separated arrays.
+Expected<void> setFromText(AppConfig& config, std::string_view assignment);
+
+std::string formatValue(const ParamValue& v);
+std::string rangeText(const ParamDescriptor& d);  // "0 to 1", "one of: a, b", "true or false"
+
+// Default location: $XDG_CONFIG_HOME/riftlab/config.json, else $HOME/.config/riftlab/config.json.
+std::string defaultConfigPath();
+
+// Parses a JSON document (text) into a config over the defaults. Missing keys keep their defaults; unknown keys,
+// wrong types and out-of-range values are errors, all reported at once, each on its own line, prefixed with
+// `origin` (normally the file name). JSON syntax errors give line and column.
+Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view origin = "config");
+std::string serializeConfig(const AppConfig& config);  // pretty JSON with every key, stable order
+
+// Loads `path`. A missing file gives the defaults when `missing_ok` (the default path), an error otherwise.
+Expected<AppConfig> loadConfig(const std::string& path, bool missing_ok);
+// Writes atomically (temporary file and rename), creating the folder when needed.
+Expected<void> saveConfig(const std::string& path, const AppConfig& config);
+
+// The parameter table as text (aligned columns) or as a Markdown table (docs/app.md), with current values.
+std::string formatConfigTable(const AppConfig& config, bool markdown, bool include_advanced = true);
+
+}  // namespace riftlab::app

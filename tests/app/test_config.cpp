@@ -1,0 +1,227 @@
+// Config file: round trip of every parameter through JSON and the file, the defaults, and each validation error
+// (syntax with line and column, top level, version, unknown section, unknown key, wrong type, not an integer, out
+// of range, non-finite, bad choice, array length and element), all named with key, value and allowed range.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "app/config.hpp"
+
+using namespace riftlab;
+using namespace riftlab::app;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// A value different from the default and inside the allowed range, for each type.
+ParamValue otherValue(const ParamDescriptor& d, const AppConfig& defaults) {
+    const ParamValue def = d.get(defaults);
+    switch (d.type) {
+        case ParamType::kBool: return !std::get<bool>(def);
+        case ParamType::kInt: {
+            const auto v = std::get<std::int64_t>(def);
+            return v + 1 <= static_cast<std::int64_t>(d.max) ? v + 1 : v - 1;
+        }
+        case ParamType::kDouble: {
+            const double v = std::get<double>(def);
+            const double mid = 0.5 * (d.min + d.max);
+            return v != mid ? mid : 0.25 * d.min + 0.75 * d.max;
+        }
+        case ParamType::kChoice: {
+            const auto& v = std::get<std::string>(def);
+            return d.choices[0] != v ? d.choices[0] : d.choices[1];
+        }
+        case ParamType::kString: return std::get<std::string>(def) + "_x";
+        case ParamType::kDoubleArray: {
+            std::vector<double> a(d.size);
+            for (std::size_t i = 0; i < d.size; ++i) a[i] = d.min + (d.max - d.min) * (0.1 + 0.05 * double(i));
+            return a;
+        }
+    }
+    return def;
+}
+
+std::string errorOf(std::string_view text) {
+    auto r = parseConfig(text, "test.json");
+    REQUIRE_FALSE(r.ok());
+    return r.error().message;
+}
+
+std::filesystem::path tempDir(const std::string& name) {
+    auto p = std::filesystem::temp_directory_path() / ("riftlab_test_config_" + name);
+    std::filesystem::remove_all(p);
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("descriptor table: unique keys, sections, descriptions, defaults inside their ranges", "[app][config]") {
+    const AppConfig defaults;
+    std::set<std::string> keys;
+    REQUIRE(paramDescriptors().size() >= 10);
+    for (const ParamDescriptor& d : paramDescriptors()) {
+        INFO(d.key);
+        CHECK(keys.insert(d.key).second);
+        CHECK(d.key.find('.') != std::string::npos);
+        CHECK_FALSE(d.description.empty());
+        CHECK(findParam(d.key) == &d);
+        // The default must pass its own validation: a table whose default is out of range is a bug.
+        CHECK(validateValue(d, d.get(defaults)).ok());
+        if (d.type == ParamType::kChoice) CHECK(d.choices.size() >= 2);
+        if (d.type == ParamType::kInt || d.type == ParamType::kDouble) CHECK(d.min < d.max);
+    }
+}
+
+TEST_CASE("every parameter round-trips through JSON text and a file", "[app][config]") {
+    const AppConfig defaults;
+    AppConfig changed;
+    for (const ParamDescriptor& d : paramDescriptors()) d.set(changed, otherValue(d, defaults));
+    for (const ParamDescriptor& d : paramDescriptors()) {
+        INFO(d.key);
+        REQUIRE(formatValue(d.get(changed)) != formatValue(d.get(defaults)));
+    }
+    const std::string text = serializeConfig(changed);
+    auto parsed = parseConfig(text, "roundtrip");
+    REQUIRE(parsed.ok());
+    for (const ParamDescriptor& d : paramDescriptors()) {
+        INFO(d.key);
+        CHECK(formatValue(d.get(*parsed)) == formatValue(d.get(changed)));
+    }
+
+    const auto dir = tempDir("roundtrip");
+    const std::string path = (dir / "sub" / "config.json").string();
+    REQUIRE(saveConfig(path, changed).ok());
+    CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
+    auto loaded = loadConfig(path, false);
+    REQUIRE(loaded.ok());
+    CHECK(serializeConfig(*loaded) == text);
+    std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("missing keys keep their defaults; an empty object is the default config", "[app][config]") {
+    auto r = parseConfig(R"({"app": {"frame_rate_hz": 30}})", "partial");
+    REQUIRE(r.ok());
+    CHECK(r->app.frame_rate_hz == 30.0);
+    CHECK(serializeConfig(*parseConfig("{}")) == serializeConfig(AppConfig{}));
+    CHECK(r->app.headless_frames == AppConfig{}.app.headless_frames);
+}
+
+TEST_CASE("validation errors name the key, the bad value and the allowed range", "[app][config]") {
+    SECTION("JSON syntax error gives line and column") {
+        const std::string msg = errorOf("{\n  \"app\": {\n    \"frame_rate_hz\": 30,,\n  }\n}");
+        CHECK_THAT(msg, Contains("test.json:3:"));
+        CHECK_THAT(msg, Contains("not valid JSON"));
+    }
+    SECTION("top level must be an object") { CHECK_THAT(errorOf("[1, 2]"), Contains("top level must be an object")); }
+    SECTION("version") { CHECK_THAT(errorOf(R"({"version": 7})"), Contains("version must be 1")); }
+    SECTION("unknown section") { CHECK_THAT(errorOf(R"({"ap": {}})"), Contains("unknown section 'ap'")); }
+    SECTION("section not an object") {
+        CHECK_THAT(errorOf(R"({"app": 3})"), Contains("section 'app' must be an object"));
+    }
+    SECTION("unknown key with a suggestion") {
+        const std::string msg = errorOf(R"({"app": {"frame_rate_hx": 30}})");
+        CHECK_THAT(msg, Contains("unknown key 'app.frame_rate_hx'"));
+        CHECK_THAT(msg, Contains("did you mean 'app.frame_rate_hz'"));
+    }
+    SECTION("wrong type") {
+        const std::string msg = errorOf(R"({"app": {"frame_rate_hz": "fast"}})");
+        CHECK_THAT(msg, Contains("app.frame_rate_hz must be a number"));
+        CHECK_THAT(msg, Contains("\"fast\""));
+        CHECK_THAT(errorOf(R"({"app": {"ui_visible": 1}})"), Contains("app.ui_visible must be true or false"));
+    }
+    SECTION("integer expected") {
+        const std::string msg = errorOf(R"({"app": {"headless_frames": 2.5}})");
+        CHECK_THAT(msg, Contains("app.headless_frames = 2.5"));
+        CHECK_THAT(msg, Contains("not an integer"));
+    }
+    SECTION("out of range, with unit and range") {
+        const std::string msg = errorOf(R"({"app": {"frame_rate_hz": 5000}})");
+        CHECK_THAT(msg, Contains("test.json: app.frame_rate_hz = 5000 Hz is out of range (allowed: 1 to 1000 Hz)"));
+        CHECK_THAT(errorOf(R"({"app": {"headless_frames": 0}})"), Contains("out of range"));
+    }
+    SECTION("array length and element") {
+        CHECK_THAT(errorOf(R"({"mag_calibration": {"offset": [1, 2]}})"), Contains("has 2 numbers, needs 3"));
+        CHECK_THAT(errorOf(R"({"mag_calibration": {"offset": [0, 99, 0]}})"),
+                   Contains("element 1 = 99 out of range"));
+        CHECK_THAT(errorOf(R"({"mag_calibration": {"offset": [0, "a", 0]}})"), Contains("must be an array of numbers"));
+    }
+    SECTION("all problems at once, one per line") {
+        const std::string msg = errorOf(R"({"app": {"frame_rate_hz": -1, "nope": 1}, "zzz": {}})");
+        CHECK(std::count(msg.begin(), msg.end(), '\n') == 2);
+    }
+}
+
+TEST_CASE("choice parameters reject unknown names and list the choices", "[app][config]") {
+    const ParamDescriptor* choice = nullptr;
+    for (const ParamDescriptor& d : paramDescriptors()) {
+        if (d.type == ParamType::kChoice) choice = &d;
+    }
+    if (!choice) {
+        // Until a params struct with an enum lands, test the validator on a descriptor of our own.
+        static ParamDescriptor d{"test.method", ParamType::kChoice, "", 0, 0, {"none", "velocity"}, 0, "test", {}, {}};
+        choice = &d;
+    }
+    auto r = validateValue(*choice, std::string("bogus"));
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message, Contains("bogus"));
+    CHECK_THAT(r.error().message, Contains("one of: " + choice->choices[0]));
+    CHECK(validateValue(*choice, choice->choices.back()).ok());
+}
+
+TEST_CASE("non-finite numbers are rejected", "[app][config]") {
+    const ParamDescriptor* d = findParam("app.frame_rate_hz");
+    REQUIRE(d);
+    CHECK_FALSE(validateValue(*d, std::numeric_limits<double>::quiet_NaN()).ok());
+    CHECK_FALSE(validateValue(*d, std::numeric_limits<double>::infinity()).ok());
+}
+
+TEST_CASE("--set KEY=VALUE parses by the parameter's type", "[app][config]") {
+    AppConfig c;
+    REQUIRE(setFromText(c, "app.frame_rate_hz=75").ok());
+    CHECK(c.app.frame_rate_hz == 75.0);
+    REQUIRE(setFromText(c, "app.ui_visible=false").ok());
+    CHECK_FALSE(c.app.ui_visible);
+    REQUIRE(setFromText(c, "mag_calibration.offset=0.1,-0.2,0.3").ok());
+    CHECK(c.mag_calibration.offset == std::vector<double>{0.1, -0.2, 0.3});
+    REQUIRE(setFromText(c, "app.sim_scenario=nodding").ok());
+    CHECK(c.app.sim_scenario == "nodding");
+    CHECK_THAT(setFromText(c, "app.frame_rate_hz").error().message, Contains("KEY=VALUE"));
+    CHECK_THAT(setFromText(c, "app.frame_rate_hz=abc").error().message, Contains("is not a number"));
+    CHECK_THAT(setFromText(c, "app.frame_rate_hz=0").error().message, Contains("out of range"));
+    CHECK_THAT(setFromText(c, "app.framerate=1").error().message, Contains("unknown key"));
+    CHECK(c.app.frame_rate_hz == 75.0);  // failed sets change nothing
+}
+
+TEST_CASE("config path: XDG_CONFIG_HOME, else HOME/.config; missing files", "[app][config]") {
+    const char* old_xdg = std::getenv("XDG_CONFIG_HOME");
+    const std::string saved = old_xdg ? old_xdg : "";
+    ::setenv("XDG_CONFIG_HOME", "/tmp/xdg_test", 1);
+    CHECK(defaultConfigPath() == "/tmp/xdg_test/riftlab/config.json");
+    ::unsetenv("XDG_CONFIG_HOME");
+    ::setenv("HOME", "/tmp/home_test", 1);
+    CHECK(defaultConfigPath() == "/tmp/home_test/.config/riftlab/config.json");
+    if (old_xdg) ::setenv("XDG_CONFIG_HOME", saved.c_str(), 1);
+
+    CHECK(loadConfig("/nonexistent/riftlab.json", true).ok());
+    auto r = loadConfig("/nonexistent/riftlab.json", false);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().code == ErrorCode::kNotFound);
+    CHECK_THAT(r.error().message, Contains("/nonexistent/riftlab.json"));
+}
+
+TEST_CASE("the table lists every key with default and range", "[app][config]") {
+    AppConfig c;
+    c.app.frame_rate_hz = 30;
+    const std::string text = formatConfigTable(c, false);
+    const std::string md = formatConfigTable(c, true);
+    for (const ParamDescriptor& d : paramDescriptors()) {
+        INFO(d.key);
+        CHECK_THAT(text, Contains(d.key));
+        CHECK_THAT(md, Contains("`" + d.key + "`"));
+    }
+    CHECK_THAT(text, Contains("default 60"));  // the changed value shows its default
+}
