@@ -54,7 +54,23 @@ using nlohmann::json;
             [](AppConfig& c, const ParamValue& v) { c.FIELD = std::get<std::vector<double>>(v); } \
     }
 
+// Enums are stored by name: CHOICES lists the names, TO_NAME and FROM_NAME convert.
+#define RIFTLAB_CHOICE(KEY, FIELD, CHOICES, TO_NAME, FROM_NAME, DESC)                             \
+    ParamDescriptor {                                                                             \
+        KEY, ParamType::kChoice, "", 0, 0, CHOICES, 0, DESC,                                      \
+            [](const AppConfig& c) -> ParamValue { return std::string(TO_NAME(c.FIELD)); },       \
+            [](AppConfig& c, const ParamValue& v) { c.FIELD = FROM_NAME(std::get<std::string>(v)); } \
+    }
+
+const char* horizonModeName(HorizonMode m) { return m == HorizonMode::kFixed ? "fixed" : "photons"; }
+HorizonMode horizonModeFromName(const std::string& s) { return s == "fixed" ? HorizonMode::kFixed : HorizonMode::kPhotons; }
+tracker::PredictorKind predictorFromNameOrDefault(const std::string& s) {
+    return tracker::predictorFromName(s).value_or(tracker::PredictorKind::kAdaptive);
+}
+
 std::vector<ParamDescriptor> buildDescriptors() {
+    using tracker::predictorName;
+    const std::vector<std::string> predictors = {"none", "velocity", "acceleration", "adaptive"};
     std::vector<ParamDescriptor> d = {
         // --- app ---
         RIFTLAB_BOOL("app.ui_visible", app.ui_visible, "show the tuning overlay at start (F1 toggles it)"),
@@ -69,6 +85,79 @@ std::vector<ParamDescriptor> buildDescriptors() {
         RIFTLAB_DOUBLE("app.plot_window_s", app.plot_window_s, "s", 0.5, 120, "time span of the scrolling plots"),
         RIFTLAB_STRING("app.sim_scenario", app.sim_scenario,
                        "scenario of the simulated head that --source auto uses without a Rift"),
+        // --- horizon (the demo's prediction interval) ---
+        RIFTLAB_CHOICE("horizon.mode", horizon.mode, (std::vector<std::string>{"photons", "fixed"}), horizonModeName,
+                       horizonModeFromName,
+                       "predict to the time the photons are seen (frame timing), or a fixed interval"),
+        RIFTLAB_DOUBLE("horizon.fixed_ms", horizon.fixed_ms, "ms", 0, 200, "prediction interval in fixed mode"),
+        // --- predict (tracker/predict: PredictionParams) ---
+        RIFTLAB_CHOICE("predict.method", prediction.kind, predictors, predictorName, predictorFromNameOrDefault,
+                       "(1) none, (2) constant velocity, (3) constant acceleration, (4) adaptive (riftlab's)"),
+        RIFTLAB_DOUBLE("predict.max_horizon_s", prediction.max_horizon_s, "s", 0, 1, "horizons are clamped to this"),
+        RIFTLAB_INT("predict.velocity_window", prediction.velocity_window, "samples", 1, 128,
+                    "(2),(3): Savitzky-Golay window for the angular velocity (1 = newest gyro sample)"),
+        RIFTLAB_INT("predict.velocity_order", prediction.velocity_order, "", 0, 6,
+                    "(2),(3): SG polynomial order for the angular velocity (< window)"),
+        RIFTLAB_INT("predict.accel_window", prediction.accel_window, "samples", 2, 128,
+                    "(3): SG window for the angular acceleration"),
+        RIFTLAB_INT("predict.accel_order", prediction.accel_order, "", 1, 6,
+                    "(3): SG polynomial order for the angular acceleration (< window)"),
+        RIFTLAB_DOUBLE("predict.accel_scale", prediction.accel_scale, "", 0, 2,
+                       "(3): scale on the acceleration term (0.5 = halved)"),
+        RIFTLAB_BOOL("predict.shorten_horizon", prediction.shorten_horizon,
+                     "(2),(3): shorten the horizon for slow rotation (smooth schedule)"),
+        RIFTLAB_DOUBLE("predict.shorten_full_speed_rad_s", prediction.shorten_full_speed_rad_s, "rad/s", 0.001, 10,
+                       "(2),(3): speed from which the full horizon is used"),
+        RIFTLAB_DOUBLE("predict.shorten_min_fraction", prediction.shorten_min_fraction, "", 0, 1,
+                       "(2),(3): fraction of the horizon kept at rest"),
+        RIFTLAB_DOUBLE("predict.adaptive.velocity_window_s", prediction.adaptive.velocity_window_s, "s", 0.001, 0.1,
+                       "(4): SG window for the angular velocity"),
+        RIFTLAB_INT("predict.adaptive.velocity_order", prediction.adaptive.velocity_order, "", 0, 6,
+                    "(4): SG order for the angular velocity"),
+        RIFTLAB_DOUBLE("predict.adaptive.accel_window_s", prediction.adaptive.accel_window_s, "s", 0.002, 0.1,
+                       "(4): SG window for the angular acceleration"),
+        RIFTLAB_INT("predict.adaptive.accel_order", prediction.adaptive.accel_order, "", 1, 6,
+                    "(4): SG order for the angular acceleration"),
+        RIFTLAB_DOUBLE("predict.adaptive.accel_gain", prediction.adaptive.accel_gain, "", 0, 2,
+                       "(4): scale on the acceleration term"),
+        RIFTLAB_DOUBLE("predict.adaptive.accel_decay_s", prediction.adaptive.accel_decay_s, "s", 0.001, 1,
+                       "(4): time constant of the decay of the acceleration over the horizon"),
+        RIFTLAB_BOOL("predict.adaptive.stop_at_reversal", prediction.adaptive.stop_at_reversal,
+                     "(4): when decelerating, the extrapolated speed stops at zero instead of reversing"),
+        RIFTLAB_DOUBLE("predict.adaptive.jitter_speed_rad_s", prediction.adaptive.jitter_speed_rad_s, "rad/s", 0, 5,
+                       "(4): below this speed the horizon shrinks (against jitter at rest)"),
+        // --- neck (tracker/body: NeckModelParams, paper eq. 13) ---
+        RIFTLAB_BOOL("neck.enabled", neck.enabled, "move the eyes with the neck model (off: orientation only)"),
+        RIFTLAB_DOUBLE("neck.neck_to_eye_vertical_m", neck.neck_to_eye_vertical_m, "m", 0, 0.5,
+                       "neck pivot to centre eye, up (l_n of eq. 13)"),
+        RIFTLAB_DOUBLE("neck.neck_to_eye_forward_m", neck.neck_to_eye_forward_m, "m", -0.2, 0.3,
+                       "neck pivot to centre eye, forward"),
+        RIFTLAB_DOUBLE("neck.ipd_m", neck.ipd_m, "m", 0.04, 0.09, "interpupillary distance"),
+        RIFTLAB_DOUBLE("neck.eye_forward_offset_m", neck.eye_forward_offset_m, "m", -0.05, 0.05,
+                       "each eye ahead of the centre eye"),
+        // --- torso (tracker/body: TorsoParams, paper eqs. 14-16) ---
+        RIFTLAB_BOOL("torso.enabled", torso.enabled, "estimate position with the two-link torso model"),
+        RIFTLAB_DOUBLE("torso.torso_length_m", torso.torso_length_m, "m", 0.1, 1.2, "seat to neck pivot (l_t of eq. 14)"),
+        RIFTLAB_DOUBLE("torso.upright_gain_1_s", torso.upright_gain_1_s, "1/s", 0, 5,
+                       "pull of the torso estimate back to upright (0 = paper)"),
+        RIFTLAB_DOUBLE("torso.velocity_damping_1_s", torso.velocity_damping_1_s, "1/s", 0, 10,
+                       "leak of the integrated head velocity (0 = paper)"),
+        RIFTLAB_DOUBLE("torso.max_lean_rad", torso.max_lean_rad, "rad", 0, 1.6, "torso tilt from vertical is clamped"),
+        // --- render (render/stereo_math: StereoParams) ---
+        RIFTLAB_BOOL("render.ipd_enabled", stereo.ipd_enabled, "stereo parallax (off: both eyes at the centre eye)"),
+        RIFTLAB_BOOL("render.distortion_enabled", stereo.distortion_enabled, "barrel distortion for the DK1 lenses"),
+        RIFTLAB_BOOL("render.chroma_enabled", stereo.chroma_enabled, "chromatic aberration correction"),
+        RIFTLAB_BOOL("render.timewarp_enabled", stereo.timewarp_enabled,
+                     "re-read the pose just before the distortion pass and rotate the image"),
+        RIFTLAB_BOOL("render.timewarp_per_scanline", stereo.timewarp_per_scanline,
+                     "timewarp interpolated between the first and last scan line"),
+        RIFTLAB_DOUBLE("render.render_target_scale", stereo.render_target_scale, "", 0.25, 2,
+                       "extra factor on the eye buffer size"),
+        // --- timing (render/frame_timing: FrameTimingParams) ---
+        RIFTLAB_DOUBLE("timing.vsync_period_s", timing.vsync_period_s, "s", 0.002, 0.1, "display frame period"),
+        RIFTLAB_DOUBLE("timing.scanout_s", timing.scanout_s, "s", 0, 0.1, "first to last scan line"),
+        RIFTLAB_DOUBLE("timing.pixel_switch_s", timing.pixel_switch_s, "s", 0, 0.05,
+                       "from a row being scanned to its pixels being seen"),
         // --- fusion (tracker/fusion: FusionParams) ---
         RIFTLAB_BOOL("fusion.mag_enabled", fusion.mag_enabled, "use the magnetometer for yaw correction (paper sec. 6)"),
         // --- magnetometer calibration (written by `riftlab calibrate`) ---
@@ -84,6 +173,7 @@ std::vector<ParamDescriptor> buildDescriptors() {
 }
 
 #undef RIFTLAB_BOOL
+#undef RIFTLAB_CHOICE
 #undef RIFTLAB_INT
 #undef RIFTLAB_DOUBLE
 #undef RIFTLAB_STRING
@@ -405,6 +495,13 @@ Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view ori
                 continue;
             }
             d->set(config, *v);
+        }
+    }
+    // Checks across fields that the params structs' own setParams() makes (an SG order below its window).
+    if (problems.empty()) {
+        tracker::Predictor predictor;
+        if (Expected<void> ok = predictor.setParams(config.prediction); !ok) {
+            problems.push_back("predict: " + ok.error().message);
         }
     }
     if (!problems.empty()) {

@@ -12,8 +12,13 @@
 #include <variant>
 #include <vector>
 
+#include "render/frame_timing.hpp"
+#include "render/stereo_math.hpp"
 #include "tracker/expected.hpp"
+#include "tracker/body/neck_model.hpp"
+#include "tracker/body/torso_model.hpp"
 #include "tracker/fusion/fusion.hpp"
+#include "tracker/predict/predictor.hpp"
 
 namespace riftlab::app {
 
@@ -29,6 +34,16 @@ struct AppSettings {
     std::string sim_scenario = "looking_around";  // scenario of the simulated head used by --source auto
 };
 
+// How far ahead the demo predicts (the horizon handed to the predictor each frame).
+enum class HorizonMode {
+    kPhotons,  // to the time each eye's photons are seen (frame-timing model), the paper's latency interval
+    kFixed,    // a fixed interval after the newest sample (the paper's 20 / 40 ms experiments)
+};
+struct HorizonSettings {
+    HorizonMode mode = HorizonMode::kPhotons;
+    double fixed_ms = 40.0;  // ms, the horizon in kFixed mode
+};
+
 // Magnetometer calibration saved by `riftlab calibrate`: corrected = matrix * (raw - offset). Identity when unset.
 struct MagCalibrationConfig {
     bool valid = false;                                          // true once a fit has been accepted
@@ -39,7 +54,13 @@ struct MagCalibrationConfig {
 
 struct AppConfig {
     AppSettings app;
+    HorizonSettings horizon;
     tracker::FusionParams fusion;
+    tracker::PredictionParams prediction;
+    tracker::NeckModelParams neck;
+    tracker::TorsoParams torso;
+    render::StereoParams stereo;        // the IPD is neck.ipd_m (one setting for the eyes and the renderer)
+    render::FrameTimingParams timing;
     MagCalibrationConfig mag_calibration;
 };
 

@@ -1,0 +1,66 @@
+// Replay mode: a log loaded into memory, a timeline to scrub (the demo renders the head pose at the scrubbed time),
+// and the whole-log prediction evaluation (mean / p99 / worst error per predictor, the paper's protocol) re-run
+// whenever a parameter changes, with the time the re-evaluation took. Orientation in world_from_head; times in s.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "app/config.hpp"
+#include "tracker/expected.hpp"
+#include "tracker/log/imu_log.hpp"
+
+namespace riftlab::app::ui {
+
+struct ReplayEvalRow {
+    std::string predictor;  // "none", "velocity", "acceleration", "adaptive"
+    double horizon_ms = 0.0;
+    double mean_deg = 0.0;
+    double p99_deg = 0.0;
+    double worst_deg = 0.0;
+};
+
+// Evaluates every predictor over the whole log with the config's prediction parameters and horizon.
+using ReplayEvaluator = std::function<Expected<std::vector<ReplayEvalRow>>(const AppConfig& config)>;
+
+class ReplayPanel {
+public:
+    // Loads the log and runs the filter once over it (the timeline). The evaluator is given the loaded log.
+    Expected<void> load(const std::string& path, const AppConfig& config);
+    void setEvaluator(ReplayEvaluator evaluator) { evaluator_ = std::move(evaluator); }
+    bool loaded() const { return !t_s_.empty(); }
+    const tracker::log::ImuLog& log() const { return log_; }
+
+    // Re-runs the evaluation now; returns its wall time in s (also shown in the panel).
+    Expected<double> evaluate(const AppConfig& config);
+    const std::vector<ReplayEvalRow>& rows() const { return rows_; }
+    double lastEvalS() const { return last_eval_s_; }
+
+    // The timeline: the scrubbed time and the filter's orientation there.
+    double durationS() const { return t_s_.empty() ? 0.0 : t_s_.back() - t_s_.front(); }
+    double scrubS() const { return scrub_s_; }
+    void setScrubS(double t_rel_s);
+    Eigen::Quaterniond scrubOrientation() const;
+    double scrubSpeedDegS() const;
+
+    // ImGui: the timeline slider and the table; re-evaluates when config_changed (a slider moved).
+    void draw(const AppConfig& config, bool config_changed);
+
+private:
+    std::size_t indexAt(double t_rel_s) const;
+
+    tracker::log::ImuLog log_;
+    std::string path_;
+    std::vector<double> t_s_;
+    std::vector<Eigen::Quaterniond> world_from_head_;
+    std::vector<float> speed_deg_s_;  // decimated for the timeline plot
+    double scrub_s_ = 0.0;
+    ReplayEvaluator evaluator_;
+    std::vector<ReplayEvalRow> rows_;
+    double last_eval_s_ = 0.0;
+    std::string error_;
+};
+
+}  // namespace riftlab::app::ui

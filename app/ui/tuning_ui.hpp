@@ -1,0 +1,91 @@
+// The tuning overlay (Dear ImGui): panels generated from the config's descriptor table (predictor, filter, neck and
+// torso, display, app), recenter, the magnetometer calibration wizard, live scrolling plots and the replay mode.
+// It edits a copy of the config and reports changes; the demo hands them to the tracker and renderer through their
+// setParams(). Knows nothing of windows or GL: call draw() between ImGui::NewFrame() and ImGui::Render().
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/config.hpp"
+#include "app/ui/mag_wizard.hpp"
+#include "app/ui/plot_series.hpp"
+
+namespace riftlab::app::ui {
+
+class ReplayPanel;
+
+// One frame's telemetry, fed by the demo loop. NaN where a value is not known (it is then not plotted).
+struct LiveSample {
+    double t_s = 0.0;                                                        // s, tracker time of the frame
+    double angular_speed_deg_s = std::numeric_limits<double>::quiet_NaN();   // deg/s, |omega| of the newest sample
+    double prediction_error_deg = std::numeric_limits<double>::quiet_NaN();  // deg, predicted vs later observed
+    double sample_age_ms = std::numeric_limits<double>::quiet_NaN();         // ms, newest sample's age at render
+    double horizon_ms = std::numeric_limits<double>::quiet_NaN();            // ms, prediction interval used
+    double packet_rate_hz = std::numeric_limits<double>::quiet_NaN();        // Hz, reports per second
+    double lost_samples = std::numeric_limits<double>::quiet_NaN();          // count since start
+    double tilt_correction_deg = std::numeric_limits<double>::quiet_NaN();   // deg, tilt correction in this frame
+    double yaw_correction_deg = std::numeric_limits<double>::quiet_NaN();    // deg, yaw correction in this frame
+};
+
+// What the user asked for in this frame.
+struct UiActions {
+    bool config_changed = false;  // some parameter changed: apply config() live
+    bool recenter = false;        // set the current heading as forward
+    bool save_config = false;     // write config() to configPath()
+    bool quit = false;
+};
+
+struct UiStatus {
+    std::string source;      // first line of the source ("source: ...")
+    double fps = 0.0;        // frames per second of the loop
+    long frame = 0;
+    std::string message;     // last result (saved, errors), shown at the bottom of the panel
+};
+
+class TuningUi {
+public:
+    TuningUi(const AppConfig& config, std::string config_path);
+    ~TuningUi();
+
+    const AppConfig& config() const { return config_; }
+    void setConfig(const AppConfig& config) { config_ = config; }
+    const std::string& configPath() const { return config_path_; }
+
+    void addLive(const LiveSample& s);
+    // Raw magnetometer samples for the calibration wizard (only used while it is collecting).
+    void addMagSample(const Eigen::Vector3d& mag_imu) { wizard_.addSample(mag_imu); }
+    MagWizard& wizard() { return wizard_; }
+    UiStatus& status() { return status_; }
+
+    // Replay mode: a panel with its own log and evaluation (optional; nullptr hides it).
+    void setReplayPanel(ReplayPanel* panel) { replay_ = panel; }
+
+    // Builds the ImGui windows for a display of the given size (px). Returns what the user did.
+    UiActions draw(float display_w_px, float display_h_px);
+
+    // The plots, for tests and for the headless CSV.
+    const std::vector<PlotSeries>& series() const { return series_; }
+
+private:
+    bool drawSection(const char* title, const std::vector<std::string>& prefixes, bool open_by_default);
+    void drawPlots(float x, float y, float w, float h);
+    void drawWizard(UiActions& actions);
+
+    AppConfig config_;
+    std::string config_path_;
+    std::vector<PlotSeries> series_;
+    MagWizard wizard_;
+    UiStatus status_;
+    ReplayPanel* replay_ = nullptr;
+};
+
+// One widget for one parameter, from its descriptor (checkbox, slider with the range and unit, combo for names,
+// input for text and arrays). Returns true when the value changed; the new value has been validated.
+bool drawParamWidget(const ParamDescriptor& d, AppConfig& config);
+
+}  // namespace riftlab::app::ui
