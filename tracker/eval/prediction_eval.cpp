@@ -1,0 +1,213 @@
+#include "tracker/eval/prediction_eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "tracker/frames.hpp"
+#include "tracker/math.hpp"
+#include "tracker/units.hpp"
+
+namespace riftlab::tracker::eval {
+
+namespace {
+
+// Normalised linear interpolation; exact enough between neighbouring filter outputs (a few mrad apart).
+Eigen::Quaterniond nlerp(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double u) {
+    const double sign = a.coeffs().dot(b.coeffs()) < 0.0 ? -1.0 : 1.0;
+    Eigen::Quaterniond q;
+    q.coeffs() = (1.0 - u) * a.coeffs() + (u * sign) * b.coeffs();
+    return q.normalized();
+}
+
+// Angle between two unit quaternions, rad.
+inline double angleUnit(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+    const double d = std::abs(a.coeffs().dot(b.coeffs()));
+    return d >= 1.0 ? 0.0 : 2.0 * std::acos(d);
+}
+
+// Walks an index forward so that samples[j - 1].t_s < target <= samples[j].t_s, and interpolates there.
+struct TruthCursor {
+    std::size_t j = 1;
+    Eigen::Quaterniond at(const std::vector<OrientationSample>& s, double target) {
+        while (j < s.size() && s[j].t_s < target) ++j;
+        const OrientationSample& b = s[j];
+        const OrientationSample& a = s[j - 1];
+        const double u = (target - a.t_s) / (b.t_s - a.t_s);
+        return nlerp(a.world_from_head, b.world_from_head, std::clamp(u, 0.0, 1.0));
+    }
+};
+
+struct Accum {
+    std::vector<float> errors_deg;
+    double sum_deg = 0.0;
+    double worst_deg = 0.0;
+    double jitter_sq_sum = 0.0;
+    long rest = 0;
+};
+
+}  // namespace
+
+OrientationTrack runFilter(const std::string& name, const std::vector<ImuSample>& samples, const FusionParams& params,
+                           const std::vector<bool>& movement) {
+    OrientationTrack tr;
+    tr.name = name;
+    tr.samples.reserve(samples.size());
+    Fusion f(params);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        const long before = f.diagnostics().samples;
+        f.update(samples[i]);
+        if (f.diagnostics().samples == before) continue;
+        OrientationSample o;
+        o.t_s = f.timeS();
+        o.world_from_head = f.worldFromImu() * kHeadFromImu.conjugate();
+        o.omega_head = kHeadFromImu * f.angularVelocityImu();
+        o.movement = movement.empty() || movement[i];
+        tr.samples.push_back(o);
+    }
+    return tr;
+}
+
+std::vector<PredictorConfig> defaultPredictorSet() {
+    std::vector<PredictorConfig> v;
+    for (PredictorKind k : {PredictorKind::kNone, PredictorKind::kConstantVelocity,
+                            PredictorKind::kConstantAcceleration, PredictorKind::kAdaptive}) {
+        PredictionParams p;
+        p.kind = k;
+        v.push_back({predictorName(k), p});
+    }
+    return v;
+}
+
+std::vector<bool> stillMask(const OrientationTrack& track, double rest_speed_rad_s, double rest_window_s) {
+    const auto& s = track.samples;
+    const std::size_t n = s.size();
+    std::vector<bool> still(n, false);
+    const double half = 0.5 * rest_window_s;
+    // Time of the last and of the next moving sample seen from each index.
+    std::vector<double> last_moving(n), next_moving(n);
+    double lm = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (s[i].omega_head.norm() >= rest_speed_rad_s) lm = s[i].t_s;
+        last_moving[i] = lm;
+    }
+    double nm = std::numeric_limits<double>::infinity();
+    for (std::size_t k = n; k-- > 0;) {
+        if (s[k].omega_head.norm() >= rest_speed_rad_s) nm = s[k].t_s;
+        next_moving[k] = nm;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        still[i] = s[i].t_s - last_moving[i] > half && next_moving[i] - s[i].t_s > half;
+    }
+    return still;
+}
+
+std::vector<PredictionResult> evaluatePrediction(const std::vector<const OrientationTrack*>& tracks,
+                                                 const std::vector<PredictorConfig>& predictors,
+                                                 const PredictionEvalParams& params) {
+    const std::size_t np = predictors.size();
+    const std::size_t nh = params.horizons_s.size();
+    std::vector<Accum> acc(np * nh);
+    std::size_t total = 0;
+    for (const OrientationTrack* t : tracks) total += t ? t->samples.size() : 0;
+    for (Accum& a : acc) a.errors_deg.reserve(total);
+
+    std::vector<Predictor> pred;
+    for (const OrientationTrack* track : tracks) {
+        if (!track || track->samples.size() < 2) continue;
+        const auto& s = track->samples;
+        const std::vector<bool> still = stillMask(*track, params.rest_speed_rad_s, params.rest_window_s);
+        pred.clear();
+        for (const PredictorConfig& c : predictors) pred.emplace_back(c.params);
+        std::vector<TruthCursor> cursor(nh);
+        std::vector<Eigen::Quaterniond> truth(nh);
+        const double t_end = s.back().t_s;
+        const double t_score = s.front().t_s + params.skip_start_s;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const OrientationSample& now = s[i];
+            for (Predictor& p : pred) p.addSample(now.t_s, now.omega_head);
+            if (now.t_s < t_score) continue;
+            const bool scored = !params.movement_only || now.movement;
+            const bool is_still = still[i];
+            if (!scored && !is_still) continue;
+            for (std::size_t h = 0; h < nh; ++h) {
+                const double horizon = params.horizons_s[h];
+                const double target = now.t_s + horizon;
+                if (target > t_end) continue;
+                if (scored) truth[h] = cursor[h].at(s, target);
+                for (std::size_t k = 0; k < np; ++k) {
+                    const Eigen::Quaterniond q = pred[k].predict(now.world_from_head, horizon);
+                    Accum& a = acc[k * nh + h];
+                    if (scored) {
+                        const double e = angleUnit(q, truth[h]) * kRadToDeg;
+                        a.errors_deg.push_back(static_cast<float>(e));
+                        a.sum_deg += e;
+                        a.worst_deg = std::max(a.worst_deg, e);
+                    }
+                    if (is_still) {
+                        const double j = angleUnit(q, now.world_from_head) * kRadToDeg;
+                        a.jitter_sq_sum += j * j;
+                        ++a.rest;
+                    }
+                }
+            }
+        }
+    }
+
+    std::vector<PredictionResult> out;
+    for (std::size_t k = 0; k < np; ++k) {
+        for (std::size_t h = 0; h < nh; ++h) {
+            Accum& a = acc[k * nh + h];
+            PredictionResult r;
+            r.predictor = predictors[k].name;
+            r.horizon_s = params.horizons_s[h];
+            r.count = static_cast<long>(a.errors_deg.size());
+            r.rest_count = a.rest;
+            if (r.count > 0) {
+                r.mean_deg = a.sum_deg / static_cast<double>(r.count);
+                r.worst_deg = a.worst_deg;
+                // 99th percentile: the value with 99 % of the errors at or below it (nearest rank).
+                const std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(r.count)));
+                const std::size_t idx = std::min(a.errors_deg.size() - 1, rank == 0 ? 0 : rank - 1);
+                std::nth_element(a.errors_deg.begin(), a.errors_deg.begin() + static_cast<long>(idx),
+                                 a.errors_deg.end());
+                r.p99_deg = a.errors_deg[idx];
+            }
+            if (a.rest > 0) r.rest_jitter_deg = std::sqrt(a.jitter_sq_sum / static_cast<double>(a.rest));
+            out.push_back(r);
+        }
+    }
+    return out;
+}
+
+PredictionSeries predictionErrorSeries(const OrientationTrack& track, const std::vector<PredictorConfig>& predictors,
+                                       double horizon_s) {
+    PredictionSeries ser;
+    const auto& s = track.samples;
+    ser.t_s.reserve(s.size());
+    ser.error_deg.assign(predictors.size(), {});
+    for (auto& e : ser.error_deg) e.reserve(s.size());
+    if (s.size() < 2) return ser;
+    std::vector<Predictor> pred;
+    for (const PredictorConfig& c : predictors) pred.emplace_back(c.params);
+    TruthCursor cursor;
+    const double t_end = s.back().t_s;
+    for (const OrientationSample& now : s) {
+        for (Predictor& p : pred) p.addSample(now.t_s, now.omega_head);
+        ser.t_s.push_back(now.t_s);
+        const double target = now.t_s + horizon_s;
+        const bool ok = target <= t_end;
+        Eigen::Quaterniond truth = Eigen::Quaterniond::Identity();
+        if (ok) truth = cursor.at(s, target);
+        for (std::size_t k = 0; k < pred.size(); ++k) {
+            ser.error_deg[k].push_back(ok ? static_cast<float>(angleUnit(pred[k].predict(now.world_from_head,
+                                                                                          horizon_s),
+                                                                         truth) *
+                                                               kRadToDeg)
+                                          : std::numeric_limits<float>::quiet_NaN());
+        }
+    }
+    return ser;
+}
+
+}  // namespace riftlab::tracker::eval

@@ -1,0 +1,78 @@
+// Prediction evaluation, the paper's protocol (sec. 7): at every sample predict the orientation `horizon` ahead,
+// then compare with the filter's own estimate once that time has come. Pure function over an in-memory sequence of
+// filter outputs (run the filter once, then evaluate any predictor set on its output: the tuning UI re-runs this
+// while a slider moves). Frames: world_from_head; omega in the head frame. Units: s, rad/s; results in degrees.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "tracker/fusion/fusion.hpp"
+#include "tracker/imu_sample.hpp"
+#include "tracker/predict/predictor.hpp"
+
+namespace riftlab::tracker::eval {
+
+struct OrientationSample {
+    double t_s = 0.0;                                                     // s
+    Eigen::Quaterniond world_from_head = Eigen::Quaterniond::Identity();  // the filter's estimate
+    Eigen::Vector3d omega_head = Eigen::Vector3d::Zero();                // rad/s, bias-corrected, head frame
+    bool movement = true;  // BROAD's movement flag (true elsewhere); used only with movement_only
+};
+
+struct OrientationTrack {
+    std::string name;
+    std::vector<OrientationSample> samples;  // strictly increasing t_s
+};
+
+// Runs the filter over the samples and records its estimate after each accepted one (rejected samples are left
+// out). movement, when not empty, is copied per input sample.
+OrientationTrack runFilter(const std::string& name, const std::vector<ImuSample>& samples,
+                           const FusionParams& params, const std::vector<bool>& movement = {});
+
+struct PredictorConfig {
+    std::string name;         // reported name ("none", "velocity", "acceleration", "adaptive", or any label)
+    PredictionParams params;  // params.kind selects the method
+};
+
+// The four predictors with their default parameters: none, velocity, acceleration, adaptive.
+std::vector<PredictorConfig> defaultPredictorSet();
+
+struct PredictionEvalParams {
+    std::vector<double> horizons_s = {0.02, 0.04, 0.06, 0.1};  // s. Default 20, 40, 60, 100 ms
+    double rest_speed_rad_s = 0.05;  // rad/s, "still" when |omega| stays below this ... Default 0.05 (2.9 deg/s)
+    double rest_window_s = 0.2;      // s, ... within +-window/2 of the sample. Default 0.2
+    bool movement_only = false;      // errors only over samples with movement == true (BROAD protocol). Default off
+    double skip_start_s = 0.5;       // s, samples before this (filter start-up) are not scored. Default 0.5
+};
+
+struct PredictionResult {
+    std::string predictor;
+    double horizon_s = 0.0;
+    double mean_deg = 0.0;         // mean angle error, deg
+    double p99_deg = 0.0;          // 99th percentile, deg
+    double worst_deg = 0.0;        // maximum, deg
+    double rest_jitter_deg = 0.0;  // RMS angle between the prediction and the unpredicted estimate, still samples
+    long count = 0;                // scored predictions (pooled over the tracks)
+    long rest_count = 0;           // still samples in the jitter figure
+};
+
+// Pooled over all tracks: one result per (predictor, horizon), predictors outer, horizons inner.
+std::vector<PredictionResult> evaluatePrediction(const std::vector<const OrientationTrack*>& tracks,
+                                                 const std::vector<PredictorConfig>& predictors,
+                                                 const PredictionEvalParams& params);
+
+// Per-sample error series of one track at one horizon, for plots (Fig. 9): error_deg[p][i] for predictor p at
+// sample i, NaN where the target time is past the end of the track.
+struct PredictionSeries {
+    std::vector<double> t_s;
+    std::vector<std::vector<float>> error_deg;
+};
+PredictionSeries predictionErrorSeries(const OrientationTrack& track, const std::vector<PredictorConfig>& predictors,
+                                       double horizon_s);
+
+// Still samples of a track (|omega| below the threshold within +-window/2).
+std::vector<bool> stillMask(const OrientationTrack& track, double rest_speed_rad_s, double rest_window_s);
+
+}  // namespace riftlab::tracker::eval

@@ -1,0 +1,78 @@
+// Simulated head motion with ground truth (paper secs. 7-8): minimum-jerk turns, nodding, the paper's fast
+// back-and-forth experiment, slow typical motion, rests, a seated user whose torso leans and turns (the two-link
+// model of Fig. 10) and a few walking steps. Frames: world (+Y up, -Z forward at start), world_from_head,
+// world_from_torso. Units: s, rad, m. Deterministic: the motion depends on (scenario, seed, duration) only.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tracker/expected.hpp"
+
+namespace riftlab::tracker::sim {
+
+// A scalar moved between keyframes by minimum-jerk segments (zero velocity and acceleration at every keyframe):
+// x(s) = x0 + (x1 - x0) (10 s^3 - 15 s^4 + 6 s^5). Peak rate 1.875 D/T, peak acceleration 5.774 D/T^2.
+class MinJerkTrack {
+public:
+    void add(double t_s, double value);  // keyframes in increasing time; a repeated value is a rest
+    double value(double t_s) const;
+    double lastTimeS() const { return keys_.empty() ? 0.0 : keys_.back().t; }
+    double lastValue() const { return keys_.empty() ? 0.0 : keys_.back().v; }
+    bool empty() const { return keys_.empty(); }
+
+private:
+    struct Key { double t, v; };
+    std::vector<Key> keys_;
+};
+
+struct HeadTruth {
+    double t_s = 0.0;
+    Eigen::Quaterniond world_from_head = Eigen::Quaterniond::Identity();
+    Eigen::Quaterniond world_from_torso = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d position_world = Eigen::Vector3d::Zero();  // m, centre eye relative to its position at t = 0
+};
+
+// Body geometry of the simulated user (the tracker's NeckModelParams / TorsoParams defaults).
+struct BodyGeometry {
+    double torso_length_m = 0.55;         // m, seat to neck pivot. Default 0.55
+    double neck_to_eye_vertical_m = 0.15; // m. Default 0.15
+    double neck_to_eye_forward_m = 0.09;  // m. Default 0.09
+};
+
+class HeadMotion {
+public:
+    // Angle tracks in rad: head relative to torso (yaw about +Y, pitch about +X, roll about +Z, applied in that
+    // order), torso relative to world, and the seat position in m (plus a walking bob).
+    MinJerkTrack head_yaw, head_pitch, head_roll;
+    MinJerkTrack torso_yaw, torso_pitch, torso_roll;
+    MinJerkTrack seat_x, seat_y, seat_z;
+    double bob_amplitude_m = 0.0;   // m, vertical bob while walking (scaled by the walking speed profile)
+    double sway_amplitude_m = 0.0;  // m, lateral sway while walking
+    double step_rate_hz = 2.0;      // steps per second
+    double walk_start_s = 0.0, walk_end_s = 0.0;  // the walking segment (bob and sway only inside it)
+    BodyGeometry body;
+
+    Eigen::Quaterniond worldFromTorso(double t_s) const;
+    Eigen::Quaterniond worldFromHead(double t_s) const;
+    Eigen::Vector3d eyeWorld(double t_s) const;  // absolute centre-eye position, m
+    HeadTruth truth(double t_s) const;           // position relative to t = 0
+    // Gravity-free acceleration of the centre eye, world frame, m/s^2 (central differences of eyeWorld, h = 1 ms).
+    Eigen::Vector3d linearAccelerationWorld(double t_s) const;
+
+private:
+    double walkEnvelope(double t_s) const;
+};
+
+// Scenario names: rest, look_around, nod, fast_back_and_forth, slow_typical, seated, walking.
+std::vector<std::string> scenarioNames();
+// One line describing the scenario, for `riftlab sim --list`.
+std::string scenarioDescription(const std::string& name);
+// Builds the motion of `name` for `duration_s` seconds from `seed`. Error (kInvalidArgument) for an unknown name or
+// a duration that is not > 0.
+Expected<HeadMotion> makeScenario(const std::string& name, double duration_s, std::uint64_t seed);
+
+}  // namespace riftlab::tracker::sim
