@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# CI stage: ThreadSanitizer over the threaded code only: the device reader thread and its queue (tracker/hid,
+# driven by the DK1 emulator through the emulated hidapi), the render loop, and the reliability tests that start
+# threads. Build: the `tsan` preset (build-tsan, -O1 -g, assertions on); only the test executables listed below are
+# built, and each is run whole (its test cases are emulator-driven), so the stage stays a few minutes.
+# Usage: bash scripts/ci/tsan.sh
+set -euo pipefail
+source "$(dirname "$0")/common.sh"
+stage_begin tsan
+
+export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
+
+# Test executable (CMake target) and the Catch2 test spec to run in it ("" = all of its test cases).
+# A target that does not exist yet (its area has not landed) is skipped with a message.
+tsan_tests=(
+    "tests_device|"
+    "tests_render|[loop]"
+    "tests_reliability|[threads]"
+)
+
+step cmake --preset tsan
+targets=()
+for entry in "${tsan_tests[@]}"; do
+    t="${entry%%|*}"
+    if ninja -C build-tsan -t targets all 2>/dev/null | grep -q "^${t}:"; then
+        targets+=("$t")
+    else
+        echo "tsan: target ${t} does not exist (yet): skipped"
+    fi
+done
+if [ ${#targets[@]} -eq 0 ]; then
+    echo "tsan: no threaded test targets exist yet"
+    exit 0
+fi
+step cmake --build build-tsan -j"$RIFTLAB_JOBS" --target "${targets[@]}"
+
+failed=0
+for entry in "${tsan_tests[@]}"; do
+    t="${entry%%|*}"
+    spec="${entry#*|}"
+    exe="build-tsan/bin/${t}"
+    [ -x "$exe" ] || continue
+    echo "--- tsan: ${exe} ${spec}"
+    t0=$(date +%s)
+    if [ -n "$spec" ]; then "$exe" "$spec" || failed=1; else "$exe" || failed=1; fi
+    echo "--- tsan: ${t} done in $(( $(date +%s) - t0 )) s"
+done
+exit "$failed"

@@ -1,0 +1,46 @@
+# libFuzzer targets (clang, -DRIFTLAB_FUZZ=ON; see scripts/ci/fuzz.sh and docs/reliability.md). Each target is
+# fuzz_<name>: its harness (fuzz_<name>.cpp, a function of fuzz_targets.hpp) plus the shared entry point. The
+# libraries under test are built with coverage (fuzzer-no-link) and ASan+UBSan by cmake/riftlab_options.cmake.
+# A target whose code has not landed is left out; the list of built targets goes to fuzz_targets.txt.
+
+set(RIFTLAB_FUZZ_TARGETS "")
+
+# riftlab_add_fuzzer(NAME ENTRY function SOURCES ... LIBS ...)
+function(riftlab_add_fuzzer name)
+    cmake_parse_arguments(F "" "ENTRY" "SOURCES;LIBS" ${ARGN})
+    add_executable(${name} fuzz_main.cpp fuzz_check.cpp ${F_SOURCES})
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE RIFTLAB_FUZZ_ENTRY=${F_ENTRY})
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${name} PRIVATE riftlab_warnings ${F_LIBS})
+    set(RIFTLAB_FUZZ_TARGETS ${RIFTLAB_FUZZ_TARGETS} ${name} PARENT_SCOPE)
+endfunction()
+
+if(EXISTS ${PROJECT_SOURCE_DIR}/tracker/dk1/CMakeLists.txt)
+    riftlab_add_fuzzer(fuzz_dk1_input_report ENTRY fuzzDk1InputReport
+                       SOURCES fuzz_dk1_input_report.cpp LIBS riftlab_tracker)
+    riftlab_add_fuzzer(fuzz_dk1_feature_reports ENTRY fuzzDk1FeatureReports
+                       SOURCES fuzz_dk1_feature_reports.cpp LIBS riftlab_tracker)
+else()
+    message(STATUS "riftlab fuzz: no tracker/dk1 decoder yet: DK1 fuzz targets left out")
+endif()
+
+riftlab_add_fuzzer(fuzz_imu_log ENTRY fuzzImuLog SOURCES fuzz_imu_log.cpp LIBS riftlab_log ZLIB::ZLIB)
+
+# The config reader: its own small library when the app has one, else its one source file (so the fuzz build
+# does not compile the whole application).
+if(TARGET riftlab_app_config)
+    riftlab_add_fuzzer(fuzz_config ENTRY fuzzConfig SOURCES fuzz_config.cpp LIBS riftlab_app_config)
+elseif(EXISTS ${PROJECT_SOURCE_DIR}/app/config.cpp)
+    find_package(nlohmann_json 3 REQUIRED)
+    riftlab_add_fuzzer(fuzz_config ENTRY fuzzConfig SOURCES fuzz_config.cpp ${PROJECT_SOURCE_DIR}/app/config.cpp
+                       LIBS riftlab_tracker nlohmann_json::nlohmann_json)
+else()
+    message(STATUS "riftlab fuzz: no app/config.cpp yet: fuzz_config left out")
+endif()
+
+add_custom_target(riftlab_fuzz_all DEPENDS ${RIFTLAB_FUZZ_TARGETS})
+list(JOIN RIFTLAB_FUZZ_TARGETS "\n" _fuzz_list)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fuzz_targets.txt "${_fuzz_list}\n")
+message(STATUS "riftlab fuzz targets: ${RIFTLAB_FUZZ_TARGETS}")

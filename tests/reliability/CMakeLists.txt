@@ -1,0 +1,16 @@
+# Reliability tests (docs/reliability.md): fault injection through damaged files, the filter's input, the config
+# reader and (when tracker/dk1, tracker/emulator and tracker/hid have landed) the emulated device; the fuzz corpus
+# replayed through the fuzz harnesses (regression tests of every crash found); a recorder killed with SIGKILL.
+set(_rel_sources test_log_faults.cpp test_fusion_faults.cpp test_config_faults.cpp test_fuzz_corpus.cpp
+    ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_check.cpp ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_imu_log.cpp
+    ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_config.cpp)
+set(_rel_libs riftlab_log riftlab_app_config ZLIB::ZLIB)
+set(_rel_defs RIFTLAB_FUZZ_CORPUS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus")
+if(EXISTS ${PROJECT_SOURCE_DIR}/tracker/dk1/CMakeLists.txt)
+    list(APPEND _rel_sources ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_dk1_input_report.cpp
+         ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_dk1_feature_reports.cpp)
+    list(APPEND _rel_defs RIFTLAB_HAVE_DK1=1)
+endif()
+
+riftlab_add_tests(riftlab_reliability_tests LABELS "unit" SOURCES ${_rel_sources} LIBS ${_rel_libs})
+target_compile_definitions(riftlab_reliability_tests PRIVATE ${_rel_defs})
