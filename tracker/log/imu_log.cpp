@@ -208,6 +208,7 @@ Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string&
     std::vector<std::string> header_names;
     bool have_header = false;
     bool broad = false;
+    bool riftlab_writer = false;  // the file starts with ImuLogWriter's `# riftlab_log_version=` line
     double prev_t = -std::numeric_limits<double>::infinity();
     std::vector<std::string_view> fields;
     std::array<double, kColCount> v{};
@@ -234,7 +235,14 @@ Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string&
             if (!terminated) break;  // an unterminated comment carries nothing
             auto m = parseMetadata(line, where(), log, unit_set, frame_set);
             if (!m) return m.error();
+            for (const auto& kv : log.metadata) riftlab_writer = riftlab_writer || kv.first == "riftlab_log_version";
             continue;
+        }
+        // ImuLogWriter ends every line with '\n': in its files an unterminated last line was cut off mid-write, even
+        // when what is left still parses ("-0.25" cut to "-0.2"), so it is dropped and counted, never read.
+        if (!terminated && have_header && riftlab_writer) {
+            ++log.dropped_truncated_lines;
+            break;
         }
 
         fields.clear();
