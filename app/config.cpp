@@ -457,6 +457,9 @@ Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view ori
         return makeError(ErrorCode::kParse,
                          where + ":" + lineColumn(json_text, e.byte == 0 ? 0 : e.byte - 1) + ": not valid JSON: " +
                              reason);
+    } catch (const json::exception& e) {
+        // out_of_range.406: a number too large for a double (1e999); nlohmann throws it outside parse_error.
+        return makeError(ErrorCode::kParse, where + ": not valid JSON: " + std::string(e.what()));
     }
     if (!doc.is_object()) {
         return makeError(ErrorCode::kParse, where + ": the top level must be an object {\"section\": {...}}, got " +
