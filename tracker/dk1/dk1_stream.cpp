@@ -1,0 +1,160 @@
+#include "tracker/dk1/dk1_stream.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace riftlab::tracker::dk1 {
+
+namespace {
+
+// Sensor-coordinate mode remaps (x, y, z) -> (x, z, -y) in the firmware; undo it so the imu frame is HMD mode.
+Eigen::Vector3d fromSensorCoordinates(const Eigen::Vector3d& s) { return Eigen::Vector3d(s.x(), -s.z(), s.y()); }
+
+bool impossibleSlot(const Eigen::Vector3d& accel) {
+    // The firmware's 254-sample reset zero-fills slot 0: an exactly zero specific force never happens under gravity.
+    return accel.x() == 0.0 && accel.y() == 0.0 && accel.z() == 0.0;
+}
+
+}  // namespace
+
+std::int64_t unwrapDeltaMs(std::uint16_t prev, std::uint16_t cur, double host_elapsed_ms) {
+    const std::int64_t d = static_cast<std::uint16_t>(cur - prev);  // 0..65535
+    if (!(host_elapsed_ms >= 0.0)) return d;
+    const double wraps = std::round((host_elapsed_ms - static_cast<double>(d)) / 65536.0);
+    return d + 65536 * static_cast<std::int64_t>(std::max(0.0, wraps));
+}
+
+Dk1StreamDecoder::Dk1StreamDecoder(const StreamParams& params) : params_(params), clock_(params.clock) {}
+
+void Dk1StreamDecoder::setParams(const StreamParams& params) {
+    params_ = params;
+    clock_.setParams(params.clock);
+}
+
+void Dk1StreamDecoder::beginSession() {
+    if (have_session_) ++session_;
+    have_session_ = false;
+}
+
+double Dk1StreamDecoder::lastTimeS() const {
+    return ever_ ? static_cast<double>(last_ms_) * 1e-3 : std::numeric_limits<double>::quiet_NaN();
+}
+
+void Dk1StreamDecoder::emitGap(std::int64_t lost, const ImuSample& next, std::int64_t next_ms, double arrival,
+                               std::vector<Dk1Sample>& out) {
+    counters_.lost_samples += lost;
+    ++counters_.gaps;
+    if (!params_.bridge_gaps || !ever_ || lost <= 0) return;
+    Dk1Sample b;
+    b.kind = SampleKind::kBridged;
+    b.span_ms = static_cast<int>(lost);
+    b.session = session_;
+    b.arrival_host_s = arrival;
+    ImuSample& s = b.sample;
+    s.t_s = static_cast<double>(next_ms - 1) * 1e-3;
+    const bool interpolate = static_cast<double>(lost) * 1e-3 <= params_.max_interpolated_gap_s;
+    s.gyro_imu = interpolate ? Eigen::Vector3d(0.5 * (last_sample_.gyro_imu + next.gyro_imu)) : Eigen::Vector3d::Zero();
+    s.accel_imu = interpolate ? Eigen::Vector3d(0.5 * (last_sample_.accel_imu + next.accel_imu)) : next.accel_imu;
+    s.mag_imu = next.mag_imu;
+    s.mag_valid = false;
+    s.temperature_c = next.temperature_c;
+    s.host_t_s = clock_.hostTime(s.t_s);
+    out.push_back(b);
+}
+
+bool Dk1StreamDecoder::addReport(std::span<const std::uint8_t> bytes, double arrival, std::vector<Dk1Sample>& out) {
+    const DecodeResult dec = decodeSensorReport(bytes);
+    if (!dec.report) {
+        ++counters_.rejected_reports;
+        counters_.last_error = dec.error;
+        return false;
+    }
+    const SensorReport& r = *dec.report;
+    ++counters_.reports;
+    const int n = r.sample_count;
+    if (n == 0) return true;  // nothing sampled (e.g. a keep-alive echo right after boot)
+
+    // Session-local tick of the oldest sample.
+    std::int64_t oldest_local = 0;
+    bool after_reset = false;
+    if (!have_session_) {
+        oldest_local = r.timestamp_ms;
+        ++counters_.sessions;
+    } else {
+        const std::int64_t delta =
+            unwrapDeltaMs(last_ts_, r.timestamp_ms, (arrival - last_arrival_s_) * 1000.0);
+        oldest_local = last_oldest_local_ms_ + delta;
+        counters_.wraps += (oldest_local >> 16) - (last_oldest_local_ms_ >> 16);
+        const std::int64_t lost_before = delta - last_count_;
+        // 254 accumulated samples: the firmware zero-fills slot 0 and restarts the count; averages that follow
+        // include the zero sample, so slot 0 of the first report after such a jump cannot be trusted.
+        after_reset = lost_before >= 252;
+    }
+    const std::int64_t newest_local = oldest_local + n - 1;
+
+    if (!have_session_) {
+        // Place the session on the tracker timeline. The first session starts at the host clock's ms; a later one
+        // continues the earlier timeline through the clock filter (host - device offset), floored to the 1 ms lattice.
+        const double o = ever_ ? clock_.offsetAt(lastTimeS()) : 0.0;
+        const double newest_tracker_s = arrival - (std::isfinite(o) ? o : 0.0);
+        offset_ms_ = static_cast<std::int64_t>(std::floor(newest_tracker_s * 1000.0 + 1e-6)) - newest_local;
+        if (ever_ && oldest_local + offset_ms_ <= last_ms_) offset_ms_ = last_ms_ + 1 - oldest_local;
+    }
+    have_session_ = true;
+
+    const std::int64_t newest_ms = newest_local + offset_ms_;
+    clock_.addObservation(static_cast<double>(newest_ms) * 1e-3, arrival);
+
+    const Eigen::Vector3d mag = params_.sensor_coordinates
+        ? Eigen::Vector3d(r.mag_fields[0] * kCountsToSi, r.mag_fields[1] * kCountsToSi, -r.mag_fields[2] * kCountsToSi)
+        : r.mag();  // sensor mode: firmware sends (f0, f2, -f1); HMD mode: fields (x, z, y)
+    const double temp_c = r.temperatureC();
+
+    // Slots in time order. Every tick between the last delivered sample and the start of the next one is lost
+    // (dropped reports, the firmware's reset, corrupt slots, a reconnect): one accounting for all of them.
+    std::int64_t end_local = oldest_local - 1;
+    for (int i = 0; i < r.validSlots(); ++i) {
+        const int span = r.slotSpanMs(i);
+        end_local += span;
+        const std::int64_t t_ms = end_local + offset_ms_;
+        Eigen::Vector3d accel = r.accel(i);
+        Eigen::Vector3d gyro = r.gyro(i);
+        if (params_.sensor_coordinates) { accel = fromSensorCoordinates(accel); gyro = fromSensorCoordinates(gyro); }
+        if (impossibleSlot(accel) || (i == 0 && after_reset)) {
+            ++counters_.corrupt_slots;
+            continue;
+        }
+        if (ever_ && t_ms <= last_ms_) {
+            ++counters_.overlap_samples;
+            continue;
+        }
+        Dk1Sample s;
+        s.kind = span > 1 ? SampleKind::kAveraged : SampleKind::kMeasured;
+        s.span_ms = span;
+        s.session = session_;
+        s.arrival_host_s = arrival;
+        s.sample.t_s = static_cast<double>(t_ms) * 1e-3;
+        s.sample.accel_imu = accel;
+        s.sample.gyro_imu = gyro;
+        s.sample.mag_imu = mag;
+        s.sample.mag_valid = true;
+        s.sample.temperature_c = temp_c;
+        s.sample.host_t_s = clock_.hostTime(s.sample.t_s);
+        const std::int64_t first_tick = t_ms - span + 1;
+        if (ever_ && first_tick > last_ms_ + 1) emitGap(first_tick - last_ms_ - 1, s.sample, first_tick, arrival, out);
+        out.push_back(s);
+        ++counters_.samples;
+        counters_.measured_ticks += span;
+        last_ms_ = t_ms;
+        last_sample_ = s.sample;
+        ever_ = true;
+    }
+
+    last_ts_ = r.timestamp_ms;
+    last_count_ = n;
+    last_oldest_local_ms_ = oldest_local;
+    last_arrival_s_ = arrival;
+    return true;
+}
+
+}  // namespace riftlab::tracker::dk1

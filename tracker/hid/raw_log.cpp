@@ -1,0 +1,108 @@
+#include "tracker/hid/raw_log.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+namespace riftlab::tracker::hid {
+
+namespace {
+constexpr const char* kMagic = "# riftlab-dk1-raw 1";
+
+int hexValue(char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+}  // namespace
+
+Expected<std::unique_ptr<RawReportWriter>> RawReportWriter::open(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) return makeError(ErrorCode::kIo, "cannot write " + path + ": " + std::strerror(errno));
+    std::fprintf(f, "%s\n# host_t_s,session,hex\n", kMagic);
+    return std::unique_ptr<RawReportWriter>(new RawReportWriter(f, path));
+}
+
+RawReportWriter::~RawReportWriter() {
+    if (f_) std::fclose(f_);
+}
+
+Expected<void> RawReportWriter::write(const RawReport& r) {
+    if (!f_) return makeError(ErrorCode::kIo, path_ + ": already closed");
+    char hex[2 * 64 + 1];
+    static const char* digits = "0123456789abcdef";
+    for (std::size_t i = 0; i < r.length; ++i) {
+        hex[2 * i] = digits[r.bytes[i] >> 4];
+        hex[2 * i + 1] = digits[r.bytes[i] & 0xF];
+    }
+    hex[2 * r.length] = 0;
+    if (std::fprintf(f_, "%.6f,%d,%s\n", r.host_t_s, r.session, hex) < 0) {
+        return makeError(ErrorCode::kIo, "write failed on " + path_ + ": " + std::strerror(errno));
+    }
+    return {};
+}
+
+Expected<void> RawReportWriter::close() {
+    if (!f_) return {};
+    const bool ok = std::fflush(f_) == 0 && !std::ferror(f_);
+    std::fclose(f_);
+    f_ = nullptr;
+    if (!ok) return makeError(ErrorCode::kIo, "write failed on " + path_ + ": " + std::strerror(errno));
+    return {};
+}
+
+Expected<std::vector<RawReport>> readRawReports(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return makeError(ErrorCode::kNotFound, "cannot read " + path + ": " + std::strerror(errno));
+    std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<RawReport> out;
+    std::size_t pos = 0;
+    int line_no = 0;
+    bool magic_seen = false;
+    while (pos < content.size()) {
+        const std::size_t end = content.find('\n', pos);
+        const bool complete = end != std::string::npos;
+        std::string line = content.substr(pos, complete ? end - pos : std::string::npos);
+        pos = complete ? end + 1 : content.size();
+        ++line_no;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        auto fail = [&](const std::string& why) {
+            return makeError(ErrorCode::kParse, path + ":" + std::to_string(line_no) + ": " + why);
+        };
+        if (line_no == 1) {
+            if (line != kMagic) return fail("not a riftlab raw report file (expected '" + std::string(kMagic) + "')");
+            magic_seen = true;
+            continue;
+        }
+        if (line.empty() || line[0] == '#') continue;
+        if (!complete) break;  // truncated last line: the recorder was killed mid-write
+        const std::size_t c1 = line.find(',');
+        const std::size_t c2 = c1 == std::string::npos ? c1 : line.find(',', c1 + 1);
+        if (c2 == std::string::npos) return fail("expected host_t_s,session,hex");
+        RawReport r;
+        char* e = nullptr;
+        const std::string t = line.substr(0, c1);
+        r.host_t_s = std::strtod(t.c_str(), &e);
+        if (e == t.c_str() || *e != 0 || !std::isfinite(r.host_t_s)) return fail("bad time '" + t + "'");
+        const std::string s = line.substr(c1 + 1, c2 - c1 - 1);
+        const long session = std::strtol(s.c_str(), &e, 10);
+        if (e == s.c_str() || *e != 0 || session < 0) return fail("bad session '" + s + "'");
+        r.session = static_cast<int>(session);
+        const std::string hex = line.substr(c2 + 1);
+        if (hex.size() % 2 != 0 || hex.empty() || hex.size() > 128) return fail("report must be 1 to 64 hex bytes");
+        for (std::size_t i = 0; i < hex.size() / 2; ++i) {
+            const int hi = hexValue(hex[2 * i]), lo = hexValue(hex[2 * i + 1]);
+            if (hi < 0 || lo < 0) return fail("bad hex digit in the report");
+            r.bytes[i] = static_cast<std::uint8_t>(hi * 16 + lo);
+        }
+        r.length = static_cast<std::uint8_t>(hex.size() / 2);
+        if (!out.empty() && r.host_t_s < out.back().host_t_s) return fail("time goes backwards");
+        out.push_back(r);
+    }
+    if (!magic_seen) return makeError(ErrorCode::kParse, path + ": empty file");
+    return out;
+}
+
+}  // namespace riftlab::tracker::hid

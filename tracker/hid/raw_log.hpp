@@ -1,0 +1,34 @@
+// Raw DK1 input reports on disk (riftlab record --raw; replayed by --source raw:FILE). Text, one report a line:
+//   # riftlab-dk1-raw 1
+//   host_t_s,session,hex bytes      e.g. 0.012100,0,010100ab12...
+// host_t_s: arrival time on the recording host's clock, s since the device opened; session: connection number
+// (bumped by each reconnect, so a replay restarts the timestamp unwrapping there).
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tracker/expected.hpp"
+#include "tracker/hid/dk1_device.hpp"
+
+namespace riftlab::tracker::hid {
+
+class RawReportWriter {
+public:
+    static Expected<std::unique_ptr<RawReportWriter>> open(const std::string& path);
+    ~RawReportWriter();
+    Expected<void> write(const RawReport& r);
+    Expected<void> close();  // flushes; errors on a full disk
+
+private:
+    RawReportWriter(std::FILE* f, std::string path) : f_(f), path_(std::move(path)) {}
+    std::FILE* f_;
+    std::string path_;
+};
+
+// Reads a raw report file. Errors name the file and line. A truncated last line (killed recorder) is dropped.
+Expected<std::vector<RawReport>> readRawReports(const std::string& path);
+
+}  // namespace riftlab::tracker::hid
