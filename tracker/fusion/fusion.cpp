@@ -1,32 +1,360 @@
 #include "tracker/fusion/fusion.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include "tracker/frames.hpp"
 #include "tracker/math.hpp"
 
 namespace riftlab::tracker {
 
-Fusion::Fusion(const FusionParams& params) : params_(params) {}
+namespace {
 
-void Fusion::setParams(const FusionParams& params) { params_ = params; }
+constexpr double kSqrt2 = 1.41421356237309504880;
+
+double wrapPi(double a) {
+    if (a > kPi || a < -kPi) a = std::remainder(a, 2.0 * kPi);
+    return a;
+}
+
+// 1 - exp(-dt / tau): the step of a first-order low-pass; 1 when tau <= 0.
+double lowpassGain(double dt, double tau) { return tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0; }
+
+// Rotation of angle `a` about world up (+Y).
+Eigen::Quaterniond yawRotation(double a) { return Eigen::Quaterniond(std::cos(0.5 * a), 0.0, std::sin(0.5 * a), 0.0); }
+
+// Heading of a world vector in the horizontal plane: angle from north (-Z) towards east (+X), rad.
+double headingOf(const Eigen::Vector3d& v_world) { return std::atan2(v_world.x(), -v_world.z()); }
+
+Eigen::Vector3d clipBias(const Eigen::Vector3d& b, double clip) { return b.cwiseMax(-clip).cwiseMin(clip); }
+
+}  // namespace
+
+Fusion::Fusion(const FusionParams& params) { setParams(params); reset(); }
+
+void Fusion::setParams(const FusionParams& params) {
+    params_ = params;
+    gyro_cal_.setParams(params_.gyro_calibration);
+    four_point_ = calibration::FourPointCollector(params_.mag_four_point);
+    coef_dt_ = -1.0;  // recompute the low-pass coefficients on the next sample
+}
 
 void Fusion::reset() {
     state_ = FusionState{};
     diag_ = FusionDiagnostics{};
     omega_imu_.setZero();
+    four_point_.reset();
 }
 
-void Fusion::update(const ImuSample& s) {
-    if (!std::isfinite(s.t_s) || !s.gyro_imu.allFinite() || (state_.initialized && s.t_s <= state_.t_s)) {
-        ++diag_.rejected_samples;
+void Fusion::updateAccCoefficients(double dt) {
+    if (std::abs(dt - coef_dt_) <= 1e-9 * coef_dt_) return;
+    coef_dt_ = dt;
+    const double tau = params_.accel_lowpass_tau_s;
+    if (!(tau > 0.0)) {  // no averaging: the filter passes the input through
+        b0_ = 1.0;
+        b1_ = b2_ = a1_ = a2_ = 0.0;
         return;
     }
-    if (state_.initialized) {
-        omega_imu_ = s.gyro_imu - state_.gyro_bias_imu;
-        const double dt = s.t_s - state_.t_s;
-        state_.world_from_imu = (state_.world_from_imu * quatFromRotationVector(omega_imu_ * dt)).normalized();
+    // 2nd-order Butterworth low-pass by the bilinear transform, cut-off sqrt(2) / (2 pi tau) (VQF's definition).
+    const double fc = kSqrt2 / (2.0 * kPi * tau);
+    const double c = std::tan(kPi * std::min(fc * dt, 0.49));
+    const double d = c * c + kSqrt2 * c + 1.0;
+    b0_ = c * c / d;
+    b1_ = 2.0 * b0_;
+    b2_ = b0_;
+    a1_ = 2.0 * (c * c - 1.0) / d;
+    a2_ = (1.0 - kSqrt2 * c + c * c) / d;
+}
+
+void Fusion::initialize(const ImuSample& s) {
+    state_ = FusionState{};
+    const double n = s.accel_imu.norm();
+    if (params_.tilt_enabled && n > 0.0) {
+        // Tilt from the first sample; the heading is the minimal rotation's (arbitrary until the mag sets it).
+        const Eigen::Vector3d a = s.accel_imu / n;
+        const Eigen::Vector3d axis = a.cross(kUpWorld);
+        const double sn = axis.norm();
+        state_.world_from_imu = sn > 1e-12 ? quatFromAxisAngle(axis / sn, std::atan2(sn, a.dot(kUpWorld)))
+                                : a.dot(kUpWorld) > 0.0 ? Eigen::Quaterniond::Identity()
+                                                        : quatFromAxisAngle(Eigen::Vector3d::UnitX(), kPi);
     }
     state_.t_s = s.t_s;
     state_.initialized = true;
+}
+
+void Fusion::update(const ImuSample& s) {
+    if (!std::isfinite(s.t_s) || !s.gyro_imu.allFinite() || !s.accel_imu.allFinite() ||
+        (state_.initialized && s.t_s <= state_.t_s)) {
+        ++diag_.rejected_samples;
+        return;
+    }
     ++diag_.samples;
+    if (!state_.initialized) {
+        initialize(s);
+        omega_imu_ = gyro_cal_.apply(s.gyro_imu, s.temperature_c);
+        return;
+    }
+    double dt = s.t_s - state_.t_s;
+    if (dt > params_.max_dt_s) {
+        dt = params_.max_dt_s;
+        ++diag_.time_gaps;
+    }
+    state_.t_s = s.t_s;
+    state_.run_time_s += dt;
+
+    const Eigen::Vector3d gyro_cal = gyro_cal_.apply(s.gyro_imu, s.temperature_c);
+    omega_imu_ = gyro_cal - state_.gyro_bias_imu;
+    // Eqs. (1)-(2): body-frame rate, right multiplication; exact for a constant rate over the interval.
+    state_.world_from_imu = (state_.world_from_imu * quatFromRotationVector(omega_imu_ * dt)).normalized();
+
+    diag_.tilt_correction_rad = 0.0;
+    diag_.yaw_correction_rad = 0.0;
+    if (params_.rest_bias_enabled) restStep(gyro_cal, s.accel_imu, dt);
+    if (params_.tilt_enabled) tiltStep(s.accel_imu, dt);
+    if (params_.mag_enabled) {
+        if (s.mag_valid && s.mag_imu.allFinite()) {
+            magStep(s, dt, omega_imu_.norm());
+        } else {
+            ++diag_.mag_rejected;
+        }
+    }
+    diag_.reference_count = static_cast<int>(state_.mag_references.size());
+}
+
+void Fusion::rotateWorld(const Eigen::Quaterniond& corr) {
+    state_.world_from_imu = (corr * state_.world_from_imu).normalized();
+    // The accel average lives in the world frame: it turns with the world.
+    const Eigen::Matrix3d r = corr.toRotationMatrix();
+    state_.acc_lp_s0 = r * state_.acc_lp_s0;
+    state_.acc_lp_s1 = r * state_.acc_lp_s1;
+    state_.acc_lp_world = r * state_.acc_lp_world;
+    state_.acc_init_sum = r * state_.acc_init_sum;
+}
+
+void Fusion::applyWorldRotation(const Eigen::Quaterniond& corr, double) {
+    rotateWorld(corr);
+    if (params_.motion_bias_enabled && !diag_.at_rest && params_.motion_bias_tau_s > 0.0) {
+        // A bias error db makes the estimate turn by R db dt in the world; the corrections undo it, so their
+        // average, taken back to the imu frame, is -db dt: an integral term on the corrections.
+        const Eigen::Vector3d r_world = rotationVectorFromQuat(corr);
+        const Eigen::Vector3d r_imu = state_.world_from_imu.conjugate() * r_world;
+        state_.gyro_bias_imu = clipBias(state_.gyro_bias_imu - r_imu / params_.motion_bias_tau_s,
+                                        params_.bias_clip_rad_s);
+    }
+}
+
+void Fusion::restStep(const Eigen::Vector3d& gyro_cal, const Eigen::Vector3d& accel, double dt) {
+    FusionState& st = state_;
+    if (!st.rest_lp_ready) {
+        st.rest_gyro_lp = gyro_cal;
+        st.rest_acc_lp = accel;
+        st.rest_lp_ready = true;
+        return;
+    }
+    const double k = lowpassGain(dt, params_.rest_filter_tau_s);
+    st.rest_gyro_lp += k * (gyro_cal - st.rest_gyro_lp);
+    st.rest_acc_lp += k * (accel - st.rest_acc_lp);
+    const bool still = (gyro_cal - st.rest_gyro_lp).norm() < params_.rest_gyro_threshold_rad_s &&
+                       (accel - st.rest_acc_lp).norm() < params_.rest_accel_threshold_m_s2 &&
+                       st.rest_gyro_lp.cwiseAbs().maxCoeff() < params_.bias_clip_rad_s;
+    st.rest_time_s = still ? st.rest_time_s + dt : 0.0;
+    diag_.at_rest = st.rest_time_s >= params_.rest_min_time_s;
+    if (diag_.at_rest) {
+        // At rest the true rate is zero: the low-passed calibrated gyro is the bias.
+        const double kb = lowpassGain(dt, params_.rest_bias_tau_s);
+        st.gyro_bias_imu = clipBias(st.gyro_bias_imu + kb * (st.rest_gyro_lp - st.gyro_bias_imu),
+                                    params_.bias_clip_rad_s);
+    }
+}
+
+void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
+    FusionState& st = state_;
+    const double n = accel.norm();
+    if (!(n > 0.0) || std::abs(n / kStandardGravity - 1.0) > params_.accel_reject_norm_rel) {
+        ++diag_.accel_rejected;  // far from g: mostly linear acceleration (eq. 9 preprocessing)
+        return;
+    }
+    const Eigen::Vector3d a_world = st.world_from_imu * accel;  // eq. (8)
+    if (!st.acc_lp_ready) {
+        // Start-up: the plain mean (eq. 9 literally) until one time constant has been averaged, then the
+        // low-pass starts in its steady state at that mean.
+        st.acc_init_sum += a_world * dt;
+        st.acc_init_time_s += dt;
+        st.acc_lp_world = st.acc_init_time_s > 0.0 ? Eigen::Vector3d(st.acc_init_sum / st.acc_init_time_s) : a_world;
+        if (st.acc_init_time_s >= params_.accel_lowpass_tau_s) {
+            updateAccCoefficients(dt);
+            st.acc_lp_ready = true;
+            st.acc_lp_s0 = (1.0 - b0_) * st.acc_lp_world;
+            st.acc_lp_s1 = (b2_ - a2_) * st.acc_lp_world;
+        }
+    } else {
+        if ((a_world - st.acc_lp_world).norm() > params_.accel_reject_spike_m_s2) {
+            ++diag_.accel_rejected;  // differs strongly from the recent average
+            return;
+        }
+        updateAccCoefficients(dt);
+        const Eigen::Vector3d y = b0_ * a_world + st.acc_lp_s0;
+        st.acc_lp_s0 = b1_ * a_world - a1_ * y + st.acc_lp_s1;
+        st.acc_lp_s1 = b2_ * a_world - a2_ * y;
+        st.acc_lp_world = y;
+    }
+    const double ln = st.acc_lp_world.norm();
+    if (!(ln > 0.0)) return;
+    const Eigen::Vector3d v = st.acc_lp_world / ln;
+    // Eq. (10): tilt axis in the horizontal plane (v x up), angle phi between v and up.
+    const Eigen::Vector3d axis = v.cross(kUpWorld);
+    const double s = axis.norm();
+    const double phi = std::atan2(s, v.dot(kUpWorld));
+    diag_.tilt_error_rad = phi;
+    if (s < 1e-12) return;
+    const double alpha = params_.tilt_tau_s > 0.0 ? std::min(1.0, dt / params_.tilt_tau_s) : 1.0;
+    const double angle = alpha * phi;
+    diag_.tilt_correction_rad = angle;
+    applyWorldRotation(quatFromAxisAngle(axis / s, angle), dt);
+}
+
+void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
+    FusionState& st = state_;
+    const FusionParams& p = params_;
+    if (p.mag_auto_calibration && four_point_.add(st.world_from_imu, s.mag_imu)) {
+        st.mag_auto_calibration = calibration::MagCalibration{*four_point_.result(), Eigen::Matrix3d::Identity()};
+        st.mag_auto_calibrated = true;
+        ++diag_.mag_auto_fits;
+        // The calibrated field changes: learn its norm and dip again, and store fresh references.
+        st.mag_ref_norm = 0.0;
+        st.mag_norm_lp = 0.0;
+        st.mag_candidate_time_s = 0.0;
+        st.mag_references.clear();
+    }
+    const Eigen::Vector3d m = st.mag_auto_calibrated ? st.mag_auto_calibration.apply(s.mag_imu)
+                                                     : p.mag_calibration.apply(s.mag_imu);
+    const double norm = m.norm();
+    if (!(norm > 0.0) || !std::isfinite(norm)) {
+        ++diag_.mag_rejected;
+        return;
+    }
+    const Eigen::Vector3d m_world = st.world_from_imu * m;
+    const double dip = std::asin(std::clamp(-m_world.dot(kUpWorld) / norm, -1.0, 1.0));  // below horizontal
+
+    // Low-passed current norm and dip, compared with the reference field and with the candidate new field.
+    if (!(st.mag_norm_lp > 0.0)) {
+        st.mag_norm_lp = norm;
+        st.mag_dip_lp_rad = dip;
+        st.mag_candidate_norm = norm;
+        st.mag_candidate_dip_rad = dip;
+        st.mag_candidate_time_s = 0.0;
+    } else {
+        const double kc = lowpassGain(dt, p.mag_current_tau_s);
+        st.mag_norm_lp += kc * (norm - st.mag_norm_lp);
+        st.mag_dip_lp_rad += kc * (dip - st.mag_dip_lp_rad);
+    }
+    const bool have_ref = st.mag_ref_norm > 0.0;
+    bool disturbed = !have_ref || std::abs(st.mag_norm_lp - st.mag_ref_norm) > p.mag_norm_threshold_rel * st.mag_ref_norm ||
+                     std::abs(st.mag_dip_lp_rad - st.mag_ref_dip_rad) > p.mag_dip_threshold_rad;
+
+    const double kr = lowpassGain(dt, p.mag_ref_tau_s);
+    if (std::abs(st.mag_norm_lp - st.mag_candidate_norm) < p.mag_norm_threshold_rel * st.mag_candidate_norm &&
+        std::abs(st.mag_dip_lp_rad - st.mag_candidate_dip_rad) < p.mag_dip_threshold_rad) {
+        st.mag_candidate_norm += kr * (st.mag_norm_lp - st.mag_candidate_norm);
+        st.mag_candidate_dip_rad += kr * (st.mag_dip_lp_rad - st.mag_candidate_dip_rad);
+        // A new field counts as steady only while the head moves (a still head sees any field as steady); the
+        // very first field is taken from the first seconds, moving or not.
+        if (!have_ref || gyro_norm >= p.mag_new_min_gyro_rad_s) st.mag_candidate_time_s += dt;
+    } else {
+        st.mag_candidate_norm = st.mag_norm_lp;
+        st.mag_candidate_dip_rad = st.mag_dip_lp_rad;
+        st.mag_candidate_time_s = 0.0;
+    }
+    if (disturbed) {
+        const bool accept = have_ref ? (st.mag_candidate_time_s >= p.mag_new_time_s ||
+                                        (st.mag_reject_time_s >= p.mag_max_rejection_time_s &&
+                                         st.mag_candidate_time_s >= p.mag_new_first_time_s))
+                                     : st.mag_candidate_time_s >= p.mag_new_first_time_s;
+        if (accept) {
+            st.mag_ref_norm = st.mag_candidate_norm;
+            st.mag_ref_dip_rad = st.mag_candidate_dip_rad;
+            st.mag_reject_time_s = 0.0;
+            ++diag_.mag_fields_accepted;
+            // A re-accepted (different) field has its own horizontal direction: keep the current heading by
+            // storing fresh references (the first field defines north instead).
+            if (have_ref) st.mag_references.clear();
+            disturbed = false;
+        }
+    }
+    diag_.mag_disturbed = disturbed;
+    st.mag_disturbed = disturbed;
+    if (disturbed) {
+        st.mag_reject_time_s += dt;
+        ++diag_.mag_rejected;
+        return;
+    }
+    st.mag_reject_time_s = 0.0;
+    st.mag_ref_norm += kr * (st.mag_norm_lp - st.mag_ref_norm);
+    st.mag_ref_dip_rad += kr * (st.mag_dip_lp_rad - st.mag_ref_dip_rad);
+
+    const double horizontal = std::hypot(m_world.x(), m_world.z());
+    if (horizontal < p.mag_min_horizontal_rel * norm) {
+        ++diag_.mag_rejected;  // field nearly vertical: no heading information
+        return;
+    }
+    const double heading = headingOf(m_world);
+
+    // Reference point near the current orientation (eq. 11); a new one where none is near.
+    MagReference* ref = nullptr;
+    if (p.yaw_reference_radius_rad >= kPi) {
+        if (!st.mag_references.empty()) ref = &st.mag_references.front();
+    } else {
+        double best = p.yaw_reference_radius_rad;
+        for (MagReference& r : st.mag_references) {
+            const double d = angleBetween(r.world_from_imu, st.world_from_imu);
+            if (d <= best) {
+                best = d;
+                ref = &r;
+            }
+        }
+    }
+    if (!ref) {
+        if (static_cast<int>(st.mag_references.size()) >= std::max(1, p.yaw_max_references)) {
+            ++diag_.mag_rejected;
+            return;
+        }
+        MagReference r;
+        r.world_from_imu = st.world_from_imu;
+        // The first reference of the first field is magnetic north (shifted by recenterYaw); later ones keep
+        // the heading the gyro has now (paper: true north is irrelevant, references are consistent with each
+        // other).
+        r.heading_rad = st.mag_north_defined ? heading : st.heading_offset_rad;
+        st.mag_north_defined = true;
+        st.mag_references.push_back(r);
+        ref = &st.mag_references.back();
+    }
+    const double err = wrapPi(heading - ref->heading_rad);
+    diag_.yaw_error_rad = err;
+    ++ref->score;
+    ++diag_.mag_used;
+    // Eq. (12): alpha_2 = dt / mag_tau_s, faster (1/n) while the initial heading is being found.
+    double k = p.mag_tau_s > 0.0 ? std::min(1.0, dt / p.mag_tau_s) : 1.0;
+    if (st.mag_init_k > 0.0) {
+        k = std::max(k, st.mag_init_k);
+        st.mag_init_k = st.mag_init_k / (st.mag_init_k + 1.0);
+        if (st.mag_init_k < k) st.mag_init_k = 0.0;
+    }
+    diag_.yaw_correction_rad = k * err;
+    applyWorldRotation(yawRotation(k * err), dt);
+}
+
+void Fusion::recenterYaw() {
+    const Eigen::Quaterniond& q = state_.world_from_imu;
+    const double yaw = 2.0 * std::atan2(q.y(), q.w());
+    if (!std::isfinite(yaw)) return;
+    const Eigen::Quaterniond corr = yawRotation(-yaw);
+    rotateWorld(corr);
+    // Headings measured from -Z decrease by the rotation angle: rotating by -yaw adds yaw.
+    state_.heading_offset_rad = wrapPi(state_.heading_offset_rad + yaw);
+    for (MagReference& ref : state_.mag_references) {
+        ref.heading_rad = wrapPi(ref.heading_rad + yaw);
+        ref.world_from_imu = (corr * ref.world_from_imu).normalized();
+    }
 }
 
 }  // namespace riftlab::tracker

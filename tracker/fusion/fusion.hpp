@@ -1,39 +1,162 @@
 // Orientation filter of the paper (secs. 3-6): gyro integration on unit quaternions, tilt correction from gravity,
-// yaw correction from the magnetometer. Frames: world_from_imu (frames.hpp). Units: SI, angles in rad.
+// yaw correction from the magnetometer. Frames: world_from_imu (frames.hpp). Units: SI, angles in rad; the
+// magnetometer in its own unit (every mag threshold is relative to a learned reference field norm).
+//
+// Each step, in the paper's structure with each part done as the literature recommends (VQF, Laidig & Seel 2023):
+//  1. gyro calibration, eq. (4), and the on-line bias estimate are removed from the rate;
+//  2. eqs. (1)-(2): q <- q * q(w, |w| dt), right multiplication (body-frame rate), renormalised;
+//  3. tilt, eqs. (8)-(10): the accelerometer rotated to the world frame is averaged (eq. 9) by a 2nd-order
+//     Butterworth low-pass in that almost-inertial frame; samples far from g or far from the average are rejected;
+//     q <- q(t, -alpha phi) * q about the horizontal tilt axis t towards the averaged vector;
+//  4. yaw, eqs. (11)-(12): the calibrated magnetometer rotated to the world frame is compared in the horizontal
+//     plane with the heading stored in the nearest reference point (references scattered over SO(3); one global
+//     reference by default), with a vertical consistency (dip) check and norm/dip disturbance rejection;
+//  5. gyro bias: at rest (low-passed gyro/accel deviations under thresholds for a minimum time) the bias follows
+//     the low-passed gyro; in motion an integral term of the tilt/yaw corrections adjusts it slowly.
 #pragma once
 
 #include <Eigen/Geometry>
+#include <limits>
+#include <vector>
 
+#include "tracker/calibration/gyro_calibration.hpp"
+#include "tracker/calibration/mag_calibration.hpp"
 #include "tracker/imu_sample.hpp"
+#include "tracker/units.hpp"
 
 namespace riftlab::tracker {
 
 struct FusionParams {
-    bool mag_enabled = true;  // use the magnetometer for yaw correction
+    // --- which corrections run (for the paper's Fig. 7: none / tilt / tilt + yaw) ---
+    bool mag_enabled = true;          // use the magnetometer for yaw correction (default on)
+    bool tilt_enabled = true;         // gravity tilt correction (default on)
+    bool rest_bias_enabled = true;    // learn the gyro bias while at rest (default on)
+    bool motion_bias_enabled = true;  // learn the gyro bias from the corrections while moving (default on)
+
+    // --- calibration ---
+    calibration::GyroCalibrationParams gyro_calibration;  // K, b, temperature table (default identity, 0)
+    calibration::MagCalibration mag_calibration;          // hard/soft iron (default none)
+    bool mag_auto_calibration = false;  // collect the SDK's 4-point hard-iron fit while in use (default off)
+    calibration::FourPointParams mag_four_point;           // its separation rules
+
+    // --- tilt correction ---
+    double accel_lowpass_tau_s = 3.0;  // s, time constant of the eq. (9) average (2nd-order Butterworth), default 3
+    double tilt_tau_s = 0.0;           // s, alpha = dt / tilt_tau_s towards the average; 0 = alpha 1 (default 0)
+    // Rejection of samples far from g (| |a|/g - 1 | above this) and of samples farther than accel_reject_spike_m_s2
+    // from the average. Both default off (infinite): on BROAD any rejection biases the eq. (9) average (it drops
+    // one side of each acceleration), e.g. 0.5 / 2.0 raise the 6D inclination RMSE from 0.72 to 6.3 / 1.07 deg
+    // (docs/orientation.md); the 3 s average already removes linear acceleration.
+    double accel_reject_norm_rel = std::numeric_limits<double>::infinity();
+    double accel_reject_spike_m_s2 = std::numeric_limits<double>::infinity();
+
+    // --- gyro bias ---
+    double bias_clip_rad_s = 2.0 * kDegToRad;  // rad/s, |bias| limit, default 2 deg/s
+    double rest_filter_tau_s = 0.5;            // s, low-pass of the rest detector, default 0.5
+    double rest_gyro_threshold_rad_s = 2.0 * kDegToRad;  // rad/s, gyro deviation limit at rest, default 2 deg/s
+    double rest_accel_threshold_m_s2 = 0.5;    // m/s^2, accel deviation limit at rest, default 0.5
+    double rest_min_time_s = 1.5;              // s, rest must last this long before the bias is learned, default 1.5
+    double rest_bias_tau_s = 1.0;              // s, time constant of the bias at rest, default 1
+    double motion_bias_tau_s = 200.0;          // s, integral time of the bias from corrections, default 200
+
+    // --- yaw correction ---
+    double mag_tau_s = 30.0;                // s, alpha_2 = dt / mag_tau_s, default 30 (BROAD: 10 s 2.70, 20 s 2.42, 30 s 2.39 deg)
+    double mag_norm_threshold_rel = 0.1;    // relative norm change counted as a disturbance, default 0.1
+    double mag_dip_threshold_rad = 10.0 * kDegToRad;  // dip change counted as a disturbance, default 10 deg
+    double mag_current_tau_s = 0.05;        // s, low-pass of norm and dip before comparing them, default 0.05
+    double mag_ref_tau_s = 20.0;            // s, how fast the undisturbed reference norm/dip follow, default 20
+    double mag_new_time_s = 20.0;           // s, of steady motion before a new field is accepted, default 20
+    double mag_new_first_time_s = 5.0;      // s, the same for the very first field, default 5
+    double mag_new_min_gyro_rad_s = 20.0 * kDegToRad;  // rad/s, motion needed to count that time, default 20 deg/s
+    double mag_max_rejection_time_s = 60.0; // s, after this much rejection a steady new field is taken faster
+    double mag_min_horizontal_rel = 0.05;   // horizontal part of the field below this fraction: no heading
+    // Reference points (paper sec. 6): a reference applies within this angle of its orientation. pi (default) =
+    // one global reference (best with a calibrated magnetometer); 0.5 rad = the paper's scattered references,
+    // robust to uncalibrated hard iron.
+    double yaw_reference_radius_rad = kPi;
+    int yaw_max_references = 200;           // default 200
+
+    double max_dt_s = 0.1;  // s, longer gaps are integrated as this much and counted, default 0.1
+};
+
+// One magnetometer reference point (paper sec. 6).
+struct MagReference {
+    Eigen::Quaterniond world_from_imu = Eigen::Quaterniond::Identity();  // orientation when it was stored
+    double heading_rad = 0.0;  // horizontal mag heading (east of -Z) in the world frame stored with it
+    int score = 0;             // consistency score (+ on agreement, - on vertical disagreement)
 };
 
 struct FusionState {
     Eigen::Quaterniond world_from_imu = Eigen::Quaterniond::Identity();
-    Eigen::Vector3d gyro_bias_imu = Eigen::Vector3d::Zero();  // rad/s
+    Eigen::Vector3d gyro_bias_imu = Eigen::Vector3d::Zero();  // rad/s, on-line bias estimate (after eq. 4)
     double t_s = 0.0;     // time of the last sample, s
     bool initialized = false;
+    double run_time_s = 0.0;  // s since the first sample
+
+    // Tilt: Butterworth states of the world-frame accel average (m/s^2) and the averaging start-up.
+    Eigen::Vector3d acc_lp_s0 = Eigen::Vector3d::Zero();
+    Eigen::Vector3d acc_lp_s1 = Eigen::Vector3d::Zero();
+    Eigen::Vector3d acc_lp_world = Eigen::Vector3d::Zero();  // m/s^2, the current average
+    Eigen::Vector3d acc_init_sum = Eigen::Vector3d::Zero();
+    double acc_init_time_s = 0.0;  // s averaged so far during start-up (until accel_lowpass_tau_s)
+    bool acc_lp_ready = false;
+
+    // Rest detection.
+    Eigen::Vector3d rest_gyro_lp = Eigen::Vector3d::Zero();  // rad/s
+    Eigen::Vector3d rest_acc_lp = Eigen::Vector3d::Zero();   // m/s^2
+    bool rest_lp_ready = false;
+    double rest_time_s = 0.0;  // s of continuous rest
+
+    // Magnetometer.
+    double mag_ref_norm = 0.0;      // learned undisturbed field norm, mag unit (0 = none yet)
+    double mag_ref_dip_rad = 0.0;   // learned dip (angle below horizontal), rad
+    double mag_norm_lp = 0.0;       // low-passed current norm
+    double mag_dip_lp_rad = 0.0;    // low-passed current dip
+    double mag_candidate_norm = 0.0;
+    double mag_candidate_dip_rad = 0.0;
+    double mag_candidate_time_s = 0.0;
+    double mag_reject_time_s = 0.0;  // s of current rejection
+    bool mag_disturbed = true;       // true until a reference field exists
+    double mag_init_k = 1.0;         // start-up gain 1/n of the heading (0 when done)
+    double heading_offset_rad = 0.0;  // recenterYaw(): world heading of magnetic north
+    bool mag_north_defined = false;   // the first reference (magnetic north) has been stored
+    std::vector<MagReference> mag_references;
+    calibration::MagCalibration mag_auto_calibration;  // from the 4-point collector, when enabled
+    bool mag_auto_calibrated = false;
 };
 
 struct FusionDiagnostics {
     long samples = 0;           // samples processed
     long rejected_samples = 0;  // non-finite or out-of-order samples skipped
+    long time_gaps = 0;         // dt above max_dt_s
+    long accel_rejected = 0;    // accel samples kept out of the tilt average (norm or spike)
+    long mag_rejected = 0;      // mag samples not used for yaw (disturbed, no reference, too vertical)
+    long mag_used = 0;          // mag samples that corrected yaw
+    long mag_fields_accepted = 0;  // reference fields accepted (first one included)
+    long mag_auto_fits = 0;     // 4-point hard-iron fits applied
+    bool at_rest = false;       // rest detector output of the last sample
+    bool mag_disturbed = false;  // last sample's field judged disturbed
+    int reference_count = 0;    // magnetometer reference points stored
+    double tilt_error_rad = 0.0;       // angle between the averaged accel and up, before this step's correction
+    double tilt_correction_rad = 0.0;  // correction applied this step
+    double yaw_error_rad = 0.0;        // heading error of the last mag sample used
+    double yaw_correction_rad = 0.0;   // correction applied this step
 };
 
 class Fusion {
 public:
     explicit Fusion(const FusionParams& params = {});
 
+    // Recomputes derived values (gyro calibration inverse); the filter state is kept.
     void setParams(const FusionParams& params);
     const FusionParams& params() const { return params_; }
     void reset();
 
-    // Processes one sample. Non-finite or out-of-order samples are skipped and counted, never integrated.
+    // Processes one sample. Non-finite or out-of-order samples are skipped and counted, never integrated; a
+    // non-finite or invalid magnetometer reading only skips the yaw step.
     void update(const ImuSample& sample);
+
+    // Sets the current heading to zero (keeps tilt); later yaw corrections keep the new heading.
+    void recenterYaw();
 
     Eigen::Quaterniond worldFromImu() const { return state_.world_from_imu; }
     // Bias-corrected angular velocity of the last sample, imu frame, rad/s.
@@ -46,10 +169,23 @@ public:
     const FusionDiagnostics& diagnostics() const { return diag_; }
 
 private:
+    void initialize(const ImuSample& s);
+    void tiltStep(const Eigen::Vector3d& accel_imu, double dt);
+    void restStep(const Eigen::Vector3d& gyro_cal_imu, const Eigen::Vector3d& accel_imu, double dt);
+    void magStep(const ImuSample& s, double dt, double gyro_norm);
+    void applyWorldRotation(const Eigen::Quaterniond& corr_world, double dt);  // correction + bias integral
+    void rotateWorld(const Eigen::Quaterniond& corr_world);  // world frame turns: q and the accel average
+    void updateAccCoefficients(double dt);
+
     FusionParams params_;
+    calibration::GyroCalibration gyro_cal_;
+    calibration::FourPointCollector four_point_;
     FusionState state_;
     FusionDiagnostics diag_;
     Eigen::Vector3d omega_imu_ = Eigen::Vector3d::Zero();
+    // Butterworth coefficients for the last dt (recomputed when dt changes).
+    double coef_dt_ = -1.0;
+    double b0_ = 0, b1_ = 0, b2_ = 0, a1_ = 0, a2_ = 0;
 };
 
 }  // namespace riftlab::tracker

@@ -1,0 +1,1 @@
+target_sources(riftlab_tracker PRIVATE gyro_calibration.cpp mag_calibration.cpp)
