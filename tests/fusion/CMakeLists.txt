@@ -1,0 +1,7 @@
+riftlab_add_tests(riftlab_fusion_tests LABELS "unit"
+    SOURCES test_fusion.cpp test_calibration.cpp test_orientation_eval.cpp)
+if(RIFTLAB_HAVE_BROAD)
+    riftlab_add_tests(riftlab_fusion_broad_tests LABELS "broad" SOURCES test_fusion_broad.cpp LIBS riftlab_log)
+else()
+    message(STATUS "riftlab: BROAD data not found at ${RIFTLAB_BROAD_DIR}; fusion accuracy tests not registered")
+endif()

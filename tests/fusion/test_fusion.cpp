@@ -1,0 +1,285 @@
+// Fusion: gyro integration, tilt and yaw correction, bias estimation, rejection of bad samples.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "tests/fusion/sim_imu.hpp"
+#include "tests/support/matchers.hpp"
+#include "tracker/fusion/fusion.hpp"
+
+using namespace riftlab;
+using namespace riftlab::tracker;
+using riftlab::test::IsNearRotation;
+using riftlab::test::SimImu;
+
+namespace {
+
+FusionParams gyroOnly() {
+    FusionParams p;
+    p.tilt_enabled = false;
+    p.mag_enabled = false;
+    p.rest_bias_enabled = false;
+    p.motion_bias_enabled = false;
+    return p;
+}
+
+double tiltErrorRad(const Fusion& f, const Eigen::Quaterniond& truth) {
+    const Eigen::Vector3d up_est = f.worldFromImu().conjugate() * kUpWorld;
+    const Eigen::Vector3d up_true = truth.conjugate() * kUpWorld;
+    return std::acos(std::clamp(up_est.dot(up_true), -1.0, 1.0));
+}
+
+}  // namespace
+
+TEST_CASE("constant-rate integration matches the closed form to 1e-9 rad over 1e6 steps", "[fusion]") {
+    const Eigen::Vector3d omega(0.3, -0.2, 0.5);  // rad/s, body frame
+    Fusion f(gyroOnly());
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> jitter(0.5e-3, 1.5e-3);  // irregular spacing, s
+    double t = 0.0;
+    ImuSample s;
+    s.gyro_imu = omega;
+    s.accel_imu = Eigen::Vector3d(0, kStandardGravity, 0);
+    s.t_s = t;
+    f.update(s);  // first sample: start time, identity orientation
+    for (int i = 0; i < 1000000; ++i) {
+        t += jitter(rng);
+        s.t_s = t;
+        f.update(s);
+    }
+    const Eigen::Quaterniond expected = quatFromRotationVector(omega * t);  // q(t) = q0 * exp(omega t), q0 = I
+    CHECK(angleBetween(f.worldFromImu(), expected) < 1e-9);
+    CHECK(std::abs(f.worldFromImu().norm() - 1.0) < 1e-12);
+    CHECK(f.angularVelocityImu().isApprox(omega));
+    CHECK(f.diagnostics().samples == 1000001);
+}
+
+TEST_CASE("integration multiplies the body-frame rate on the right", "[fusion]") {
+    Fusion f(gyroOnly());
+    FusionState st;
+    st.initialized = true;
+    st.t_s = 0.0;
+    st.world_from_imu = quatFromAxisAngle(Eigen::Vector3d::UnitY(), kPi / 2);  // imu X now points along world -Z
+    f.setState(st);
+    ImuSample s;
+    s.t_s = 0.05;
+    s.gyro_imu = Eigen::Vector3d(2.0, 0, 0);  // about imu X: 0.1 rad in 0.05 s
+    f.update(s);
+    const Eigen::Quaterniond expected = st.world_from_imu * quatFromAxisAngle(Eigen::Vector3d::UnitX(), 0.1);
+    CHECK_THAT(f.worldFromImu(), IsNearRotation(expected, 1e-12));
+    const Eigen::Quaterniond left = quatFromAxisAngle(Eigen::Vector3d::UnitX(), 0.1) * st.world_from_imu;
+    CHECK(angleBetween(f.worldFromImu(), left) > 0.05);
+}
+
+TEST_CASE("a still, tilted device with a gyro bias converges to gravity and learns the bias", "[fusion]") {
+    SimImu sim;
+    const Eigen::Quaterniond truth = riftlab::test::yawPitch(0.4, 0.5) *
+                                     quatFromAxisAngle(Eigen::Vector3d::UnitZ(), -0.3);
+    sim.world_from_imu = [&](double) { return truth; };
+    sim.gyro_bias_imu = Eigen::Vector3d(0.4, -0.3, 0.5) * kDegToRad;
+    FusionParams p;
+    p.mag_enabled = false;
+    Fusion f(p);
+    for (long i = 0; i <= 30000; ++i) f.update(sim.sample(i));
+    CHECK(tiltErrorRad(f, truth) < 0.05 * kDegToRad);
+    CHECK(f.diagnostics().at_rest);
+    CHECK((f.state().gyro_bias_imu - sim.gyro_bias_imu).norm() < 0.005 * kDegToRad);
+    // Without the rest estimate and tilt correction, the same bias tilts the estimate by about 0.7 deg/s.
+    Fusion g(gyroOnly());
+    for (long i = 0; i <= 30000; ++i) g.update(sim.sample(i));
+    CHECK(angleBetween(g.worldFromImu(), f.worldFromImu()) > 10.0 * kDegToRad);
+}
+
+TEST_CASE("an injected tilt error decays as the gain predicts", "[fusion]") {
+    SimImu sim;
+    sim.world_from_imu = [](double) { return Eigen::Quaterniond::Identity(); };
+    FusionParams p = gyroOnly();
+    p.tilt_enabled = true;
+    p.accel_lowpass_tau_s = 0.0;  // no averaging: alpha = dt / tau acts on each sample (eq. 10)
+    p.tilt_tau_s = 2.0;
+    Fusion f(p);
+    for (long i = 0; i <= 100; ++i) f.update(sim.sample(i));
+    FusionState st = f.state();
+    const double e0 = 10.0 * kDegToRad;
+    st.world_from_imu = quatFromAxisAngle(Eigen::Vector3d(1, 0, 1).normalized(), e0) * st.world_from_imu;
+    f.setState(st);
+    const double dt = sim.period_s;
+    for (int seconds = 1; seconds <= 4; ++seconds) {
+        for (long i = 101 + (seconds - 1) * 1000L; i < 101 + seconds * 1000L; ++i) f.update(sim.sample(i));
+        const double predicted = e0 * std::pow(1.0 - dt / p.tilt_tau_s, 1000.0 * seconds);  // ~ e0 exp(-t/tau)
+        INFO("after " << seconds << " s: " << tiltErrorRad(f, Eigen::Quaterniond::Identity()) * kRadToDeg
+                      << " deg, predicted " << predicted * kRadToDeg);
+        CHECK(tiltErrorRad(f, Eigen::Quaterniond::Identity()) == Approx(predicted).epsilon(0.01));
+    }
+}
+
+TEST_CASE("with the default averaging an injected tilt error is removed within a few time constants", "[fusion]") {
+    SimImu sim;
+    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(0.8 * std::sin(0.7 * t), 0.3 * std::sin(1.3 * t)); };
+    FusionParams p;
+    p.mag_enabled = false;
+    Fusion f(p);
+    for (long i = 0; i <= 5000; ++i) f.update(sim.sample(i));
+    FusionState st = f.state();
+    st.world_from_imu = quatFromAxisAngle(Eigen::Vector3d::UnitX(), 5.0 * kDegToRad) * st.world_from_imu;
+    f.setState(st);
+    for (long i = 5001; i <= 8000; ++i) f.update(sim.sample(i));
+    const double after3 = tiltErrorRad(f, sim.world_from_imu(8.0));
+    for (long i = 8001; i <= 25000; ++i) f.update(sim.sample(i));
+    const double after20 = tiltErrorRad(f, sim.world_from_imu(25.0));
+    CHECK(after3 < 3.0 * kDegToRad);
+    CHECK(after20 < 0.1 * kDegToRad);
+}
+
+TEST_CASE("yaw drift from a gyro bias is removed with a calibrated magnetometer", "[fusion]") {
+    SimImu sim;
+    // Moving all the time (no rest), mostly about the vertical: the Y bias is invisible to tilt correction.
+    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
+    sim.gyro_bias_imu = Eigen::Vector3d(0.0, 0.5, 0.0) * kDegToRad;
+    FusionParams on;
+    FusionParams off;
+    off.mag_enabled = false;
+    Fusion f_on(on);
+    Fusion f_off(off);
+    const long n = 600000;  // 600 s: the yaw bias integral (motion_bias_tau_s) has settled
+    for (long i = 0; i <= n; ++i) {
+        const ImuSample s = sim.sample(i);
+        f_on.update(s);
+        f_off.update(s);
+    }
+    const Eigen::Quaterniond truth = sim.world_from_imu(static_cast<double>(n) * sim.period_s);
+    // With the magnetometer on, the world is magnetic: -Z north, so the estimate matches the truth absolutely.
+    CHECK_THAT(f_on.worldFromImu(), IsNearRotation(truth, 1.0 * kDegToRad));
+    CHECK(angleBetween(f_off.worldFromImu(), truth) > 10.0 * kDegToRad);
+    CHECK(f_on.diagnostics().mag_used > n / 2);
+    CHECK(f_on.diagnostics().mag_fields_accepted == 1);
+}
+
+TEST_CASE("a disturbed magnetometer is rejected and does not make the estimate worse than without it", "[fusion]") {
+    SimImu sim;
+    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
+    FusionParams on;
+    FusionParams off;
+    off.mag_enabled = false;
+    Fusion f_on(on);
+    Fusion f_off(off);
+    double worst_on = 0.0, worst_off = 0.0;
+    for (long i = 0; i <= 60000; ++i) {
+        ImuSample s = sim.sample(i);
+        const double t = s.t_s;
+        if (t > 20.0 && t < 35.0) s.mag_imu += Eigen::Vector3d(0.9, -0.3, 0.4);  // a magnet next to the sensor
+        f_on.update(s);
+        f_off.update(s);
+        if (t > 20.0) {
+            const Eigen::Quaterniond q = sim.world_from_imu(t);
+            // Compare heading changes since t = 20 s (mag off has an arbitrary heading).
+            worst_on = std::max(worst_on, tiltErrorRad(f_on, q) + std::abs(riftlab::test::yawOf(f_on.worldFromImu() * q.conjugate())));
+            worst_off = std::max(worst_off, tiltErrorRad(f_off, q));
+        }
+    }
+    CHECK(f_on.diagnostics().mag_rejected > 10000);
+    CHECK(worst_on < 1.0 * kDegToRad);
+    CHECK(worst_off < 1.0 * kDegToRad);
+}
+
+TEST_CASE("the heading starts from the magnetometer; without it, it is arbitrary but steady", "[fusion]") {
+    SimImu sim;
+    const Eigen::Quaterniond truth = riftlab::test::yawPitch(2.0, 0.1);
+    sim.world_from_imu = [&](double) { return truth; };
+    Fusion f;
+    for (long i = 0; i <= 8000; ++i) f.update(sim.sample(i));  // the first field is accepted after 5 s
+    CHECK_THAT(f.worldFromImu(), IsNearRotation(truth, 0.5 * kDegToRad));
+    CHECK(f.diagnostics().mag_fields_accepted == 1);
+}
+
+TEST_CASE("mag logic is scale-invariant: uT and gauss give the same estimate", "[fusion]") {
+    SimImu gauss;
+    gauss.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.0 * std::sin(0.5 * t), 0.3 * std::sin(0.8 * t)); };
+    SimImu ut = gauss;
+    ut.field_world *= kGaussToMicrotesla;
+    Fusion a;
+    Fusion b;
+    for (long i = 0; i <= 20000; ++i) {
+        a.update(gauss.sample(i));
+        b.update(ut.sample(i));
+    }
+    CHECK_THAT(a.worldFromImu(), IsNearRotation(b.worldFromImu(), 1e-6));
+}
+
+TEST_CASE("recenterYaw zeroes the heading, keeps the tilt, and the mag keeps the new heading", "[fusion]") {
+    SimImu sim;
+    const Eigen::Quaterniond truth = riftlab::test::yawPitch(1.0, 0.3);
+    sim.world_from_imu = [&](double) { return truth; };
+    Fusion f;
+    long i = 0;
+    for (; i <= 10000; ++i) f.update(sim.sample(i));
+    const double tilt_before = tiltErrorRad(f, truth);
+    f.recenterYaw();
+    CHECK(std::abs(riftlab::test::yawOf(f.worldFromImu())) < 1e-9);
+    CHECK(tiltErrorRad(f, truth) == Approx(tilt_before).margin(1e-9));
+    for (; i <= 70000; ++i) f.update(sim.sample(i));
+    CHECK(std::abs(riftlab::test::yawOf(f.worldFromImu())) < 0.2 * kDegToRad);
+}
+
+TEST_CASE("bad samples are counted and skipped, never integrated", "[fusion]") {
+    Fusion f(gyroOnly());
+    ImuSample s;
+    s.accel_imu = Eigen::Vector3d(0, kStandardGravity, 0);
+    s.gyro_imu = Eigen::Vector3d(0.1, 0, 0);
+    f.update(s);
+    const Eigen::Quaterniond q0 = f.worldFromImu();
+    ImuSample bad = s;
+    bad.t_s = 0.001;
+    bad.gyro_imu.x() = std::nan("");
+    f.update(bad);
+    bad = s;
+    bad.t_s = std::numeric_limits<double>::infinity();
+    f.update(bad);
+    bad = s;
+    bad.t_s = -1.0;  // backwards
+    f.update(bad);
+    bad = s;
+    bad.t_s = 0.001;
+    bad.accel_imu.y() = std::nan("");
+    f.update(bad);
+    CHECK(f.diagnostics().rejected_samples == 4);
+    CHECK(f.worldFromImu().coeffs() == q0.coeffs());
+    // A NaN magnetometer only skips the yaw step.
+    Fusion g;
+    ImuSample m = s;
+    m.mag_imu = Eigen::Vector3d(std::nan(""), 0, 0);
+    g.update(m);
+    m.t_s = 0.001;
+    g.update(m);
+    CHECK(g.diagnostics().rejected_samples == 0);
+    CHECK(g.diagnostics().mag_rejected >= 1);
+    CHECK(isFinite(g.worldFromImu()));
+}
+
+TEST_CASE("a long time gap is integrated as max_dt_s and counted", "[fusion]") {
+    Fusion f(gyroOnly());
+    ImuSample s;
+    s.gyro_imu = Eigen::Vector3d(0, 1.0, 0);
+    f.update(s);
+    s.t_s = 10.0;
+    f.update(s);
+    CHECK(f.diagnostics().time_gaps == 1);
+    CHECK(angleBetween(f.worldFromImu(), Eigen::Quaterniond::Identity()) == Approx(f.params().max_dt_s * 1.0));
+}
+
+TEST_CASE("eq. (4) gyro calibration is applied before integration", "[fusion]") {
+    FusionParams p = gyroOnly();
+    Eigen::Matrix3d k;
+    k << 1.02, 0.01, 0.0, -0.005, 0.98, 0.0, 0.0, 0.003, 1.01;
+    p.gyro_calibration.scale = k;
+    p.gyro_calibration.bias_table = {{30.0, Eigen::Vector3d(0.02, 0, 0)}, {20.0, Eigen::Vector3d(0, 0.01, 0)}};
+    Fusion f(p);
+    const Eigen::Vector3d omega(0.2, -0.1, 0.3);
+    ImuSample s;
+    s.temperature_c = 27.5;  // bias = 0.25 * b(20) + 0.75 * b(30)
+    s.gyro_imu = k * omega + Eigen::Vector3d(0.015, 0.0025, 0);
+    f.update(s);
+    s.t_s = 0.01;
+    f.update(s);
+    CHECK(f.angularVelocityImu().isApprox(omega, 1e-12));
+}

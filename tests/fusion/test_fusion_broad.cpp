@@ -1,0 +1,38 @@
+// Accuracy on the 14 BROAD trials with default parameters (issue 2 acceptance): 9D mean total RMSE <= 2.5 deg,
+// 9D mean inclination <= 0.8 deg, 6D mean inclination <= 0.8 deg.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "tracker/eval/orientation_eval.hpp"
+#include "tracker/log/imu_log.hpp"
+
+using namespace riftlab::tracker;
+
+TEST_CASE("BROAD accuracy with default parameters meets the issue's bounds", "[fusion][broad]") {
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(RIFTLAB_BROAD_DIR)) {
+        if (e.path().string().ends_with(".csv.gz")) files.push_back(e.path().string());
+    }
+    std::sort(files.begin(), files.end());
+    REQUIRE(files.size() == 14);
+    std::vector<eval::OrientationErrors> e9, e6;
+    FusionParams p9;
+    FusionParams p6;
+    p6.mag_enabled = false;
+    for (const std::string& f : files) {
+        auto log = log::readImuLog(f);
+        REQUIRE(log.ok());
+        e9.push_back(eval::runOrientationEval(log->records, p9).errors);
+        e6.push_back(eval::runOrientationEval(log->records, p6).errors);
+        INFO(log->name << ": 9D total " << e9.back().total_deg << " 6D incl " << e6.back().inclination_deg);
+        CHECK(e9.back().samples > 10000);
+    }
+    const auto m9 = eval::meanErrors(e9);
+    const auto m6 = eval::meanErrors(e6);
+    INFO("9D total " << m9.total_deg << ", 9D inclination " << m9.inclination_deg << ", 6D inclination "
+                     << m6.inclination_deg);
+    CHECK(m9.total_deg <= 2.5);
+    CHECK(m9.inclination_deg <= 0.8);
+    CHECK(m6.inclination_deg <= 0.8);
+}
