@@ -31,7 +31,7 @@ struct AppSettings {
     int window_height_px = 800;      // px, desktop window height
     bool fullscreen_on_rift = true;  // go full screen on a 1280x800 monitor when one is found
     double plot_window_s = 5.0;      // s, time span of the scrolling plots
-    std::string sim_scenario = "looking_around";  // scenario of the simulated head used by --source auto
+    std::string sim_scenario = "look_around";  // scenario of the simulated head used by --source auto
 };
 
 // How far ahead the demo predicts (the horizon handed to the predictor each frame).

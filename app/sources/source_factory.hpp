@@ -32,7 +32,7 @@ Expected<SourceSpec> parseSourceSpec(std::string_view text);
 std::string toString(const SourceSpec& spec);  // the text parseSourceSpec reads back
 
 struct SourceOptions {
-    std::string default_scenario = "looking_around";  // simulated head when none is named
+    std::string default_scenario = "look_around";  // simulated head when none is named
     std::uint64_t seed = 1;                           // seed of the simulated head and sensors
     double sim_seconds = 600.0;                       // s, length of a simulated run (the source then finishes)
     bool realtime = false;  // emulator: stream at wall-clock pace (a window) instead of stepped by now_s (headless)

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "tracker/fusion/fusion.hpp"
 #include "tracker/units.hpp"
 
 namespace riftlab::app::ui {
@@ -17,26 +16,54 @@ Expected<void> ReplayPanel::load(const std::string& path, const AppConfig& confi
     if (log->records.empty()) return makeError(ErrorCode::kParse, path + ": the log holds no samples");
     log_ = std::move(*log);
     path_ = path;
+    std::vector<tracker::ImuSample> samples;
+    std::vector<bool> movement;
+    samples.reserve(log_.records.size());
+    movement.reserve(log_.records.size());
+    for (const auto& r : log_.records) {
+        samples.push_back(r.sample);
+        movement.push_back(r.movement);
+    }
+    track_ = std::make_shared<tracker::eval::OrientationTrack>(
+        tracker::eval::runFilter(log_.name, samples, config.fusion, movement));
     t_s_.clear();
-    world_from_head_.clear();
     speed_deg_s_.clear();
-    tracker::Fusion fusion(config.fusion);
-    const std::size_t n = log_.records.size();
-    const std::size_t decimate = std::max<std::size_t>(1, n / 2000);
-    t_s_.reserve(n);
-    world_from_head_.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        fusion.update(log_.records[i].sample);
-        t_s_.push_back(log_.records[i].sample.t_s);
-        world_from_head_.push_back(fusion.worldFromImu());
-        if (i % decimate == 0) {
-            speed_deg_s_.push_back(static_cast<float>(fusion.angularVelocityImu().norm() * kRadToDeg));
-        }
+    const auto& ts = track_->samples;
+    if (ts.empty()) return makeError(ErrorCode::kParse, path + ": the filter accepted no samples of the log");
+    const std::size_t decimate = std::max<std::size_t>(1, ts.size() / 2000);
+    t_s_.reserve(ts.size());
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+        t_s_.push_back(ts[i].t_s);
+        if (i % decimate == 0) speed_deg_s_.push_back(static_cast<float>(ts[i].omega_head.norm() * kRadToDeg));
     }
     scrub_s_ = 0.0;
     rows_.clear();
     error_.clear();
     return {};
+}
+
+ReplayEvaluator makeReplayEvaluator(std::shared_ptr<const tracker::eval::OrientationTrack> track) {
+    return [track](const AppConfig& config) -> Expected<std::vector<ReplayEvalRow>> {
+        if (!track) return makeError(ErrorCode::kInvalidArgument, "no log loaded");
+        std::vector<tracker::eval::PredictorConfig> predictors;
+        for (auto kind : {tracker::PredictorKind::kNone, tracker::PredictorKind::kConstantVelocity,
+                          tracker::PredictorKind::kConstantAcceleration, tracker::PredictorKind::kAdaptive}) {
+            tracker::eval::PredictorConfig p;
+            p.name = tracker::predictorName(kind);
+            p.params = config.prediction;
+            p.params.kind = kind;
+            predictors.push_back(p);
+        }
+        tracker::eval::PredictionEvalParams params;
+        params.horizons_s = {config.horizon.fixed_ms * 1e-3};
+        const std::vector<tracker::eval::PredictionResult> results =
+            tracker::eval::evaluatePrediction({track.get()}, predictors, params);
+        std::vector<ReplayEvalRow> rows;
+        for (const auto& r : results) {
+            rows.push_back({r.predictor, r.horizon_s * 1e3, r.mean_deg, r.p99_deg, r.worst_deg});
+        }
+        return rows;
+    };
 }
 
 Expected<double> ReplayPanel::evaluate(const AppConfig& config) {
@@ -64,8 +91,8 @@ std::size_t ReplayPanel::indexAt(double t_rel_s) const {
 void ReplayPanel::setScrubS(double t_rel_s) { scrub_s_ = std::clamp(t_rel_s, 0.0, durationS()); }
 
 Eigen::Quaterniond ReplayPanel::scrubOrientation() const {
-    if (world_from_head_.empty()) return Eigen::Quaterniond::Identity();
-    return world_from_head_[indexAt(scrub_s_)];
+    if (!track_ || track_->samples.empty()) return Eigen::Quaterniond::Identity();
+    return track_->samples[indexAt(scrub_s_)].world_from_head;
 }
 
 double ReplayPanel::scrubSpeedDegS() const {
@@ -86,7 +113,8 @@ void ReplayPanel::draw(const AppConfig& config, bool config_changed) {
         setScrubS(scrub);
     }
     ImGui::PlotLines("##replay_speed", speed_deg_s_.data(), static_cast<int>(speed_deg_s_.size()), 0,
-                     "angular speed over the log (deg/s)", 0.0f, FLT_MAX, ImVec2(-1, 40));
+                     "angular speed over the log (deg/s)", 0.0f, FLT_MAX,
+                     ImVec2(ImGui::GetContentRegionAvail().x, 40));
     if (config_changed || (rows_.empty() && error_.empty())) (void)evaluate(config);
     if (!error_.empty()) {
         ImGui::TextWrapped("evaluation failed: %s", error_.c_str());

@@ -10,7 +10,9 @@
 
 #include "app/config.hpp"
 #include "tracker/expected.hpp"
+#include "tracker/eval/prediction_eval.hpp"
 #include "tracker/log/imu_log.hpp"
+#include <memory>
 
 namespace riftlab::app::ui {
 
@@ -25,6 +27,10 @@ struct ReplayEvalRow {
 // Evaluates every predictor over the whole log with the config's prediction parameters and horizon.
 using ReplayEvaluator = std::function<Expected<std::vector<ReplayEvalRow>>(const AppConfig& config)>;
 
+// The paper's protocol over the track (tracker/eval/prediction_eval) for the four predictors, each with the config's
+// prediction parameters (method switched), at the horizon horizon.fixed_ms.
+ReplayEvaluator makeReplayEvaluator(std::shared_ptr<const tracker::eval::OrientationTrack> track);
+
 class ReplayPanel {
 public:
     // Loads the log and runs the filter once over it (the timeline). The evaluator is given the loaded log.
@@ -32,6 +38,8 @@ public:
     void setEvaluator(ReplayEvaluator evaluator) { evaluator_ = std::move(evaluator); }
     bool loaded() const { return !t_s_.empty(); }
     const tracker::log::ImuLog& log() const { return log_; }
+    // The filter's output over the whole log (run once at load), which the evaluation re-uses.
+    std::shared_ptr<const tracker::eval::OrientationTrack> track() const { return track_; }
 
     // Re-runs the evaluation now; returns its wall time in s (also shown in the panel).
     Expected<double> evaluate(const AppConfig& config);
@@ -53,8 +61,8 @@ private:
 
     tracker::log::ImuLog log_;
     std::string path_;
+    std::shared_ptr<const tracker::eval::OrientationTrack> track_;  // the filter's output over the log
     std::vector<double> t_s_;
-    std::vector<Eigen::Quaterniond> world_from_head_;
     std::vector<float> speed_deg_s_;  // decimated for the timeline plot
     double scrub_s_ = 0.0;
     ReplayEvaluator evaluator_;

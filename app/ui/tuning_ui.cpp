@@ -29,7 +29,7 @@ bool startsWith(const std::string& s, const std::string& prefix) { return s.rfin
 
 // Short label: the key without its section.
 std::string shortName(const ParamDescriptor& d) {
-    const std::size_t dot = d.key.find('.');
+    const std::size_t dot = d.key.rfind('.');
     return dot == std::string::npos ? d.key : d.key.substr(dot + 1);
 }
 
@@ -208,8 +208,11 @@ void TuningUi::drawPlots(float x, float y, float w, float h) {
             if (v.empty()) std::snprintf(overlay, sizeof overlay, "%s: no data", s.label().c_str());
             float lo = static_cast<float>(std::min(0.0, st.min));
             float hi = static_cast<float>(st.max > lo ? st.max * 1.05 : lo + 1.0);
-            ImGui::PlotLines(("##" + s.label()).c_str(), v.empty() ? nullptr : v.data(), static_cast<int>(v.size()), 0,
-                             overlay, lo, hi, ImVec2(-1, plot_h));
+            static const float kNoData[2] = {0.0f, 0.0f};
+            // Explicit width: ImGui 1.86's PlotLines does not take -1 as "to the right edge".
+            ImGui::PlotLines(("##" + s.label()).c_str(), v.empty() ? kNoData : v.data(),
+                             v.empty() ? 2 : static_cast<int>(v.size()), 0, overlay, lo, hi,
+                             ImVec2(ImGui::GetContentRegionAvail().x, plot_h));
         }
     }
     ImGui::End();
@@ -222,7 +225,8 @@ UiActions TuningUi::draw(float display_w_px, float display_h_px) {
     ImGui::SetNextWindowSize(ImVec2(panel_w, display_h_px - 16), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowBgAlpha(0.88f);
     if (ImGui::Begin("riftlab tuning")) {
-        ImGui::TextUnformatted(status_.source.c_str());
+        ImGui::PushItemWidth(ImGui::GetWindowWidth() * 0.42f);
+        ImGui::TextWrapped("%s", status_.source.c_str());
         ImGui::Text("frame %ld, %.1f fps", status_.frame, status_.fps);
         if (ImGui::Button("Recenter (R)")) actions.recenter = true;
         ImGui::SameLine();
@@ -238,7 +242,9 @@ UiActions TuningUi::draw(float display_w_px, float display_h_px) {
             actions.config_changed = true;
         }
         bool changed = false;
-        changed = drawSection("Predictor", {"horizon.", "predict."}, true) || changed;
+        changed = drawSection("Predictor", {"horizon.", "predict.method", "predict.max", "predict.velocity",
+                                            "predict.accel", "predict.shorten"}, true) || changed;
+        changed = drawSection("Predictor (4) adaptive", {"predict.adaptive."}, false) || changed;
         changed = drawSection("Filter", {"fusion."}, true) || changed;
         changed = drawSection("Neck and torso, IPD", {"neck.", "torso."}, false) || changed;
         changed = drawSection("Display", {"render.", "optics.", "timing."}, true) || changed;
@@ -249,6 +255,7 @@ UiActions TuningUi::draw(float display_w_px, float display_h_px) {
             replay_->draw(config_, changed);
         }
         if (!status_.message.empty()) ImGui::TextWrapped("%s", status_.message.c_str());
+        ImGui::PopItemWidth();
     }
     ImGui::End();
     const float plots_w = std::min(460.0f, display_w_px * 0.38f);
