@@ -21,3 +21,7 @@ target_link_libraries(riftlab PRIVATE riftlab_app_lib riftlab_warnings)
 add_subdirectory(ui)
 target_sources(riftlab_app_lib PRIVATE sources/source_factory.cpp)
 target_link_libraries(riftlab_app_lib PUBLIC riftlab_ui)
+
+# GL contexts (OSMesa headless, GLFW window) and the ImGui renderer backend on the glad loader (app/platform).
+add_subdirectory(platform)
+target_link_libraries(riftlab_app_lib PUBLIC riftlab_platform)

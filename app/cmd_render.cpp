@@ -1,14 +1,386 @@
-#include "app/commands.hpp"
-
+// `riftlab render`: the DK1 stereo view. Headless (OSMesa) it writes one PNG for a fixed pose or a PNG sequence from
+// a sample source, printing per frame the age of the newest sample behind each pose and the prediction horizon;
+// with a display it opens a 1280 x 800 window. Times in s on the source's timeline.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <imgui.h>
+
+#include "app/commands.hpp"
+#include "app/platform/gl_context.hpp"
+#include "app/platform/glfw_window.hpp"
+#include "app/platform/imgui_gl_backend.hpp"
+#include "app/platform/overlay_demo.hpp"
+#include "app/pose_bridge.hpp"
+#include "app/sources/source_factory.hpp"
+#include "render/frame_timing.hpp"
+#include "render/image.hpp"
+#include "render/renderer.hpp"
+#include "tracker/tracker.hpp"
+
+#ifdef RIFTLAB_HAVE_GLFW
+#include <backends/imgui_impl_glfw.h>
+#endif
 
 namespace riftlab::app {
 
+namespace {
+
+struct RenderOptions {
+    bool headless = false;
+    std::string pose = "yaw=0,pitch=0,roll=0";
+    std::string warp;  // fixed-pose timewarp test: extra rotation of the display pose against the rendered one
+    std::string out;
+    std::string source;
+    int frames = 1;
+    int width = 1280;
+    int height = 800;
+    bool no_distortion = false;
+    bool no_chroma = false;
+    bool no_ipd = false;
+    double ipd_m = 0.064;
+    bool timewarp = false;
+    std::string timewarp_mode = "scanline";
+    double render_scale = 1.0;
+    std::string shader_dir = RIFTLAB_SHADER_DIR;
+    std::string scene = std::string(RIFTLAB_ASSET_DIR) + "/scene.txt";
+    bool ui = false;
+    bool quiet = false;
+};
+
+// "yaw=30,pitch=-10,roll=5" (degrees; missing keys are 0).
+Expected<glm::quat> parsePose(const std::string& text) {
+    double ypr[3] = {0.0, 0.0, 0.0};
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        if (item.empty()) continue;
+        const auto eq = item.find('=');
+        if (eq == std::string::npos) {
+            return makeError(ErrorCode::kInvalidArgument, "pose item '" + item + "' is not key=value (yaw|pitch|roll)");
+        }
+        const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+        char* end = nullptr;
+        const double v = std::strtod(value.c_str(), &end);
+        if (end == value.c_str() || *end != '\0' || !std::isfinite(v)) {
+            return makeError(ErrorCode::kInvalidArgument, "pose value '" + value + "' is not a number of degrees");
+        }
+        if (key == "yaw") ypr[0] = v;
+        else if (key == "pitch") ypr[1] = v;
+        else if (key == "roll") ypr[2] = v;
+        else return makeError(ErrorCode::kInvalidArgument, "pose key '" + key + "' is not yaw, pitch or roll");
+    }
+    return render::orientationFromYawPitchRollDeg(ypr[0], ypr[1], ypr[2]);
+}
+
+render::StereoParams stereoParams(const RenderOptions& o) {
+    render::StereoParams p;
+    p.distortion_enabled = !o.no_distortion;
+    p.chroma_enabled = !o.no_chroma;
+    p.ipd_enabled = !o.no_ipd;
+    p.ipd_m = o.ipd_m;
+    p.timewarp_enabled = o.timewarp;
+    p.timewarp_per_scanline = o.timewarp_mode == "scanline";
+    p.render_target_scale = o.render_scale;
+    return p;
+}
+
+// The ImGui context and backend for --ui, created after the GL context.
+struct Overlay {
+    platform::ImGuiGlBackend backend;
+    bool active = false;
+    Expected<void> init() {
+        ImGui::CreateContext();
+        ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini next to the user's files
+        ImGui::StyleColorsDark();
+        auto ok = backend.init();
+        active = ok.ok();
+        return ok;
+    }
+    void drawHeadless(int w, int h, const std::string& l1, const std::string& l2) {
+        backend.newFrame();
+        platform::headlessNewFrame(static_cast<float>(w), static_cast<float>(h), 1.0f / 60.0f);
+        ImGui::NewFrame();
+        platform::drawOverlayDemo(l1, l2);
+        ImGui::Render();
+        backend.render(ImGui::GetDrawData());
+    }
+    ~Overlay() {
+        if (active) {
+            backend.shutdown();
+            ImGui::DestroyContext();
+        }
+    }
+};
+
+std::string framePath(const std::string& dir, int k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%04d.png", k);
+    return (std::filesystem::path(dir) / name).string();
+}
+
+// One fixed-pose frame, headless.
+int renderFixed(const RenderOptions& o, render::StereoRenderer& renderer, GLuint target, Overlay* overlay) {
+    auto pose_q = parsePose(o.pose);
+    if (!pose_q) {
+        std::cerr << "riftlab render: --pose: " << pose_q.error().message << "\n";
+        return kExitUsage;
+    }
+    std::optional<glm::quat> warp;
+    if (!o.warp.empty()) {
+        auto w = parsePose(o.warp);
+        if (!w) {
+            std::cerr << "riftlab render: --warp: " << w.error().message << "\n";
+            return kExitUsage;
+        }
+        warp = *w;
+    }
+    render::HeadPose base;
+    base.world_from_head = *pose_q;
+    base.head_world.y = renderer.scene().description().eye_height_m;
+    bool warped = false;
+    // With --warp the re-read before distortion sees the head turned further: what timewarp must correct.
+    const render::PoseProvider poses = [&](double t_s) {
+        render::HeadPose p = base;
+        p.display_t_s = t_s;
+        if (warped && warp) p.world_from_head = base.world_from_head * *warp;
+        return p;
+    };
+    const render::FrameTiming timing = render::frameTiming(render::FrameTimingParams{}, 0.0);
+    renderer.renderFrame(poses, timing, target, [&] { warped = true; });
+    if (overlay != nullptr) overlay->drawHeadless(o.width, o.height, "pose " + o.pose, "headless (OSMesa)");
+    const render::Image img = render::readPixels(target, o.width, o.height);
+    if (auto ok = render::writePng(o.out, img); !ok) {
+        std::cerr << "riftlab render: " << ok.error().message << "\n";
+        return kExitFailure;
+    }
+    if (!o.quiet) std::cout << "wrote " << o.out << " (" << o.width << "x" << o.height << ")\n";
+    return kExitOk;
+}
+
+// A sequence from a sample source, headless: time is stepped (the source is read up to the clock), and the clock
+// advances by the real time spent rendering, so sample ages reflect this machine's render time.
+int renderSequence(const RenderOptions& o, render::StereoRenderer& renderer, GLuint target, Overlay* overlay) {
+    auto spec = parseSourceSpec(o.source);
+    if (!spec) {
+        std::cerr << "riftlab render: --source: " << spec.error().message << "\n";
+        return kExitUsage;
+    }
+    SourceOptions source_options;
+    source_options.realtime = false;
+    auto opened = openSource(*spec, source_options);
+    if (!opened) {
+        std::cerr << "riftlab render: " << opened.error().message << "\n";
+        return kExitFailure;
+    }
+    SampleSource& source = *opened->source;
+    if (!o.quiet && !opened->first_line.empty()) std::cout << opened->first_line << "\n";
+    if (!o.out.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(o.out, ec);
+        if (ec) {
+            std::cerr << "riftlab render: cannot create " << o.out << ": " << ec.message() << "\n";
+            return kExitFailure;
+        }
+    }
+
+    tracker::Tracker tracker;
+    const glm::vec3 rest(0.0f, renderer.scene().description().eye_height_m, 0.0f);
+    std::vector<tracker::ImuSample> buffer;
+    double sim_now = 0.0;
+    const auto drain = [&](double now_s) {
+        buffer.clear();
+        source.read(now_s, buffer);
+        for (const auto& s : buffer) tracker.addSample(s);
+    };
+    drain(0.1);  // let the filter see a first bit of data
+    sim_now = 0.1;
+
+    const render::FrameTimingParams timing_params;
+    using Clock = std::chrono::steady_clock;
+    double worst_distortion_age_ms = 0.0;
+    int printed = 0;
+    for (int k = 0; k < o.frames; ++k) {
+        const double frame_start = std::max(sim_now, 0.1 + k * timing_params.vsync_period_s);
+        const auto wall0 = Clock::now();
+        const auto clock = [&] {
+            return frame_start + std::chrono::duration<double>(Clock::now() - wall0).count();
+        };
+        const render::PoseProvider poses = [&](double t_s) {
+            const double now = clock();
+            drain(now);
+            render::HeadPose p = toRenderPose(tracker.headPose(t_s), rest);
+            p.query_t_s = now;
+            p.newest_sample_t_s = tracker.diagnostics().newest_t_s;
+            return p;
+        };
+        // The frame being drawn now is scanned out at the next vsync.
+        const render::FrameTiming timing = render::frameTiming(timing_params, render::nextVsync(timing_params, frame_start));
+        double distortion_start = 0.0;
+        const render::FrameReport report =
+            renderer.renderFrame(poses, timing, target, [&] { distortion_start = clock(); });
+        sim_now = clock();
+        // The pose the distortion pass uses: the re-read one with timewarp, else the scene's.
+        const render::HeadPose& used = report.timewarp_applied ? report.warp_start[0] : report.scene_pose[0];
+        const double scene_age_ms = (report.scene_pose[0].query_t_s - report.scene_pose[0].newest_sample_t_s) * 1e3;
+        const double scene_horizon_ms = (timing.eye_mid_s[0] - report.scene_pose[0].newest_sample_t_s) * 1e3;
+        const double distortion_age_ms = (distortion_start - used.newest_sample_t_s) * 1e3;
+        const double distortion_horizon_ms =
+            ((report.timewarp_applied ? report.warp_end[0].display_t_s : timing.eye_mid_s[0]) -
+             used.newest_sample_t_s) * 1e3;
+        worst_distortion_age_ms = std::max(worst_distortion_age_ms, distortion_age_ms);
+        if (overlay != nullptr) {
+            char l1[96];
+            std::snprintf(l1, sizeof(l1), "frame %d  t %.3f s", k, frame_start);
+            overlay->drawHeadless(o.width, o.height, l1, source.description());
+        }
+        if (!o.out.empty()) {
+            const render::Image img = render::readPixels(target, o.width, o.height);
+            if (auto ok = render::writePng(framePath(o.out, k), img); !ok) {
+                std::cerr << "riftlab render: " << ok.error().message << "\n";
+                return kExitFailure;
+            }
+        }
+        if (!o.quiet) {
+            std::printf("frame %d vsync_s=%.4f scene: sample_age_ms=%.2f horizon_ms=%.2f | distortion%s: "
+                        "sample_age_ms=%.2f horizon_ms=%.2f\n",
+                        k, timing.vsync_s, scene_age_ms, scene_horizon_ms,
+                        report.timewarp_applied ? " (timewarp)" : "", distortion_age_ms, distortion_horizon_ms);
+            ++printed;
+        }
+        if (source.finished()) break;
+    }
+    std::printf("frames=%d timewarp=%d distortion_sample_age_ms_max=%.2f\n", printed, o.timewarp ? 1 : 0,
+                worst_distortion_age_ms);
+    if (!o.out.empty() && !o.quiet) std::cout << "wrote " << o.out << "/frame_*.png\n";
+    return kExitOk;
+}
+
+int fail(const Error& error) {
+    std::cerr << "riftlab render: " << error.message << "\n";
+    return kExitFailure;
+}
+
+Expected<std::unique_ptr<render::StereoRenderer>> makeRenderer(const RenderOptions& o, int width, int height) {
+    render::RenderConfig config;
+    config.shader_dir = o.shader_dir;
+    config.scene_path = o.scene;
+    config.output_width_px = width;
+    config.output_height_px = height;
+    return render::StereoRenderer::create(config, stereoParams(o));
+}
+
+int runHeadless(const RenderOptions& o) {
+    auto ctx = platform::createOsmesaContext(o.width, o.height);
+    if (!ctx) return fail(ctx.error());
+    auto renderer = makeRenderer(o, o.width, o.height);
+    if (!renderer) return fail(renderer.error());
+    auto target = render::makeRenderTarget(o.width, o.height, false);
+    if (!target) return fail(target.error());
+    std::unique_ptr<Overlay> overlay;
+    if (o.ui) {
+        overlay = std::make_unique<Overlay>();
+        if (auto ok = overlay->init(); !ok) return fail(ok.error());
+    }
+    const GLuint fbo = target->framebuffer.id();
+    if (o.source.empty()) return renderFixed(o, **renderer, fbo, overlay.get());
+    return renderSequence(o, **renderer, fbo, overlay.get());
+}
+
+int runWindow(const RenderOptions& o) {
+    auto ctx = platform::createGlfwWindow(o.width, o.height, "riftlab render");
+    if (!ctx) return fail(ctx.error());
+    auto renderer = makeRenderer(o, (*ctx)->width(), (*ctx)->height());
+    if (!renderer) return fail(renderer.error());
+    auto pose_q = parsePose(o.pose);
+    if (!pose_q) {
+        std::cerr << "riftlab render: --pose: " << pose_q.error().message << "\n";
+        return kExitUsage;
+    }
+    std::unique_ptr<Overlay> overlay;
+    if (o.ui) {
+        overlay = std::make_unique<Overlay>();
+        if (auto ok = overlay->init(); !ok) return fail(ok.error());
+#ifdef RIFTLAB_HAVE_GLFW
+        ImGui_ImplGlfw_InitForOpenGL(platform::glfwWindowOf(**ctx), true);
+#endif
+    }
+    render::HeadPose base;
+    base.world_from_head = *pose_q;
+    base.head_world.y = (*renderer)->scene().description().eye_height_m;
+    const auto start = std::chrono::steady_clock::now();
+    const render::FrameTimingParams timing_params;
+    for (int k = 0; (o.frames <= 0 || k < o.frames) && (*ctx)->poll(); ++k) {
+        const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (auto ok = (*renderer)->setOutputSize((*ctx)->width(), (*ctx)->height()); !ok) break;
+        (*renderer)->renderFrame(render::fixedPose(base), render::frameTiming(timing_params, render::nextVsync(timing_params, now)), 0);
+        if (overlay) {
+#ifdef RIFTLAB_HAVE_GLFW
+            overlay->backend.newFrame();
+            ImGui_ImplGlfw_NewFrame();
+            ImGui::NewFrame();
+            platform::drawOverlayDemo("pose " + o.pose, "window (GLFW)");
+            ImGui::Render();
+            overlay->backend.render(ImGui::GetDrawData());
+#endif
+        }
+        (*ctx)->present();
+    }
+#ifdef RIFTLAB_HAVE_GLFW
+    if (overlay) ImGui_ImplGlfw_Shutdown();
+#endif
+    return kExitOk;
+}
+
+}  // namespace
+
 void addRenderCommand(CLI::App& app, CommandContext& ctx) {
-    CLI::App* sub = app.add_subcommand("render", "(render: being built)");
-    sub->callback([&ctx] {
-        std::cerr << "riftlab render: not built yet\n";
-        ctx.exit_code = kExitFailure;
+    auto opts = std::make_shared<RenderOptions>();
+    CLI::App* sub = app.add_subcommand("render", "DK1 stereo view with distortion and timewarp (window or headless PNG)");
+    sub->add_flag("--headless", opts->headless, "Render offscreen with OSMesa (no display, no GPU needed)");
+    sub->add_option("--pose", opts->pose, "Fixed head orientation in degrees, e.g. yaw=30,pitch=-10,roll=5");
+    sub->add_option("--warp", opts->warp,
+                    "Fixed-pose timewarp test: the display pose is the render pose turned by this (with --timewarp)");
+    sub->add_option("--out", opts->out, "PNG file (one frame) or folder (with --source: frame_NNNN.png)");
+    sub->add_option("--source", opts->source, "Sample source: sim[:SCENARIO] | emulator | replay:FILE | ...");
+    sub->add_option("--frames", opts->frames, "Frames to render with --source (window: 0 = until closed)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--width", opts->width, "Output width, px (DK1: 1280)")->check(CLI::Range(16, 8192));
+    sub->add_option("--height", opts->height, "Output height, px (DK1: 800)")->check(CLI::Range(16, 8192));
+    sub->add_flag("--no-distortion", opts->no_distortion, "Show the eye buffers without the barrel distortion");
+    sub->add_flag("--no-chroma", opts->no_chroma, "No chromatic aberration correction");
+    sub->add_flag("--no-ipd", opts->no_ipd, "Both eyes at the centre eye (no stereo parallax)");
+    sub->add_option("--ipd", opts->ipd_m, "Interpupillary distance, m")->check(CLI::Range(0.0, 0.2));
+    sub->add_flag("--timewarp", opts->timewarp, "Re-read the pose before distortion and rotate the image");
+    sub->add_option("--timewarp-mode", opts->timewarp_mode, "scanline (interpolate over scan-out) or frame")
+        ->check(CLI::IsMember({"scanline", "frame"}));
+    sub->add_option("--render-scale", opts->render_scale, "Extra factor on the eye-buffer size (1 = distortion scale)")
+        ->check(CLI::Range(0.1, 4.0));
+    sub->add_option("--shader-dir", opts->shader_dir, "Folder of scene.* and distortion.* shaders");
+    sub->add_option("--scene", opts->scene, "Scene description file");
+    sub->add_flag("--ui", opts->ui, "Draw an ImGui overlay (headless too)");
+    sub->add_flag("--quiet", opts->quiet, "Only the summary line");
+    sub->callback([opts, &ctx] {
+        const RenderOptions& o = *opts;
+        if (o.headless && o.out.empty() && o.source.empty()) {
+            std::cerr << "riftlab render: --headless needs --out FILE.png (or a folder with --source)\n";
+            ctx.exit_code = kExitUsage;
+            return;
+        }
+        if (o.width % 2 != 0) {
+            std::cerr << "riftlab render: --width must be even (two eyes side by side)\n";
+            ctx.exit_code = kExitUsage;
+            return;
+        }
+        ctx.exit_code = o.headless ? runHeadless(o) : runWindow(o);
     });
 }
 

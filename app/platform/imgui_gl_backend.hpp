@@ -1,0 +1,50 @@
+// An ImGui renderer backend on riftlab's glad loader (OpenGL 3.3 core), so the UI draws the same in a GLFW window
+// and in an OSMesa buffer. Debian's prebuilt imgui_impl_opengl3 loads GL through libGL/GLX and fails under OSMesa.
+// Shape as ImGui documents for engines: a font atlas texture, one VBO/IBO, ImDrawData drawn with scissor rects.
+// Use: ImGui::CreateContext(); backend.init(); per frame: backend.newFrame(); [platform NewFrame or
+// headlessNewFrame()]; ImGui::NewFrame(); ...; ImGui::Render(); backend.render(ImGui::GetDrawData());
+// Thread: the GL context's thread. Needs a current context with GL loaded (render/gl_loader.hpp).
+#pragma once
+
+#include <imgui.h>
+
+#include "render/gl_objects.hpp"
+#include "tracker/expected.hpp"
+
+namespace riftlab::app::platform {
+
+class ImGuiGlBackend {
+public:
+    ImGuiGlBackend() = default;
+    ~ImGuiGlBackend();
+    ImGuiGlBackend(const ImGuiGlBackend&) = delete;
+    ImGuiGlBackend& operator=(const ImGuiGlBackend&) = delete;
+
+    // Compiles the (built-in) shaders, makes the buffers and the font atlas texture for the current ImGui context.
+    // Errors: kParse (shader), kInvalidArgument (no ImGui context).
+    Expected<void> init();
+    // Rebuilds the font texture if the atlas changed (fonts added after init).
+    void newFrame();
+    // Draws into the bound framebuffer (size from draw_data's DisplaySize * FramebufferScale). Restores the GL state
+    // it changes (program, VAO, texture, blend, scissor, viewport, depth, cull).
+    void render(const ImDrawData* draw_data);
+    void shutdown();
+
+private:
+    void createFontTexture();
+    void setupState(const ImDrawData* draw_data, int fb_w, int fb_h);
+
+    render::GlProgram program_;
+    render::GlVertexArray vao_;
+    render::GlBuffer vbo_;
+    render::GlBuffer ibo_;
+    render::GlTexture font_;
+    GLint loc_projection_ = -1;
+    GLint loc_texture_ = -1;
+    bool initialized_ = false;
+};
+
+// For headless frames (no platform backend): sets the display size, framebuffer scale 1 and the frame's time step.
+void headlessNewFrame(float width_px, float height_px, float delta_s);
+
+}  // namespace riftlab::app::platform

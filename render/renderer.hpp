@@ -1,0 +1,83 @@
+// The DK1 stereo renderer: per-eye scene into an eye buffer enlarged by the distortion scale, then the barrel
+// distortion pass with chromatic aberration correction and optional rotational timewarp into the framebuffer it is
+// handed (1280 x 800 side by side on the DK1). It does not know who made the GL context (GLFW or OSMesa).
+// Times in s in the pose provider's time base; frames as in stereo_math.hpp.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "render/frame_timing.hpp"
+#include "render/gl_objects.hpp"
+#include "render/head_pose.hpp"
+#include "render/scene.hpp"
+#include "render/stereo_math.hpp"
+#include "tracker/expected.hpp"
+
+namespace riftlab::render {
+
+struct RenderConfig {
+    std::string shader_dir = RIFTLAB_SHADER_DIR;                       // scene.*, distortion.* live here
+    std::string scene_path = std::string(RIFTLAB_ASSET_DIR) + "/scene.txt";
+    int output_width_px = 1280;   // px, the side-by-side output (DK1 panel)
+    int output_height_px = 800;   // px
+};
+
+// What one frame used, for the latency print-out and tests.
+struct FrameReport {
+    FrameTiming timing;
+    std::array<HeadPose, 2> scene_pose;   // per eye [left, right], asked for at eye_mid_s
+    std::array<HeadPose, 2> warp_start;   // per eye, re-read just before distortion (timewarp on), first scan line
+    std::array<HeadPose, 2> warp_end;     // ... last scan line (equal to warp_start when not per scan line)
+    bool timewarp_applied = false;
+};
+
+class StereoRenderer {
+public:
+    // Loads the scene and shaders and creates the eye buffer. Needs a current context with GL loaded.
+    // Errors: missing/invalid scene or shader files (with file name and driver log), framebuffer failures.
+    static Expected<std::unique_ptr<StereoRenderer>> create(const RenderConfig& config, const StereoParams& params);
+
+    // Recomputes the derived optics and, when the size changed, the eye buffer. Errors: bad sizes.
+    Expected<void> setParams(const StereoParams& params);
+    Expected<void> setOutputSize(int width_px, int height_px);
+    const StereoParams& params() const { return params_; }
+    const DerivedOptics& derived() const { return derived_; }
+    const RenderConfig& config() const { return config_; }
+    const Scene& scene() const { return *scene_; }
+    glm::ivec2 eyeBufferSize() const { return {eye_buffer_.width, eye_buffer_.height}; }
+
+    // A whole frame: for each eye asks `poses` for eye_mid_s and draws the scene; then, with timewarp on, asks again
+    // for the first and last scan line (or eye_mid_s when not per scan line) and distorts into target_framebuffer,
+    // which must be output_width x output_height. Leaves target_framebuffer bound. before_distortion (optional) runs
+    // after the scene is drawn and before the timewarp re-read, e.g. to drain new IMU samples into the tracker.
+    FrameReport renderFrame(const PoseProvider& poses, const FrameTiming& timing, GLuint target_framebuffer,
+                            const std::function<void()>& before_distortion = {});
+
+    // The stages, for benchmarks and tests.
+    void renderEye(Eye eye, const HeadPose& pose);
+    // warp_start / warp_end: nullptr (both) for no timewarp; otherwise the poses at the first and last scan line.
+    void distort(GLuint target_framebuffer, const std::array<HeadPose, 2>& rendered,
+                 const std::array<HeadPose, 2>* warp_start, const std::array<HeadPose, 2>* warp_end);
+
+private:
+    StereoRenderer() = default;
+    Expected<void> rebuildEyeBuffer();
+
+    RenderConfig config_;
+    StereoParams params_;
+    DerivedOptics derived_;
+    std::unique_ptr<Scene> scene_;
+    RenderTarget eye_buffer_;
+    GlProgram distortion_;
+    GlVertexArray quad_vao_;
+    GlBuffer quad_vbo_;
+    struct DistortionLocations {
+        GLint eye_buffer = -1, output_size = -1, lens_center = -1, screen_center = -1, scale = -1, scale_in = -1,
+              k = -1, chroma = -1, viewport = -1, projection = -1, timewarp = -1, warp_start = -1, warp_end = -1;
+    } loc_;
+};
+
+}  // namespace riftlab::render

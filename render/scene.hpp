@@ -1,0 +1,40 @@
+// The test scene on the GPU: loads the description (assets/scene.txt), uploads its triangles, draws them with the
+// scene shaders for a given clip_from_world. Needs a current GL context.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <glm/mat4x4.hpp>
+
+#include "render/gl_objects.hpp"
+#include "render/scene_description.hpp"
+#include "tracker/expected.hpp"
+
+namespace riftlab::render {
+
+// Reads and parses a scene file. Errors: kNotFound, kParse (with file:line).
+Expected<SceneDescription> loadSceneDescription(const std::string& path);
+
+class Scene {
+public:
+    // Builds the mesh and compiles shader_dir/scene.vert + scene.frag.
+    static Expected<std::unique_ptr<Scene>> create(const SceneDescription& description, const std::string& shader_dir);
+
+    // Draws into the bound framebuffer and viewport (depth test on; the caller clears).
+    void draw(const glm::mat4& clip_from_world) const;
+
+    const SceneDescription& description() const { return description_; }
+    int triangleCount() const { return vertex_count_ / 3; }
+
+private:
+    Scene() = default;
+    SceneDescription description_;
+    GlProgram program_;
+    GlVertexArray vao_;
+    GlBuffer vbo_;
+    GLint u_clip_from_world_ = -1;
+    int vertex_count_ = 0;
+};
+
+}  // namespace riftlab::render

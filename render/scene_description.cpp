@@ -1,0 +1,220 @@
+#include "render/scene_description.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+
+namespace riftlab::render {
+
+namespace {
+
+Error parseError(const std::string& source, int line, const std::string& what) {
+    return makeError(ErrorCode::kParse, source + ":" + std::to_string(line) + ": " + what);
+}
+
+// Reads exactly n floats from the rest of the line; false when fewer, more, or not numbers (NaN/inf rejected).
+bool readFloats(std::istringstream& in, float* out, int n) {
+    for (int i = 0; i < n; ++i) {
+        if (!(in >> out[i]) || !std::isfinite(out[i])) return false;
+    }
+    std::string extra;
+    return !(in >> extra);
+}
+
+bool readColor(std::istringstream& in, glm::vec3& c) {
+    float v[3];
+    if (!readFloats(in, v, 3)) return false;
+    for (float x : v) {
+        if (x < 0.0f || x > 1.0f) return false;
+    }
+    c = glm::vec3(v[0], v[1], v[2]);
+    return true;
+}
+
+// The wall a compass side names: its outward direction (from the room centre), seen from inside.
+glm::vec3 wallOutward(Compass side) {
+    switch (side) {
+        case Compass::kNorth: return {0.0f, 0.0f, -1.0f};
+        case Compass::kEast: return {1.0f, 0.0f, 0.0f};
+        case Compass::kSouth: return {0.0f, 0.0f, 1.0f};
+        case Compass::kWest: return {-1.0f, 0.0f, 0.0f};
+    }
+    return {0.0f, 0.0f, -1.0f};
+}
+
+void addQuad(std::vector<SceneVertex>& v, const glm::vec3& a, const glm::vec3& b, const glm::vec3& c,
+             const glm::vec3& d, const glm::vec3& color_ab, const glm::vec3& color_cd) {
+    // a-b-c-d around the quad; a, b take color_ab (e.g. bottom), c, d color_cd (top).
+    v.push_back({a, color_ab});
+    v.push_back({b, color_ab});
+    v.push_back({c, color_cd});
+    v.push_back({a, color_ab});
+    v.push_back({c, color_cd});
+    v.push_back({d, color_cd});
+}
+
+void addQuad(std::vector<SceneVertex>& v, const glm::vec3& a, const glm::vec3& b, const glm::vec3& c,
+             const glm::vec3& d, const glm::vec3& color) {
+    addQuad(v, a, b, c, d, color, color);
+}
+
+// A stroke of width w from p to q in a plane spanned by unit vectors u (right) and up, offset along normal n.
+void addStroke(std::vector<SceneVertex>& v, const glm::vec3& p, const glm::vec3& q, const glm::vec3& n, float w,
+               const glm::vec3& color) {
+    const glm::vec3 along = glm::normalize(q - p);
+    const glm::vec3 side = glm::normalize(glm::cross(n, along)) * (0.5f * w);
+    const glm::vec3 ext = along * (0.5f * w);  // square caps so joints close
+    addQuad(v, p - ext - side, q + ext - side, q + ext + side, p - ext + side, color);
+}
+
+// Stroke fonts for the four compass letters, in a unit box (x right, y up).
+std::vector<std::array<float, 4>> letterStrokes(char letter) {
+    switch (letter) {
+        case 'N': return {{0, 0, 0, 1}, {0, 1, 1, 0}, {1, 0, 1, 1}};
+        case 'E': return {{0, 0, 0, 1}, {0, 1, 1, 1}, {0, 0.5f, 0.7f, 0.5f}, {0, 0, 1, 0}};
+        case 'S': return {{1, 1, 0, 1}, {0, 1, 0, 0.5f}, {0, 0.5f, 1, 0.5f}, {1, 0.5f, 1, 0}, {1, 0, 0, 0}};
+        case 'W': return {{0, 1, 0.25f, 0}, {0.25f, 0, 0.5f, 0.6f}, {0.5f, 0.6f, 0.75f, 0}, {0.75f, 0, 1, 1}};
+        default: return {};
+    }
+}
+
+void addCube(std::vector<SceneVertex>& v, const CubeDescription& cube) {
+    const glm::vec3 c = cube.center_world;
+    const float h = cube.half_size_m;
+    auto p = [&](float x, float y, float z) { return c + h * glm::vec3(x, y, z); };
+    // Fixed shading per face so edges read without lighting: top brightest, bottom darkest.
+    addQuad(v, p(-1, 1, 1), p(1, 1, 1), p(1, 1, -1), p(-1, 1, -1), cube.color * 1.0f);     // +Y
+    addQuad(v, p(-1, -1, -1), p(1, -1, -1), p(1, -1, 1), p(-1, -1, 1), cube.color * 0.4f); // -Y
+    addQuad(v, p(-1, -1, 1), p(1, -1, 1), p(1, 1, 1), p(-1, 1, 1), cube.color * 0.8f);     // +Z
+    addQuad(v, p(1, -1, -1), p(-1, -1, -1), p(-1, 1, -1), p(1, 1, -1), cube.color * 0.7f); // -Z
+    addQuad(v, p(1, -1, 1), p(1, -1, -1), p(1, 1, -1), p(1, 1, 1), cube.color * 0.6f);     // +X
+    addQuad(v, p(-1, -1, -1), p(-1, -1, 1), p(-1, 1, 1), p(-1, 1, -1), cube.color * 0.9f); // -X
+}
+
+}  // namespace
+
+Expected<SceneDescription> parseSceneDescription(std::string_view text, const std::string& source_name) {
+    SceneDescription scene;
+    std::istringstream lines{std::string(text)};
+    std::string line;
+    int line_no = 0;
+    while (std::getline(lines, line)) {
+        ++line_no;
+        if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+        std::istringstream in(line);
+        std::string key;
+        if (!(in >> key)) continue;
+        float f[4];
+        bool ok = true;
+        if (key == "eye_height") {
+            ok = readFloats(in, f, 1) && f[0] > 0.0f;
+            scene.eye_height_m = f[0];
+        } else if (key == "room") {
+            ok = readFloats(in, f, 2) && f[0] > 0.0f && f[1] > 0.0f;
+            scene.room_half_size_m = f[0];
+            scene.room_height_m = f[1];
+        } else if (key == "floor") {
+            ok = readColor(in, scene.floor_color);
+        } else if (key == "ceiling") {
+            ok = readColor(in, scene.ceiling_color);
+        } else if (key == "clear") {
+            ok = readColor(in, scene.clear_color);
+        } else if (key == "grid") {
+            ok = (in >> f[0] >> f[1]) && f[0] > 0.0f && f[1] > 0.0f && f[1] < f[0] && readColor(in, scene.grid_color);
+            scene.grid_spacing_m = f[0];
+            scene.grid_line_width_m = f[1];
+        } else if (key == "horizon") {
+            ok = (in >> f[0]) && f[0] > 0.0f && readColor(in, scene.horizon_color);
+            scene.horizon_width_m = f[0];
+        } else if (key == "cross") {
+            ok = (in >> f[0] >> f[1]) && f[0] > 0.0f && f[1] > 0.0f && readColor(in, scene.cross_color);
+            scene.cross_distance_m = f[0];
+            scene.cross_half_size_m = f[1];
+        } else if (key == "wall") {
+            std::string side, letter;
+            WallDescription wall;
+            if (!(in >> side >> letter)) {
+                ok = false;
+            } else {
+                if (side == "north") wall.side = Compass::kNorth;
+                else if (side == "east") wall.side = Compass::kEast;
+                else if (side == "south") wall.side = Compass::kSouth;
+                else if (side == "west") wall.side = Compass::kWest;
+                else return parseError(source_name, line_no, "unknown wall side '" + side + "' (north|east|south|west)");
+                if (letter.size() != 1 || (letter[0] != '-' && letterStrokes(letter[0]).empty())) {
+                    return parseError(source_name, line_no, "wall letter must be one of N E S W or -");
+                }
+                wall.letter = letter[0];
+                ok = readColor(in, wall.color);
+                scene.walls.push_back(wall);
+            }
+        } else if (key == "cube") {
+            CubeDescription cube;
+            ok = (in >> f[0] >> f[1] >> f[2] >> f[3]) && std::isfinite(f[0]) && std::isfinite(f[1]) &&
+                 std::isfinite(f[2]) && f[3] > 0.0f && readColor(in, cube.color);
+            cube.center_world = glm::vec3(f[0], f[1], f[2]);
+            cube.half_size_m = f[3];
+            scene.cubes.push_back(cube);
+        } else {
+            return parseError(source_name, line_no, "unknown keyword '" + key + "'");
+        }
+        if (!ok) return parseError(source_name, line_no, "bad values for '" + key + "' (see assets/scene.txt)");
+    }
+    return scene;
+}
+
+std::vector<SceneVertex> buildSceneTriangles(const SceneDescription& s) {
+    std::vector<SceneVertex> v;
+    const float r = s.room_half_size_m, hgt = s.room_height_m;
+    const glm::vec3 up(0.0f, 1.0f, 0.0f);
+
+    // Floor and ceiling.
+    addQuad(v, {-r, 0, r}, {r, 0, r}, {r, 0, -r}, {-r, 0, -r}, s.floor_color);
+    addQuad(v, {-r, hgt, -r}, {r, hgt, -r}, {r, hgt, r}, {-r, hgt, r}, s.ceiling_color);
+
+    // Floor grid: thin quads just above the floor, one per line in each direction.
+    const float lift = 0.005f, hw = 0.5f * s.grid_line_width_m;
+    const int n = static_cast<int>(std::floor((r - hw) / s.grid_spacing_m));  // lines stay inside the walls
+    for (int i = -n; i <= n; ++i) {
+        const float c = static_cast<float>(i) * s.grid_spacing_m;
+        addQuad(v, {c - hw, lift, r}, {c + hw, lift, r}, {c + hw, lift, -r}, {c - hw, lift, -r}, s.grid_color);
+        addQuad(v, {-r, lift, c + hw}, {r, lift, c + hw}, {r, lift, c - hw}, {-r, lift, c - hw}, s.grid_color);
+    }
+
+    for (const WallDescription& wall : s.walls) {
+        const glm::vec3 out = wallOutward(wall.side);
+        const glm::vec3 right = glm::cross(out, up);  // to the viewer's right when facing the wall
+        const glm::vec3 centre = out * r;
+        const glm::vec3 a = centre - right * r, b = centre + right * r;
+        // Darker at the floor so up and down read at a glance.
+        addQuad(v, a, b, b + up * hgt, a + up * hgt, wall.color * 0.6f, wall.color);
+
+        const glm::vec3 inward = -out * 0.01f;  // decorations sit 1 cm in front of the wall
+        const float y = s.eye_height_m;
+        const glm::vec3 hw_up = up * (0.5f * s.horizon_width_m);
+        addQuad(v, a + inward + up * y - hw_up, b + inward + up * y - hw_up, b + inward + up * y + hw_up,
+                a + inward + up * y + hw_up, s.horizon_color);
+
+        const float letter_h = 1.0f, letter_w = 0.8f, stroke = 0.14f;
+        const glm::vec3 origin = centre + inward + up * (y + 0.4f) - right * (0.5f * letter_w);
+        for (const auto& st : letterStrokes(wall.letter)) {
+            const glm::vec3 p = origin + right * (st[0] * letter_w) + up * (st[1] * letter_h);
+            const glm::vec3 q = origin + right * (st[2] * letter_w) + up * (st[3] * letter_h);
+            addStroke(v, p, q, -out, stroke, glm::vec3(1.0f) - 0.85f * wall.color);
+        }
+    }
+
+    for (const CubeDescription& cube : s.cubes) addCube(v, cube);
+
+    // Fixation cross facing the start position.
+    const glm::vec3 cc(0.0f, s.eye_height_m, -s.cross_distance_m);
+    const float cs = s.cross_half_size_m, cw = 0.1f * s.cross_half_size_m;
+    addQuad(v, cc + glm::vec3(-cs, -cw, 0), cc + glm::vec3(cs, -cw, 0), cc + glm::vec3(cs, cw, 0),
+            cc + glm::vec3(-cs, cw, 0), s.cross_color);
+    addQuad(v, cc + glm::vec3(-cw, -cs, 0.001f), cc + glm::vec3(cw, -cs, 0.001f), cc + glm::vec3(cw, cs, 0.001f),
+            cc + glm::vec3(-cw, cs, 0.001f), s.cross_color);
+    return v;
+}
+
+}  // namespace riftlab::render
