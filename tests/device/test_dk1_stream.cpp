@@ -50,36 +50,64 @@ TEST_CASE("consecutive reports across the 16-bit wrap give 1 ms steps and no los
 }
 
 TEST_CASE("a gap larger than the previous count is lost, counted and bridged", "[device][timestamp]") {
-    Dk1StreamDecoder dec;
-    std::vector<Dk1Sample> out;
-    REQUIRE(dec.addReport(report(100, 2, 10), 0.1015, out));  // ticks 100, 101
-    REQUIRE(dec.addReport(report(102, 1, 20), 0.1025, out));  // tick 102: contiguous (gap == previous count)
-    REQUIRE(dec.addReport(report(106, 2, 40), 0.1075, out));  // ticks 106, 107: 103..105 lost
-    CHECK(dec.counters().lost_samples == 3);
-    CHECK(dec.counters().gaps == 1);
-    REQUIRE(out.size() == 6);
-    const Dk1Sample& bridge = out[3];
-    CHECK(bridge.kind == SampleKind::kBridged);
-    CHECK(bridge.span_ms == 3);
-    CHECK(bridge.sample.t_s - out[2].sample.t_s == Approx(3e-3));  // ends where the gap ends
-    CHECK(bridge.sample.gyro_imu.x() == Approx(0.5 * (20 + 40) * 1e-4));  // mean of the neighbours
-    CHECK(out[4].sample.t_s - bridge.sample.t_s == Approx(1e-3));
-    CHECK(out[5].sample.gyro_imu.x() == Approx(41e-4));
+    for (const bool per_tick : {true, false}) {
+        StreamParams p;
+        p.per_tick_samples = per_tick;
+        Dk1StreamDecoder dec(p);
+        std::vector<Dk1Sample> out;
+        REQUIRE(dec.addReport(report(100, 2, 10), 0.1015, out));  // ticks 100, 101
+        REQUIRE(dec.addReport(report(102, 1, 20), 0.1025, out));  // tick 102: contiguous (gap == previous count)
+        REQUIRE(dec.addReport(report(106, 2, 40), 0.1075, out));  // ticks 106, 107: 103..105 lost
+        CHECK(dec.counters().lost_samples == 3);
+        CHECK(dec.counters().gaps == 1);
+        if (per_tick) {
+            // One interpolated sample per lost tick, 1 ms apart, between gyro 20 (tick 102) and 40 (tick 106).
+            REQUIRE(out.size() == 8);
+            for (int k = 0; k < 3; ++k) {
+                const Dk1Sample& b = out[static_cast<std::size_t>(3 + k)];
+                CHECK(b.kind == SampleKind::kBridged);
+                CHECK(b.span_ms == 1);
+                CHECK(b.sample.t_s - out[2].sample.t_s == Approx((k + 1) * 1e-3));
+                CHECK(b.sample.gyro_imu.x() == Approx((20 + 5 * (k + 1)) * 1e-4));
+            }
+            CHECK(out[6].sample.t_s - out[5].sample.t_s == Approx(1e-3));
+        } else {
+            REQUIRE(out.size() == 6);
+            const Dk1Sample& bridge = out[3];
+            CHECK(bridge.kind == SampleKind::kBridged);
+            CHECK(bridge.span_ms == 3);
+            CHECK(bridge.sample.t_s - out[2].sample.t_s == Approx(3e-3));  // ends where the gap ends
+            CHECK(bridge.sample.gyro_imu.x() == Approx(0.5 * (20 + 40) * 1e-4));  // mean of the neighbours
+            CHECK(out[4].sample.t_s - bridge.sample.t_s == Approx(1e-3));
+        }
+        CHECK(out.back().sample.gyro_imu.x() == Approx(41e-4));
+    }
 }
 
 TEST_CASE("an averaged slot ends count - 3 ticks after the timestamp", "[device][timestamp]") {
-    Dk1StreamDecoder dec;
-    std::vector<Dk1Sample> out;
-    REQUIRE(dec.addReport(report(500, 1), 0.5005, out));
-    REQUIRE(dec.addReport(report(501, 7), 0.5075, out));  // ticks 501..507: slot 0 = mean of 501..505
-    REQUIRE(out.size() == 4);
-    CHECK(out[1].kind == SampleKind::kAveraged);
-    CHECK(out[1].span_ms == 5);
-    CHECK(out[1].sample.t_s - out[0].sample.t_s == Approx(5e-3));
-    CHECK(out[2].sample.t_s - out[0].sample.t_s == Approx(6e-3));
-    CHECK(out[3].sample.t_s - out[0].sample.t_s == Approx(7e-3));
-    CHECK(dec.counters().lost_samples == 0);
-    CHECK(dec.counters().measured_ticks == 8);
+    for (const bool per_tick : {true, false}) {
+        StreamParams p;
+        p.per_tick_samples = per_tick;
+        Dk1StreamDecoder dec(p);
+        std::vector<Dk1Sample> out;
+        REQUIRE(dec.addReport(report(500, 1), 0.5005, out));
+        REQUIRE(dec.addReport(report(501, 7, 9), 0.5075, out));  // ticks 501..507: slot 0 = mean of 501..505
+        const std::size_t n_avg = per_tick ? 5 : 1;
+        REQUIRE(out.size() == 1 + n_avg + 2);
+        for (std::size_t k = 0; k < n_avg; ++k) {
+            const Dk1Sample& a = out[1 + k];
+            CHECK(a.kind == SampleKind::kAveraged);
+            CHECK(a.mean_of_ms == 5);
+            CHECK(a.span_ms == (per_tick ? 1 : 5));
+            CHECK(a.sample.gyro_imu.x() == Approx(9e-4));
+            CHECK(a.sample.t_s - out[0].sample.t_s == Approx((per_tick ? k + 1.0 : 5.0) * 1e-3));
+            CHECK(a.sample.t_s + a.mean_end_ms * 1e-3 - out[0].sample.t_s == Approx(5e-3));  // the mean ends at 505
+        }
+        CHECK(out[n_avg + 1].sample.t_s - out[0].sample.t_s == Approx(6e-3));
+        CHECK(out[n_avg + 2].sample.t_s - out[0].sample.t_s == Approx(7e-3));
+        CHECK(dec.counters().lost_samples == 0);
+        CHECK(dec.counters().measured_ticks == 8);
+    }
 }
 
 TEST_CASE("stale bytes in unused slots never become samples", "[device][decode]") {
@@ -117,6 +145,7 @@ TEST_CASE("a reconnect continues the timeline on the 1 ms lattice and bridges th
     CHECK(first.session == 1);
     CHECK(first.sample.t_s - last == Approx(0.3).margin(1e-9));
     CHECK(out[out.size() - 2].kind == SampleKind::kBridged);
+    CHECK(out[out.size() - 2].sample.t_s == Approx(first.sample.t_s - 1e-3));
     CHECK(dec.counters().lost_samples == 299);
     CHECK(dec.counters().sessions == 2);
 }

@@ -45,21 +45,33 @@ void Dk1StreamDecoder::emitGap(std::int64_t lost, const ImuSample& next, std::in
     counters_.lost_samples += lost;
     ++counters_.gaps;
     if (!params_.bridge_gaps || !ever_ || lost <= 0) return;
+    const bool interpolate = static_cast<double>(lost) * 1e-3 <= params_.max_interpolated_gap_s;
     Dk1Sample b;
     b.kind = SampleKind::kBridged;
-    b.span_ms = static_cast<int>(lost);
     b.session = session_;
     b.arrival_host_s = arrival;
     ImuSample& s = b.sample;
-    s.t_s = static_cast<double>(next_ms - 1) * 1e-3;
-    const bool interpolate = static_cast<double>(lost) * 1e-3 <= params_.max_interpolated_gap_s;
-    s.gyro_imu = interpolate ? Eigen::Vector3d(0.5 * (last_sample_.gyro_imu + next.gyro_imu)) : Eigen::Vector3d::Zero();
-    s.accel_imu = interpolate ? Eigen::Vector3d(0.5 * (last_sample_.accel_imu + next.accel_imu)) : next.accel_imu;
-    s.mag_imu = next.mag_imu;
-    s.mag_valid = false;
+    s.mag_imu = next.mag_imu;  // the DK1 repeats mag readings anyway (220 Hz): the next real reading, held
+    s.mag_valid = next.mag_valid;
     s.temperature_c = next.temperature_c;
-    s.host_t_s = clock_.hostTime(s.t_s);
-    out.push_back(b);
+    if (!interpolate || !params_.per_tick_samples) {
+        b.span_ms = static_cast<int>(lost);
+        s.t_s = static_cast<double>(next_ms - 1) * 1e-3;
+        s.gyro_imu = interpolate ? Eigen::Vector3d(0.5 * (last_sample_.gyro_imu + next.gyro_imu)) : Eigen::Vector3d::Zero();
+        s.accel_imu = interpolate ? Eigen::Vector3d(0.5 * (last_sample_.accel_imu + next.accel_imu)) : next.accel_imu;
+        s.host_t_s = clock_.hostTime(s.t_s);
+        out.push_back(b);
+        return;
+    }
+    // Linear between the last delivered sample (tick next_ms - lost - 1) and the next one (tick next_ms).
+    for (std::int64_t k = 1; k <= lost; ++k) {
+        const double w = static_cast<double>(k) / static_cast<double>(lost + 1);
+        s.t_s = static_cast<double>(next_ms - lost - 1 + k) * 1e-3;
+        s.gyro_imu = (1.0 - w) * last_sample_.gyro_imu + w * next.gyro_imu;
+        s.accel_imu = (1.0 - w) * last_sample_.accel_imu + w * next.accel_imu;
+        s.host_t_s = clock_.hostTime(s.t_s);
+        out.push_back(b);
+    }
 }
 
 bool Dk1StreamDecoder::addReport(std::span<const std::uint8_t> bytes, double arrival, std::vector<Dk1Sample>& out) {
@@ -77,6 +89,7 @@ bool Dk1StreamDecoder::addReport(std::span<const std::uint8_t> bytes, double arr
     // Session-local tick of the oldest sample.
     std::int64_t oldest_local = 0;
     bool after_reset = false;
+    const bool first_of_session = !have_session_;
     if (!have_session_) {
         oldest_local = r.timestamp_ms;
         ++counters_.sessions;
@@ -120,7 +133,9 @@ bool Dk1StreamDecoder::addReport(std::span<const std::uint8_t> bytes, double arr
         Eigen::Vector3d accel = r.accel(i);
         Eigen::Vector3d gyro = r.gyro(i);
         if (params_.sensor_coordinates) { accel = fromSensorCoordinates(accel); gyro = fromSensorCoordinates(gyro); }
-        if (impossibleSlot(accel) || (i == 0 && after_reset)) {
+        // Slot 0 cannot be trusted after a reset, nor as the first average of a session (it may hold a reset's
+        // zero sample from before the host listened).
+        if (impossibleSlot(accel) || (i == 0 && (after_reset || (first_of_session && span > 1)))) {
             ++counters_.corrupt_slots;
             continue;
         }
@@ -131,6 +146,7 @@ bool Dk1StreamDecoder::addReport(std::span<const std::uint8_t> bytes, double arr
         Dk1Sample s;
         s.kind = span > 1 ? SampleKind::kAveraged : SampleKind::kMeasured;
         s.span_ms = span;
+        s.mean_of_ms = span;
         s.session = session_;
         s.arrival_host_s = arrival;
         s.sample.t_s = static_cast<double>(t_ms) * 1e-3;
@@ -142,8 +158,20 @@ bool Dk1StreamDecoder::addReport(std::span<const std::uint8_t> bytes, double arr
         s.sample.host_t_s = clock_.hostTime(s.sample.t_s);
         const std::int64_t first_tick = t_ms - span + 1;
         if (ever_ && first_tick > last_ms_ + 1) emitGap(first_tick - last_ms_ - 1, s.sample, first_tick, arrival, out);
-        out.push_back(s);
-        ++counters_.samples;
+        if (span > 1 && params_.per_tick_samples) {
+            for (int k = span - 1; k >= 0; --k) {
+                Dk1Sample one = s;
+                one.span_ms = 1;
+                one.mean_end_ms = k;
+                one.sample.t_s = static_cast<double>(t_ms - k) * 1e-3;
+                one.sample.host_t_s = clock_.hostTime(one.sample.t_s);
+                out.push_back(one);
+                ++counters_.samples;
+            }
+        } else {
+            out.push_back(s);
+            ++counters_.samples;
+        }
         counters_.measured_ticks += span;
         last_ms_ = t_ms;
         last_sample_ = s.sample;

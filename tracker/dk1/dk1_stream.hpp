@@ -23,16 +23,24 @@ enum class SampleKind : std::uint8_t {
 struct Dk1Sample {
     ImuSample sample;        // t_s on the tracker timeline (end of the span), host_t_s from the clock filter
     SampleKind kind = SampleKind::kMeasured;
-    int span_ms = 1;         // ms covered by this sample
+    int span_ms = 1;         // ms covered by this sample (integration interval ending at t_s)
+    int mean_of_ms = 1;      // its values are the mean over this many ticks (an averaged slot), else 1
+    int mean_end_ms = 0;     // that mean's last tick is this many ms after t_s (split averaged slots), else 0
     int session = 0;         // connection number (0 for the first), bumped by beginSession()
     double arrival_host_s = 0.0;  // host time its report arrived, s
 };
 
 struct StreamParams {
-    // Gaps up to this length are bridged with the mean of the samples on both sides (trapezoid integration of the
-    // rate); longer gaps with zero rate (hold), because a mean over a long unknown stretch is not better. s; 0.25
+    // Gaps up to this length are bridged by interpolating between the samples on both sides (trapezoid integration
+    // of the rate); longer gaps by one sample with zero rate (hold): an interpolation over a long unknown stretch
+    // is not better. s; 0.25
     double max_interpolated_gap_s = 0.25;
     bool bridge_gaps = true;        // emit kBridged samples for gaps; false: the next sample simply spans the gap
+    // One sample per 1 ms tick: an averaged slot (count > 3) becomes count - 2 samples carrying the mean, and an
+    // interpolated gap one linearly interpolated sample per lost tick, so the tracker keeps a regular 1 kHz stream
+    // (its low-pass coefficients depend on dt: a long step is a transient). false: one sample spanning the ticks,
+    // as the SDK does. true
+    bool per_tick_samples = true;
     bool sensor_coordinates = false;  // the device ignored HMD mode (config bit 0x40 still set): remap on the host
     ClockFilterParams clock;
 };

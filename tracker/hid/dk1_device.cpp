@@ -261,6 +261,7 @@ void Dk1Device::run() {
     batch.reserve(512);
     std::array<std::uint8_t, 65> buf{};
     double last_attempt = -1e9;
+    bool flush = true;  // the reports queued while the device was being configured are stale
     while (!stop_) {
         if (!dev_) {
             state_ = params_.reconnect ? LinkState::kReconnecting : LinkState::kStopped;
@@ -282,12 +283,23 @@ void Dk1Device::run() {
             }
             dev_ = dev;
             decoder_.beginSession();
+            flush = true;
             state_ = LinkState::kConnected;
             {
                 std::lock_guard<std::mutex> lock(counters_mutex_);
                 ++counters_.reconnects;
                 last_event_ = "reconnected to " + found->path;
             }
+            continue;
+        }
+        if (flush) {
+            // Reports queued before this thread read them arrive late; their host times would misplace the session
+            // on the timeline. Drop them; the next report is fresh (the firmware averaged the samples in between).
+            flush = false;
+            int flushed = 0;
+            while (flushed < 64 && api_->read_timeout(dev_, buf.data(), 64, 0) > 0) ++flushed;
+            std::lock_guard<std::mutex> lock(counters_mutex_);
+            counters_.flushed_reports += flushed;
             continue;
         }
         const int n = api_->read_timeout(dev_, buf.data(), 64, params_.read_timeout_ms);

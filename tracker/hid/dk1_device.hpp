@@ -50,6 +50,7 @@ struct DeviceCounters {
     std::int64_t keepalives_sent = 0;
     std::int64_t stalls = 0;           // stall timeouts (no report for stall_timeout_s)
     std::int64_t raw_overruns = 0;     // raw reports dropped from the capture queue
+    std::int64_t flushed_reports = 0;  // stale reports discarded right after an open (queued during configuration)
 };
 
 enum class LinkState { kConnected, kReconnecting, kStopped };
