@@ -151,8 +151,12 @@ struct ImGuiScope {
 std::string goFullscreenOnRift(GLFWwindow* window) {
     int count = 0;
     GLFWmonitor** monitors = glfwGetMonitors(&count);
+    GLFWmonitor* primary = glfwGetPrimaryMonitor();
     for (int i = 0; i < count; ++i) {
         const GLFWvidmode* mode = glfwGetVideoMode(monitors[i]);
+        // The primary monitor only when it is the only one (a Rift alone, or Xvfb at 1280x800): never take over a
+        // desktop's main screen while a second one is there.
+        if (monitors[i] == primary && count > 1) continue;
         if (mode && mode->width == 1280 && mode->height == 800) {
             glfwSetWindowMonitor(window, monitors[i], 0, 0, mode->width, mode->height, mode->refreshRate);
             const char* name = glfwGetMonitorName(monitors[i]);
@@ -461,6 +465,7 @@ int runDemo(const DemoOptions& o) {
             tuning.status().message = ok ? "saved " + tuning.configPath() : ok.error().message;
         }
         gl->present();
+        if (!headless && k == 0) std::cout << "window: first frame shown" << std::endl;
         if (headless && o.png_every > 0 && k % o.png_every == 0) {
             const render::Image img = render::readPixels(target_fbo, width, height);
             if (auto ok = render::writePng(framePath(o.out, k), img); !ok) {

@@ -1,0 +1,131 @@
+// `riftlab demo` as a user runs it on a machine with no Rift and no display: headless on the simulated head,
+// frames and the per-frame CSV written, their place printed; bad config values stop it with exit code 2.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "render/image.hpp"
+#include "screenshot_checks.hpp"
+
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+    int exit_code = -1;
+    std::string output;
+};
+
+// Runs a shell command with an empty config home and no display; captures stdout and stderr.
+Run run(const std::string& args, const fs::path& home) {
+    fs::create_directories(home);
+    const std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY XDG_CONFIG_HOME='" + home.string() + "' '" +
+                            RIFTLAB_BIN + "' " + args + " 2>&1";
+    Run r;
+    FILE* p = ::popen(cmd.c_str(), "r");
+    REQUIRE(p != nullptr);
+    char buf[4096];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+    const int status = ::pclose(p);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+fs::path outDir(const std::string& name) {
+    const fs::path p = fs::path(RIFTLAB_APP_TEST_OUT_DIR) / name;
+    fs::remove_all(p);
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("riftlab demo without a display runs headless on the simulated head and writes frames and CSV",
+          "[app][demo]") {
+    const fs::path dir = outDir("headless");
+    const Run r = run("demo --frames 8 --png-every 7 --out '" + (dir / "frames").string() + "'", dir / "config");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    // The first line names the source, and why (no Rift).
+    CHECK(r.output.rfind("source: no Rift found", 0) == 0);
+    CHECK_THAT(r.output, Contains("simulated head"));
+    CHECK_THAT(r.output, Contains("output: headless"));
+    CHECK_THAT(r.output, Contains("wrote " + (dir / "frames").string() + "/frame_*.png"));
+    CHECK_THAT(r.output, Contains("frames.csv"));
+
+    // Frames 0 and 7 (every 7th), and nothing else.
+    CHECK(fs::exists(dir / "frames" / "frame_0000.png"));
+    CHECK(fs::exists(dir / "frames" / "frame_0007.png"));
+    CHECK_FALSE(fs::exists(dir / "frames" / "frame_0001.png"));
+    auto img = riftlab::render::readPng((dir / "frames" / "frame_0007.png").string());
+    REQUIRE(img.ok());
+    const std::string why = riftlab::test::checkDemoFrame(*img, true);
+    CHECK(why.empty());
+    if (!why.empty()) WARN(why);
+
+    // The CSV: a header and one row per frame; sample age and horizon plausible; the error known for the frames
+    // whose target time the run reached.
+    std::ifstream csv(dir / "frames" / "frames.csv");
+    REQUIRE(csv);
+    std::string header;
+    std::getline(csv, header);
+    CHECK(header.rfind("frame,t_s,newest_sample_t_s,sample_age_ms,horizon_ms", 0) == 0);
+    CHECK_THAT(header, Contains("predicted_vs_observed_error_deg"));
+    int rows = 0, with_error = 0;
+    std::string line;
+    while (std::getline(csv, line)) {
+        std::vector<std::string> f;
+        std::stringstream ss(line);
+        std::string item;
+        while (std::getline(ss, item, ',')) f.push_back(item);
+        if (line.back() == ',') f.push_back("");
+        REQUIRE(f.size() == 10);
+        CHECK(std::stoi(f[0]) == rows);
+        const double age_ms = std::stod(f[3]), horizon_ms = std::stod(f[4]);
+        CHECK(age_ms >= -1e-6);
+        CHECK(age_ms < 2.0);  // headless: samples up to the frame's clock, at 1 kHz
+        // Photon time: next vsync + scan-out to mid-eye + pixel switch: between 8 and 50 ms after the newest sample.
+        CHECK(horizon_ms > 8.0);
+        CHECK(horizon_ms < 50.0);
+        if (!f[8].empty()) {
+            ++with_error;
+            CHECK(std::stod(f[8]) >= 0.0);
+            CHECK(std::stod(f[8]) < 5.0);  // deg: a working predictor on a looking-around head
+        }
+        ++rows;
+    }
+    CHECK(rows == 8);
+    CHECK(with_error >= 5);  // the last ~2 frames' targets lie after the run's end
+}
+
+TEST_CASE("riftlab demo: config errors name the key and exit with 2; --set and --print-config", "[app][demo]") {
+    const fs::path dir = outDir("config");
+    fs::create_directories(dir / "config" / "riftlab");
+    {
+        std::ofstream bad(dir / "config" / "riftlab" / "config.json");
+        bad << R"({"predict": {"method": "crystal_ball"}, "neck": {"ipd_m": 0.5}})";
+    }
+    const Run r = run("demo --frames 1", dir / "config");
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains("predict.method = crystal_ball"));
+    CHECK_THAT(r.output, Contains("one of: none, velocity, acceleration, adaptive"));
+    CHECK_THAT(r.output, Contains("neck.ipd_m = 0.5 m is out of range (allowed: 0.04 to 0.09 m)"));
+
+    const Run p = run("demo --config /nonexistent.json --print-config", dir / "none");
+    CHECK(p.exit_code == 2);  // an explicit --config must exist
+    CHECK_THAT(p.output, Contains("/nonexistent.json"));
+
+    const fs::path cfg = dir / "saved.json";
+    const Run s = run("demo --config '" + cfg.string() + "' --set horizon.fixed_ms=25 --save-config", dir / "none");
+    CHECK(s.exit_code == 0);
+    const Run q = run("demo --config '" + cfg.string() + "' --print-config", dir / "none");
+    CHECK(q.exit_code == 0);
+    CHECK_THAT(q.output, Contains("horizon.fixed_ms"));
+    CHECK_THAT(q.output, Contains("25 ms"));
+    CHECK_THAT(q.output, Contains("default 40"));
+}
