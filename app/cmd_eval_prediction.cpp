@@ -1,14 +1,204 @@
-#include "app/commands.hpp"
-
+// `riftlab eval prediction FILE...`: the paper's prediction protocol (sec. 7) for every predictor, pooled over the
+// files; writes a results CSV, the Fig. 9 error series (3 s) and its PNG plot.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/plot/png_plot.hpp"
+#include "tracker/eval/prediction_eval.hpp"
+#include "tracker/log/imu_log.hpp"
 
 namespace riftlab::app {
 
-void addEvalPredictionCommand(CLI::App& eval, CommandContext& ctx) {
-    CLI::App* sub = eval.add_subcommand("prediction", "(prediction evaluation: being built)");
-    sub->callback([&ctx] {
-        std::cerr << "riftlab eval prediction: not built yet\n";
-        ctx.exit_code = kExitFailure;
+namespace {
+
+namespace eval = tracker::eval;
+
+// The 3-s window of the series where the unpredicted error is largest on average (the most motion).
+std::size_t busiestWindow(const eval::PredictionSeries& s, std::size_t none_index, double window_s) {
+    const auto& t = s.t_s;
+    const auto& e = s.error_deg[none_index];
+    std::size_t best = 0, j = 0;
+    double sum = 0, best_sum = -1;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        while (j < t.size() && t[j] < t[i] + window_s) { sum += std::isfinite(e[j]) ? e[j] : 0.0; ++j; }
+        if (j == t.size() && t.back() - t[i] < window_s) break;
+        if (sum > best_sum) { best_sum = sum; best = i; }
+        sum -= std::isfinite(e[i]) ? e[i] : 0.0;
+    }
+    return best;
+}
+
+}  // namespace
+
+void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
+    struct Opts {
+        std::vector<std::string> files;
+        std::vector<double> horizons_ms{20, 40, 60, 100};
+        std::vector<std::string> predictors{"none", "velocity", "acceleration", "adaptive"};
+        bool json = false;
+        bool movement_only = false;
+        bool no_files = false;
+        std::string out = "eval-prediction";
+        double plot_window_s = 3.0;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* sub = evalcmd.add_subcommand(
+        "prediction", "Prediction error (paper sec. 7: predict, then compare with the filter's own later estimate)");
+    sub->add_option("files", o->files, "IMU logs (riftlab CSV, BROAD .csv.gz, simulated)")->required();
+    sub->add_option("--horizon-ms", o->horizons_ms, "Prediction intervals, ms")->delimiter(',')->capture_default_str();
+    sub->add_option("--predictors", o->predictors, "Predictors: none, velocity, acceleration, adaptive")
+        ->delimiter(',')->capture_default_str();
+    sub->add_flag("--json", o->json, "Print one JSON object instead of the table");
+    sub->add_flag("--movement-only", o->movement_only, "Score only samples flagged as movement (BROAD)");
+    sub->add_option("--out", o->out, "Folder for results.csv, the Fig. 9 series (CSV) and plot (PNG)")
+        ->capture_default_str();
+    sub->add_flag("--no-files", o->no_files, "Write no CSV/PNG files");
+    sub->add_option("--plot-window-s", o->plot_window_s, "Length of the Fig. 9 window, s")->capture_default_str();
+    sub->callback([o, &ctx] {
+        std::vector<eval::PredictorConfig> configs;
+        for (const std::string& n : o->predictors) {
+            const auto kind = tracker::predictorFromName(n);
+            if (!kind) {
+                std::cerr << "riftlab eval prediction: unknown predictor '" << n
+                          << "' (use none, velocity, acceleration, adaptive)\n";
+                ctx.exit_code = kExitUsage;
+                return;
+            }
+            tracker::PredictionParams p;
+            p.kind = *kind;
+            configs.push_back({n, p});
+        }
+        eval::PredictionEvalParams ep;
+        ep.horizons_s.clear();
+        for (double h : o->horizons_ms) {
+            if (!(h > 0.0) || h > 1000.0) {
+                std::cerr << "riftlab eval prediction: horizons must be in (0, 1000] ms\n";
+                ctx.exit_code = kExitUsage;
+                return;
+            }
+            ep.horizons_s.push_back(h * 1e-3);
+        }
+        ep.movement_only = o->movement_only;
+
+        std::vector<eval::OrientationTrack> tracks;
+        for (const std::string& f : o->files) {
+            auto log = tracker::log::readImuLog(f);
+            if (!log) {
+                std::cerr << "riftlab eval prediction: " << log.error().message << "\n";
+                ctx.exit_code = kExitFailure;
+                return;
+            }
+            std::vector<tracker::ImuSample> samples;
+            std::vector<bool> movement;
+            samples.reserve(log->records.size());
+            for (const auto& r : log->records) {
+                samples.push_back(r.sample);
+                movement.push_back(r.movement);
+            }
+            tracks.push_back(eval::runFilter(log->name, samples, tracker::FusionParams{}, movement));
+        }
+        std::vector<const eval::OrientationTrack*> ptrs;
+        for (const auto& t : tracks) ptrs.push_back(&t);
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto results = eval::evaluatePrediction(ptrs, configs, ep);
+        const double eval_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+        if (o->json) {
+            nlohmann::json j;
+            j["results"] = nlohmann::json::array();
+            for (const auto& r : results) {
+                const double ms = r.horizon_s * 1e3;
+                nlohmann::json e;
+                e["predictor"] = r.predictor;
+                if (std::abs(ms - std::round(ms)) < 1e-9) e["horizon_ms"] = static_cast<long>(std::lround(ms));
+                else e["horizon_ms"] = ms;
+                e["mean_deg"] = r.mean_deg;
+                e["p99_deg"] = r.p99_deg;
+                e["worst_deg"] = r.worst_deg;
+                e["rest_jitter_deg"] = r.rest_jitter_deg;
+                j["results"].push_back(e);
+            }
+            std::cout << j.dump() << "\n";
+        } else {
+            std::cout << "prediction error, pooled over " << tracks.size() << " file(s); truth = the filter's own "
+                      << "estimate at t + horizon" << (ep.movement_only ? "; movement samples only" : "") << "\n";
+            std::cout << std::left << std::setw(14) << "predictor" << std::right << std::setw(8) << "h [ms]"
+                      << std::setw(11) << "mean [deg]" << std::setw(10) << "p99 [deg]" << std::setw(12)
+                      << "worst [deg]" << std::setw(13) << "jitter [deg]" << std::setw(10) << "samples" << "\n";
+            for (const auto& r : results) {
+                std::cout << std::left << std::setw(14) << r.predictor << std::right << std::fixed
+                          << std::setprecision(0) << std::setw(8) << r.horizon_s * 1e3 << std::setprecision(4)
+                          << std::setw(11) << r.mean_deg << std::setw(10) << r.p99_deg << std::setw(12)
+                          << r.worst_deg << std::setw(13) << r.rest_jitter_deg << std::setw(10) << r.count << "\n";
+            }
+            std::cout << std::defaultfloat << "evaluation time: " << eval_s << " s\n";
+        }
+        if (o->no_files || tracks.empty()) return;
+
+        std::error_code ec;
+        std::filesystem::create_directories(o->out, ec);
+        if (ec) {
+            std::cerr << "riftlab eval prediction: cannot create " << o->out << ": " << ec.message() << "\n";
+            ctx.exit_code = kExitFailure;
+            return;
+        }
+        {
+            std::ofstream csv(o->out + "/results.csv");
+            csv << "predictor,horizon_ms,mean_deg,p99_deg,worst_deg,rest_jitter_deg,count,rest_count\n";
+            for (const auto& r : results) {
+                csv << r.predictor << "," << r.horizon_s * 1e3 << "," << r.mean_deg << "," << r.p99_deg << ","
+                    << r.worst_deg << "," << r.rest_jitter_deg << "," << r.count << "," << r.rest_count << "\n";
+            }
+        }
+        // Fig. 9: error over a 3-s window of the first file at the first horizon.
+        const double h = ep.horizons_s.front();
+        const auto series = eval::predictionErrorSeries(tracks.front(), configs, h);
+        std::size_t none_index = 0;
+        for (std::size_t k = 0; k < configs.size(); ++k) if (configs[k].params.kind == tracker::PredictorKind::kNone) none_index = k;
+        const std::size_t start = busiestWindow(series, none_index, o->plot_window_s);
+        std::ostringstream stem;
+        stem << o->out << "/fig9_prediction_error_" << std::lround(h * 1e3) << "ms";
+        std::ofstream csv(stem.str() + ".csv");
+        csv << "t_s";
+        for (const auto& c : configs) csv << "," << c.name << "_deg";
+        csv << "\n";
+        std::vector<plot::Series> ps(configs.size());
+        for (std::size_t k = 0; k < configs.size(); ++k) {
+            ps[k].label = configs[k].name;
+            ps[k].rgb = plot::seriesColour(static_cast<int>(k));
+        }
+        const double t_start = series.t_s.empty() ? 0.0 : series.t_s[start];
+        for (std::size_t i = start; i < series.t_s.size() && series.t_s[i] <= t_start + o->plot_window_s; ++i) {
+            csv << series.t_s[i] - t_start;
+            for (std::size_t k = 0; k < configs.size(); ++k) {
+                csv << "," << series.error_deg[k][i];
+                ps[k].x.push_back(series.t_s[i] - t_start);
+                ps[k].y.push_back(series.error_deg[k][i]);
+            }
+            csv << "\n";
+        }
+        plot::PlotOptions po;
+        std::ostringstream title;
+        title << "Prediction error, " << std::lround(h * 1e3) << " ms interval (" << tracks.front().name << ", from t = "
+              << std::fixed << std::setprecision(1) << t_start << " s)";
+        po.title = title.str();
+        po.x_label = "time [s]";
+        po.y_label = "error [deg]";
+        if (auto r = plot::writeLinePlot(stem.str() + ".png", ps, po); !r) {
+            std::cerr << "riftlab eval prediction: " << r.error().message << "\n";
+            ctx.exit_code = kExitFailure;
+            return;
+        }
+        if (!o->json) std::cout << "wrote " << o->out << "/results.csv, " << stem.str() << ".csv/.png\n";
     });
 }
 

@@ -1,14 +1,80 @@
-#include "app/commands.hpp"
-
+// `riftlab sim`: writes a simulated DK1 log (1 kHz, sensor errors on) with ground-truth columns.
+#include <cstdint>
 #include <iostream>
+#include <string>
+
+#include "app/commands.hpp"
+#include "tracker/frames.hpp"
+#include "tracker/log/imu_log.hpp"
+#include "tracker/sim/imu_model.hpp"
 
 namespace riftlab::app {
 
 void addSimCommand(CLI::App& app, CommandContext& ctx) {
-    CLI::App* sub = app.add_subcommand("sim", "(sim: being built)");
-    sub->callback([&ctx] {
-        std::cerr << "riftlab sim: not built yet\n";
-        ctx.exit_code = kExitFailure;
+    struct Opts {
+        std::string scenario = "look_around";
+        double seconds = 60.0;
+        std::uint64_t seed = 1;
+        std::string out;
+        bool list = false;
+        bool ideal = false;
+        bool magnet = false;
+    };
+    auto o = std::make_shared<Opts>();
+    CLI::App* sub = app.add_subcommand("sim", "Simulate a head wearing a DK1 and write a log with ground truth");
+    sub->add_option("--scenario", o->scenario, "Head motion (see --list)")->capture_default_str();
+    sub->add_option("--seconds", o->seconds, "Length, s")->capture_default_str()->check(CLI::PositiveNumber);
+    sub->add_option("--seed", o->seed, "Random seed (motion and sensor errors)")->capture_default_str();
+    sub->add_option("--out", o->out, "Output CSV (riftlab log format with gt_* columns)");
+    sub->add_flag("--list", o->list, "List the scenarios and exit");
+    sub->add_flag("--ideal", o->ideal, "Ideal sensors (no scale/cross-axis/bias/noise; still quantised)");
+    sub->add_flag("--magnet", o->magnet, "A magnet passes the head at 10 s (magnetometer disturbance)");
+    sub->callback([o, &ctx] {
+        namespace sim = tracker::sim;
+        if (o->list) {
+            for (const std::string& n : sim::scenarioNames()) std::cout << n << "  " << sim::scenarioDescription(n) << "\n";
+            return;
+        }
+        if (o->out.empty()) {
+            std::cerr << "riftlab sim: --out FILE.csv is required (or --list)\n";
+            ctx.exit_code = kExitUsage;
+            return;
+        }
+        Expected<sim::HeadMotion> motion = sim::makeScenario(o->scenario, o->seconds, o->seed);
+        if (!motion) {
+            std::cerr << "riftlab sim: " << motion.error().message << "\n";
+            ctx.exit_code = kExitUsage;
+            return;
+        }
+        sim::ImuModelParams params;
+        params.errors_enabled = !o->ideal;
+        params.mag.magnet_enabled = o->magnet;
+        sim::SimulatedImu imu(std::move(*motion), params, o->seed);
+        tracker::log::ImuLogWriter writer;
+        if (auto r = writer.open(o->out, "gauss", tracker::log::GroundTruthFrame::kWorld); !r) {
+            std::cerr << "riftlab sim: " << r.error().message << "\n";
+            ctx.exit_code = kExitFailure;
+            return;
+        }
+        const long n = static_cast<long>(std::llround(o->seconds / imu.periodS()));
+        for (long i = 0; i < n; ++i) {
+            tracker::log::LogRecord rec;
+            rec.sample = imu.next();
+            rec.gt_orientation = imu.truth().world_from_head * tracker::kHeadFromImu;  // world_from_imu
+            rec.gt_position_m = imu.truth().position_world;
+            if (auto r = writer.append(rec); !r) {
+                std::cerr << "riftlab sim: " << r.error().message << "\n";
+                ctx.exit_code = kExitFailure;
+                return;
+            }
+        }
+        if (auto r = writer.close(); !r) {
+            std::cerr << "riftlab sim: " << r.error().message << "\n";
+            ctx.exit_code = kExitFailure;
+            return;
+        }
+        std::cerr << "riftlab sim: wrote " << n << " samples (" << o->seconds << " s, scenario " << o->scenario
+                  << ", seed " << o->seed << ") to " << o->out << "\n";
     });
 }
 

@@ -124,6 +124,7 @@ TEST_CASE("the adaptive predictor does not extrapolate through a stop", "[predic
     PredictionParams pa = paramsFor(PredictorKind::kAdaptive);
     pa.adaptive.accel_decay_s = 0.0;
     pa.adaptive.accel_gain = 1.0;
+    pa.adaptive.stop_at_reversal = true;
     pa.adaptive.jitter_speed_rad_s = 0.0;  // no shortening: this test is about the stop
     Predictor adaptive(pa);
     Predictor accel(paramsFor(PredictorKind::kConstantAcceleration));

@@ -38,6 +38,32 @@ struct TruthCursor {
     }
 };
 
+// Angle between exp(r) and the unit quaternion d, rad. cos(|r|/2) and sin(|r|/2)/|r| from their series below 1 rad
+// (error < 1e-12): the evaluation runs this for every sample, predictor and horizon.
+inline double angleExpTo(const Eigen::Vector3d& r, const Eigen::Quaterniond& d) {
+    const double t2 = r.squaredNorm();
+    double c, k;
+    if (t2 < 1.0) {
+        const double x2 = 0.25 * t2;  // (theta / 2)^2
+        c = 1.0 - x2 * (0.5 - x2 * (1.0 / 24 - x2 * (1.0 / 720 - x2 * (1.0 / 40320 - x2 / 3628800.0))));
+        k = 0.5 * (1.0 - x2 * (1.0 / 6 - x2 * (1.0 / 120 - x2 * (1.0 / 5040 - x2 * (1.0 / 362880 - x2 / 39916800.0)))));
+    } else {
+        const double t = std::sqrt(t2);
+        c = std::cos(0.5 * t);
+        k = std::sin(0.5 * t) / t;
+    }
+    // Vector part of exp(r)^-1 * d is sin(angle / 2) without cancellation; asin by its series below 0.2.
+    const Eigen::Vector3d kr = k * r;
+    const double w = std::abs(c * d.w() + kr.dot(d.vec()));
+    const Eigen::Vector3d v = c * d.vec() - d.w() * kr - kr.cross(d.vec());
+    const double sn = v.norm();
+    if (sn < 0.2) {
+        const double s2 = sn * sn;
+        return 2.0 * sn * (1.0 + s2 * (1.0 / 6 + s2 * (3.0 / 40 + s2 * (5.0 / 112 + s2 * (35.0 / 1152)))));
+    }
+    return 2.0 * std::atan2(sn, w);
+}
+
 struct Accum {
     std::vector<float> errors_deg;
     double sum_deg = 0.0;
@@ -120,7 +146,6 @@ std::vector<PredictionResult> evaluatePrediction(const std::vector<const Orienta
         pred.clear();
         for (const PredictorConfig& c : predictors) pred.emplace_back(c.params);
         std::vector<TruthCursor> cursor(nh);
-        std::vector<Eigen::Quaterniond> truth(nh);
         const double t_end = s.back().t_s;
         const double t_score = s.front().t_s + params.skip_start_s;
         for (std::size_t i = 0; i < s.size(); ++i) {
@@ -130,22 +155,26 @@ std::vector<PredictionResult> evaluatePrediction(const std::vector<const Orienta
             const bool scored = !params.movement_only || now.movement;
             const bool is_still = still[i];
             if (!scored && !is_still) continue;
+            const Eigen::Quaterniond now_inv = now.world_from_head.conjugate();
             for (std::size_t h = 0; h < nh; ++h) {
                 const double horizon = params.horizons_s[h];
                 const double target = now.t_s + horizon;
                 if (target > t_end) continue;
-                if (scored) truth[h] = cursor[h].at(s, target);
+                // The truth seen from the current estimate: predictions are now * exp(r), so the error is the
+                // angle between exp(r) and d, and the jitter (prediction vs no prediction) is |r|.
+                Eigen::Quaterniond d = Eigen::Quaterniond::Identity();
+                if (scored) d = (now_inv * cursor[h].at(s, target)).normalized();
                 for (std::size_t k = 0; k < np; ++k) {
-                    const Eigen::Quaterniond q = pred[k].predict(now.world_from_head, horizon);
+                    const Eigen::Vector3d r = pred[k].predictedRotation(horizon);
                     Accum& a = acc[k * nh + h];
                     if (scored) {
-                        const double e = angleUnit(q, truth[h]) * kRadToDeg;
+                        const double e = angleExpTo(r, d) * kRadToDeg;
                         a.errors_deg.push_back(static_cast<float>(e));
                         a.sum_deg += e;
                         a.worst_deg = std::max(a.worst_deg, e);
                     }
                     if (is_still) {
-                        const double j = angleUnit(q, now.world_from_head) * kRadToDeg;
+                        const double j = std::min(r.norm(), kPi) * kRadToDeg;
                         a.jitter_sq_sum += j * j;
                         ++a.rest;
                     }

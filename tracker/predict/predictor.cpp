@@ -16,8 +16,9 @@ double axisDisplacement(double w, double a, double tau, double h, bool stop) {
     auto disp = [&](double s) {
         if (tau <= 0.0) return w * s + 0.5 * a * s * s;
         const double x = s / tau;
-        // a * tau^2 * (x - 1 + e^-x), with a series for small x (cancellation).
-        const double g = x < 1e-3 ? x * x * (0.5 - x / 6.0) : x - 1.0 + std::exp(-x);
+        // a * tau^2 * (x - 1 + e^-x); a series for small x (no cancellation, no exp: error < x^8 / 40320).
+        const double g = x < 0.25 ? x * x * (0.5 - x * (1.0 / 6 - x * (1.0 / 24 - x * (1.0 / 120 - x * (1.0 / 720 - x / 5040)))))
+                                  : x - 1.0 + std::exp(-x);
         return w * s + a * tau * tau * g;
     };
     if (stop && w * a < 0.0) {
@@ -118,6 +119,7 @@ void Predictor::reset() {
     omega_.setZero();
     alpha_.setZero();
     raw_omega_.setZero();
+    speed_ = 0.0;
     adaptive_dt_s_ = 0.0;
 }
 
@@ -200,12 +202,13 @@ void Predictor::addSample(double t_s, const Eigen::Vector3d& omega_head) {
             break;
         }
     }
+    speed_ = omega_.norm();
 }
 
 double Predictor::horizonUsedS(double horizon_s) const {
     if (!(horizon_s > 0.0)) return 0.0;  // also NaN
     const double h = std::min(horizon_s, params_.max_horizon_s);
-    const double speed = omega_.norm();
+    const double speed = speed_;
     switch (params_.kind) {
         case PredictorKind::kNone: return 0.0;
         case PredictorKind::kConstantVelocity:
@@ -229,7 +232,7 @@ Eigen::Vector3d Predictor::predictedRotation(double horizon_s) const {
         case PredictorKind::kAdaptive: {
             const auto& ap = params_.adaptive;
             const Eigen::Vector3d a = ap.accel_gain * alpha_;
-            const double speed = omega_.norm();
+            const double speed = speed_;
             if (speed < 1e-9) return a * (0.5 * h * h);
             // Split alpha along omega (speeding up / slowing down, where reversals happen) and across it (the
             // axis turning), and extrapolate each with the decaying-acceleration model.

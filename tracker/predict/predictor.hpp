@@ -29,13 +29,13 @@ std::optional<PredictorKind> predictorFromName(std::string_view name);
 // Parameters of predictor (4). Windows are in seconds, so one parameter set works at 1 kHz (DK1) and 285.7 Hz
 // (BROAD); the number of samples is rounded from window / sample period.
 struct AdaptivePredictorParams {
-    double velocity_window_s = 0.010;       // s, SG window for omega (order velocity_order). Default 10 ms
-    int velocity_order = 2;                 // polynomial order of the omega fit. Default 2
-    double accel_window_s = 0.030;          // s, SG window for alpha (order accel_order). Default 30 ms
-    int accel_order = 2;                    // polynomial order of the alpha fit. Default 2
-    double accel_gain = 1.0;                // scale on the alpha term. Default 1
-    double accel_decay_s = 0.05;            // s, time constant of the decay of alpha over the horizon. Default 50 ms
-    bool stop_at_reversal = true;           // decelerating: the extrapolated speed stops at zero, never reverses
+    double velocity_window_s = 0.0035;      // s, SG window for omega (order velocity_order): nearly raw. Default 3.5 ms
+    int velocity_order = 1;                 // polynomial order of the omega fit. Default 1
+    double accel_window_s = 0.030;          // s, SG window for alpha: a long cubic fit (low lag, low noise). 30 ms
+    int accel_order = 3;                    // polynomial order of the alpha fit. Default 3
+    double accel_gain = 0.8;                // scale on the alpha term (BROAD: 0.8 beats 1.0 and 0.5). Default 0.8
+    double accel_decay_s = 1.0;             // s, time constant of the decay of alpha over the horizon. Default 1
+    bool stop_at_reversal = false;          // decelerating: the extrapolated speed stops at zero. Default off
     double jitter_speed_rad_s = 0.35;       // rad/s, below this the horizon shrinks (smoothstep). Default 0.35
 };
 
@@ -115,6 +115,7 @@ private:
     Eigen::Vector3d omega_ = Eigen::Vector3d::Zero();
     Eigen::Vector3d alpha_ = Eigen::Vector3d::Zero();
     Eigen::Vector3d raw_omega_ = Eigen::Vector3d::Zero();
+    double speed_ = 0.0;  // |omega_|
 };
 
 }  // namespace riftlab::tracker

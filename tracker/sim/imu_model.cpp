@@ -84,7 +84,7 @@ ImuSample SimulatedImu::next() {
     const bool err = params_.errors_enabled;
 
     truth_ = motion_.truth(t);
-    const Eigen::Quaterniond world_from_imu = truth_.world_from_head * kHeadFromImu.inverse();
+    const Eigen::Quaterniond world_from_imu = truth_.world_from_head * kHeadFromImu;  // head_from_imu
     const Eigen::Quaterniond imu_from_world = world_from_imu.conjugate();
 
     // The mean rate over the interval, so integrating the ideal gyro with the filter's step reproduces the truth.
