@@ -25,3 +25,8 @@ target_link_libraries(riftlab_app_lib PUBLIC riftlab_ui)
 # GL contexts (OSMesa headless, GLFW window) and the ImGui renderer backend on the glad loader (app/platform).
 add_subdirectory(platform)
 target_link_libraries(riftlab_app_lib PUBLIC riftlab_platform)
+
+# Evaluation plots (app/plot: riftlab_plot) and the simulated-head source (issue 3).
+add_subdirectory(plot)
+target_sources(riftlab_app_lib PRIVATE sources/sim_source.cpp)
+target_link_libraries(riftlab_app_lib PUBLIC riftlab_plot)
