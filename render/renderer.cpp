@@ -1,5 +1,7 @@
 #include "render/renderer.hpp"
 
+#include <vector>
+
 #include <glm/gtc/type_ptr.hpp>
 
 namespace riftlab::render {
@@ -18,19 +20,39 @@ Expected<std::unique_ptr<StereoRenderer>> StereoRenderer::create(const RenderCon
     r->scene_ = std::move(*scene);
     r->distortion_ = std::move(*distortion);
     const GlProgram& p = r->distortion_;
-    r->loc_ = {uniformLocation(p, "u_eye_buffer"), uniformLocation(p, "u_output_size"),
+    r->loc_ = {uniformLocation(p, "u_eye_buffer"),
                uniformLocation(p, "u_lens_center"), uniformLocation(p, "u_screen_center"),
                uniformLocation(p, "u_scale"), uniformLocation(p, "u_scale_in"), uniformLocation(p, "u_k"),
                uniformLocation(p, "u_chroma"), uniformLocation(p, "u_viewport"), uniformLocation(p, "u_projection"),
                uniformLocation(p, "u_timewarp"), uniformLocation(p, "u_warp_start"), uniformLocation(p, "u_warp_end")};
 
-    // A quad covering the viewport, as a 4-vertex strip.
-    const float quad[] = {-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, 1.0f, 1.0f, 1.0f};
+    // The distortion mesh: a grid of (kMeshColumns + 1) x (kMeshRows + 1) vertices over an eye's viewport, u, v in
+    // 0..1. Fine enough that interpolating the distortion between vertices stays well under a pixel at 1280 x 800.
+    std::vector<float> uv;
+    for (int j = 0; j <= kMeshRows; ++j) {
+        for (int i = 0; i <= kMeshColumns; ++i) {
+            uv.push_back(static_cast<float>(i) / kMeshColumns);
+            uv.push_back(static_cast<float>(j) / kMeshRows);
+        }
+    }
+    std::vector<unsigned> indices;
+    for (int j = 0; j < kMeshRows; ++j) {
+        for (int i = 0; i < kMeshColumns; ++i) {
+            const unsigned a = static_cast<unsigned>(j * (kMeshColumns + 1) + i), b = a + 1,
+                           c = a + kMeshColumns + 1, d = c + 1;
+            indices.insert(indices.end(), {a, b, d, a, d, c});
+        }
+    }
+    r->mesh_index_count_ = static_cast<int>(indices.size());
     r->quad_vao_ = makeVertexArray();
     r->quad_vbo_ = makeBuffer();
+    r->quad_ibo_ = makeBuffer();
     glBindVertexArray(r->quad_vao_.id());
     glBindBuffer(GL_ARRAY_BUFFER, r->quad_vbo_.id());
-    glBufferData(GL_ARRAY_BUFFER, sizeof(quad), quad, GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(uv.size() * sizeof(float)), uv.data(), GL_STATIC_DRAW);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->quad_ibo_.id());
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned)),
+                 indices.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
@@ -107,7 +129,6 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, eye_buffer_.color.id());
     glUniform1i(loc_.eye_buffer, 0);
-    glUniform2f(loc_.output_size, static_cast<float>(out_w), static_cast<float>(out_h));
     glBindVertexArray(quad_vao_.id());
     const bool warp = warp_start != nullptr && warp_end != nullptr;
     for (int e = 0; e < 2; ++e) {
@@ -133,7 +154,7 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
         glUniformMatrix3fv(loc_.warp_end, 1, GL_FALSE, glm::value_ptr(m1));
         const int half = out_w / 2;
         glViewport(e == 0 ? 0 : half, 0, e == 0 ? half : out_w - half, out_h);
-        glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        glDrawElements(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr);
     }
     glBindVertexArray(0);
     glBindTexture(GL_TEXTURE_2D, 0);

@@ -74,8 +74,12 @@ private:
     GlProgram distortion_;
     GlVertexArray quad_vao_;
     GlBuffer quad_vbo_;
+    GlBuffer quad_ibo_;
+    int mesh_index_count_ = 0;
+    static constexpr int kMeshColumns = 40;  // distortion mesh cells per eye
+    static constexpr int kMeshRows = 50;
     struct DistortionLocations {
-        GLint eye_buffer = -1, output_size = -1, lens_center = -1, screen_center = -1, scale = -1, scale_in = -1,
+        GLint eye_buffer = -1, lens_center = -1, screen_center = -1, scale = -1, scale_in = -1,
               k = -1, chroma = -1, viewport = -1, projection = -1, timewarp = -1, warp_start = -1, warp_end = -1;
     } loc_;
 };
