@@ -20,6 +20,7 @@ target_link_libraries(riftlab PRIVATE riftlab_app_lib riftlab_warnings)
 # Config file, progress bar and tuning UI (app/ui: riftlab_app_config, riftlab_ui) and the --source factory.
 add_subdirectory(ui)
 target_sources(riftlab_app_lib PRIVATE sources/source_factory.cpp)
+target_sources(riftlab_app_lib PRIVATE sources/replay_source.cpp)  # SampleSource over a log (issue 2)
 target_link_libraries(riftlab_app_lib PUBLIC riftlab_ui)
 
 # GL contexts (OSMesa headless, GLFW window) and the ImGui renderer backend on the glad loader (app/platform).

@@ -1,15 +1,125 @@
-#include "app/commands.hpp"
-
+// `riftlab eval orientation FILE... [--mag on|off] [--correction none|tilt|tilt+yaw] [--json]`: runs the Fusion
+// filter with default parameters over recorded logs with ground truth (BROAD or riftlab CSV) and prints the BROAD
+// error metric per file and as the mean (tracker/eval/orientation_eval.hpp).
+#include <cmath>
+#include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "tracker/eval/orientation_eval.hpp"
+#include "tracker/log/imu_log.hpp"
 
 namespace riftlab::app {
 
+namespace {
+
+struct EvalOrientationOptions {
+    std::vector<std::string> files;
+    std::string mag = "on";
+    std::string correction;  // empty: from --mag
+    bool json = false;
+    bool quiet = false;
+};
+
+nlohmann::json toJson(const tracker::eval::OrientationErrors& e) {
+    auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+    return {{"total_deg", num(e.total_deg)},
+            {"heading_deg", num(e.heading_deg)},
+            {"inclination_deg", num(e.inclination_deg)},
+            {"total_heading_aligned_deg", num(e.total_heading_aligned_deg)},
+            {"samples", e.samples}};
+}
+
+void printRow(const std::string& name, const tracker::eval::OrientationErrors& e) {
+    std::printf("%-44s %9.3f %11.3f %15.3f %17.3f %9ld\n", name.c_str(), e.total_deg, e.heading_deg,
+                e.inclination_deg, e.total_heading_aligned_deg, e.samples);
+}
+
+int run(const EvalOrientationOptions& o) {
+    using namespace riftlab::tracker;
+    eval::Correction c = o.mag == "off" ? eval::Correction::kTilt : eval::Correction::kTiltYaw;
+    if (o.correction == "none") c = eval::Correction::kNone;
+    else if (o.correction == "tilt") c = eval::Correction::kTilt;
+    else if (o.correction == "tilt+yaw") c = eval::Correction::kTiltYaw;
+    if (o.mag == "off" && c == eval::Correction::kTiltYaw) {
+        std::cerr << "riftlab eval orientation: --correction tilt+yaw needs the magnetometer (drop --mag off)\n";
+        return kExitUsage;
+    }
+    const FusionParams params = eval::paramsForCorrection(c);
+
+    std::vector<eval::OrientationErrors> per_file;
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < o.files.size(); ++i) {
+        const std::string& path = o.files[i];
+        if (o.files.size() > 1 && !o.quiet) {
+            std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, o.files.size(), path.c_str());
+        }
+        auto log = log::readImuLog(path);
+        if (!log) {
+            std::cerr << "riftlab eval orientation: " << log.error().message << "\n";
+            return kExitFailure;
+        }
+        Eigen::Quaterniond enu_from_gt = Eigen::Quaterniond::Identity();
+        if (log->gt_frame == log::GroundTruthFrame::kWorld) {
+            enu_from_gt = enuFromWorld();
+        } else if (log->gt_frame == log::GroundTruthFrame::kNone) {
+            std::cerr << "riftlab eval orientation: " << path
+                      << ": no ground-truth orientation (gt_qw..gt_qz columns) to compare with\n";
+            return kExitFailure;
+        }
+        const eval::OrientationRun r = eval::runOrientationEval(log->records, params, enu_from_gt);
+        per_file.push_back(r.errors);
+        names.push_back(log->name);
+    }
+    const eval::OrientationErrors mean = eval::meanErrors(per_file);
+
+    if (o.json) {
+        nlohmann::json j;
+        j["files"] = nlohmann::json::array();
+        for (std::size_t i = 0; i < per_file.size(); ++i) {
+            nlohmann::json f = toJson(per_file[i]);
+            f["name"] = names[i];
+            j["files"].push_back(f);
+        }
+        j["mean"] = toJson(mean);
+        j["mag"] = c == eval::Correction::kTiltYaw ? "on" : "off";
+        j["correction"] = c == eval::Correction::kNone ? "none" : c == eval::Correction::kTilt ? "tilt" : "tilt+yaw";
+        std::cout << j.dump(2) << "\n";
+        return kExitOk;
+    }
+    std::printf("orientation RMSE over movement samples, deg (correction %s)\n",
+                c == eval::Correction::kNone ? "none" : c == eval::Correction::kTilt ? "tilt" : "tilt+yaw");
+    std::printf("%-44s %9s %11s %15s %17s %9s\n", "file", "total", "heading", "inclination", "total_aligned",
+                "samples");
+    for (std::size_t i = 0; i < per_file.size(); ++i) printRow(names[i], per_file[i]);
+    printRow("mean", mean);
+    return kExitOk;
+}
+
+}  // namespace
+
 void addEvalOrientationCommand(CLI::App& eval, CommandContext& ctx) {
-    CLI::App* sub = eval.add_subcommand("orientation", "(orientation evaluation: being built)");
-    sub->callback([&ctx] {
-        std::cerr << "riftlab eval orientation: not built yet\n";
-        ctx.exit_code = kExitFailure;
-    });
+    auto opts = std::make_shared<EvalOrientationOptions>();
+    CLI::App* sub = eval.add_subcommand(
+        "orientation",
+        "Run the orientation filter (default parameters) over logs with ground truth and print the BROAD metric: "
+        "total, heading and inclination RMSE (deg) over movement samples, and the total after removing a constant "
+        "heading offset");
+    sub->add_option("files", opts->files, "Logs: BROAD .csv.gz or riftlab CSV with gt_q* columns")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sub->add_option("--mag", opts->mag, "Use the magnetometer for yaw correction")
+        ->check(CLI::IsMember({"on", "off"}))
+        ->capture_default_str();
+    sub->add_option("--correction", opts->correction,
+                    "Drift corrections (the paper's Fig. 7): none (gyro only), tilt, tilt+yaw; default from --mag")
+        ->check(CLI::IsMember({"none", "tilt", "tilt+yaw"}));
+    sub->add_flag("--json", opts->json, "Print one JSON object {files:[...], mean:{...}}");
+    sub->add_flag("--quiet", opts->quiet, "No progress lines on stderr");
+    sub->callback([opts, &ctx] { ctx.exit_code = run(*opts); });
 }
 
 }  // namespace riftlab::app

@@ -21,7 +21,14 @@ double wrapPi(double a) {
 double lowpassGain(double dt, double tau) { return tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0; }
 
 // Rotation of angle `a` about world up (+Y).
-Eigen::Quaterniond yawRotation(double a) { return Eigen::Quaterniond(std::cos(0.5 * a), 0.0, std::sin(0.5 * a), 0.0); }
+Eigen::Quaterniond yawRotation(double a) {
+    const double h = 0.5 * a;
+    if (std::abs(h) < 1e-3) {  // the usual per-sample correction: Taylor terms to below 1e-16
+        const double h2 = h * h;
+        return Eigen::Quaterniond(1.0 - h2 / 2.0 + h2 * h2 / 24.0, 0.0, h * (1.0 - h2 / 6.0 + h2 * h2 / 120.0), 0.0);
+    }
+    return Eigen::Quaterniond(std::cos(h), 0.0, std::sin(h), 0.0);
+}
 
 // Heading of a world vector in the horizontal plane: angle from north (-Z) towards east (+X), rad.
 double headingOf(const Eigen::Vector3d& v_world) { return std::atan2(v_world.x(), -v_world.z()); }
@@ -36,7 +43,7 @@ void Fusion::setParams(const FusionParams& params) {
     params_ = params;
     gyro_cal_.setParams(params_.gyro_calibration);
     four_point_ = calibration::FourPointCollector(params_.mag_four_point);
-    coef_dt_ = -1.0;  // recompute the low-pass coefficients on the next sample
+    coef_ = Coefficients{};  // recomputed on the next sample
 }
 
 void Fusion::reset() {
@@ -46,31 +53,40 @@ void Fusion::reset() {
     four_point_.reset();
 }
 
-void Fusion::updateAccCoefficients(double dt) {
-    if (std::abs(dt - coef_dt_) <= 1e-9 * coef_dt_) return;
-    coef_dt_ = dt;
-    const double tau = params_.accel_lowpass_tau_s;
+void Fusion::updateCoefficients(double dt) {
+    if (std::abs(dt - coef_.dt) <= 1e-9 * coef_.dt) return;
+    Coefficients& c = coef_;
+    c.dt = dt;
+    const FusionParams& p = params_;
+    const double tau = p.accel_lowpass_tau_s;
     if (!(tau > 0.0)) {  // no averaging: the filter passes the input through
-        b0_ = 1.0;
-        b1_ = b2_ = a1_ = a2_ = 0.0;
-        return;
+        c.b0 = 1.0;
+        c.b1 = c.b2 = c.a1 = c.a2 = 0.0;
+    } else {
+        // 2nd-order Butterworth low-pass by the bilinear transform, cut-off sqrt(2) / (2 pi tau) (VQF's definition).
+        const double fc = kSqrt2 / (2.0 * kPi * tau);
+        const double w = std::tan(kPi * std::min(fc * dt, 0.49));
+        const double d = w * w + kSqrt2 * w + 1.0;
+        c.b0 = w * w / d;
+        c.b1 = 2.0 * c.b0;
+        c.b2 = c.b0;
+        c.a1 = 2.0 * (w * w - 1.0) / d;
+        c.a2 = (1.0 - kSqrt2 * w + w * w) / d;
     }
-    // 2nd-order Butterworth low-pass by the bilinear transform, cut-off sqrt(2) / (2 pi tau) (VQF's definition).
-    const double fc = kSqrt2 / (2.0 * kPi * tau);
-    const double c = std::tan(kPi * std::min(fc * dt, 0.49));
-    const double d = c * c + kSqrt2 * c + 1.0;
-    b0_ = c * c / d;
-    b1_ = 2.0 * b0_;
-    b2_ = b0_;
-    a1_ = 2.0 * (c * c - 1.0) / d;
-    a2_ = (1.0 - kSqrt2 * c + c * c) / d;
+    c.k_rest_lp = lowpassGain(dt, p.rest_filter_tau_s);
+    c.k_rest_bias = lowpassGain(dt, p.rest_bias_tau_s);
+    c.k_mag_current = lowpassGain(dt, p.mag_current_tau_s);
+    c.k_mag_ref = lowpassGain(dt, p.mag_ref_tau_s);
+    c.k_mag = p.mag_tau_s > 0.0 ? std::min(1.0, dt / p.mag_tau_s) : 1.0;
+    c.alpha_tilt = p.tilt_tau_s > 0.0 ? std::min(1.0, dt / p.tilt_tau_s) : 1.0;
 }
 
 void Fusion::initialize(const ImuSample& s) {
     state_ = FusionState{};
     const double n = s.accel_imu.norm();
-    if (params_.tilt_enabled && n > 0.0) {
-        // Tilt from the first sample; the heading is the minimal rotation's (arbitrary until the mag sets it).
+    if (n > 0.0) {
+        // Tilt from the first sample (also with tilt correction off, so that the paper's Fig. 7 "no correction"
+        // run starts level); the heading is the minimal rotation's (arbitrary until the mag sets it).
         const Eigen::Vector3d a = s.accel_imu / n;
         const Eigen::Vector3d axis = a.cross(kUpWorld);
         const double sn = axis.norm();
@@ -101,6 +117,7 @@ void Fusion::update(const ImuSample& s) {
     }
     state_.t_s = s.t_s;
     state_.run_time_s += dt;
+    updateCoefficients(dt);
 
     const Eigen::Vector3d gyro_cal = gyro_cal_.apply(s.gyro_imu, s.temperature_c);
     omega_imu_ = gyro_cal - state_.gyro_bias_imu;
@@ -131,12 +148,11 @@ void Fusion::rotateWorld(const Eigen::Quaterniond& corr) {
     state_.acc_init_sum = r * state_.acc_init_sum;
 }
 
-void Fusion::applyWorldRotation(const Eigen::Quaterniond& corr, double) {
+void Fusion::applyWorldRotation(const Eigen::Quaterniond& corr, const Eigen::Vector3d& r_world) {
     rotateWorld(corr);
     if (params_.motion_bias_enabled && !diag_.at_rest && params_.motion_bias_tau_s > 0.0) {
         // A bias error db makes the estimate turn by R db dt in the world; the corrections undo it, so their
         // average, taken back to the imu frame, is -db dt: an integral term on the corrections.
-        const Eigen::Vector3d r_world = rotationVectorFromQuat(corr);
         const Eigen::Vector3d r_imu = state_.world_from_imu.conjugate() * r_world;
         state_.gyro_bias_imu = clipBias(state_.gyro_bias_imu - r_imu / params_.motion_bias_tau_s,
                                         params_.bias_clip_rad_s);
@@ -151,7 +167,7 @@ void Fusion::restStep(const Eigen::Vector3d& gyro_cal, const Eigen::Vector3d& ac
         st.rest_lp_ready = true;
         return;
     }
-    const double k = lowpassGain(dt, params_.rest_filter_tau_s);
+    const double k = coef_.k_rest_lp;
     st.rest_gyro_lp += k * (gyro_cal - st.rest_gyro_lp);
     st.rest_acc_lp += k * (accel - st.rest_acc_lp);
     const bool still = (gyro_cal - st.rest_gyro_lp).norm() < params_.rest_gyro_threshold_rad_s &&
@@ -161,7 +177,7 @@ void Fusion::restStep(const Eigen::Vector3d& gyro_cal, const Eigen::Vector3d& ac
     diag_.at_rest = st.rest_time_s >= params_.rest_min_time_s;
     if (diag_.at_rest) {
         // At rest the true rate is zero: the low-passed calibrated gyro is the bias.
-        const double kb = lowpassGain(dt, params_.rest_bias_tau_s);
+        const double kb = coef_.k_rest_bias;
         st.gyro_bias_imu = clipBias(st.gyro_bias_imu + kb * (st.rest_gyro_lp - st.gyro_bias_imu),
                                     params_.bias_clip_rad_s);
     }
@@ -182,20 +198,19 @@ void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
         st.acc_init_time_s += dt;
         st.acc_lp_world = st.acc_init_time_s > 0.0 ? Eigen::Vector3d(st.acc_init_sum / st.acc_init_time_s) : a_world;
         if (st.acc_init_time_s >= params_.accel_lowpass_tau_s) {
-            updateAccCoefficients(dt);
             st.acc_lp_ready = true;
-            st.acc_lp_s0 = (1.0 - b0_) * st.acc_lp_world;
-            st.acc_lp_s1 = (b2_ - a2_) * st.acc_lp_world;
+            st.acc_lp_s0 = (1.0 - coef_.b0) * st.acc_lp_world;
+            st.acc_lp_s1 = (coef_.b2 - coef_.a2) * st.acc_lp_world;
         }
     } else {
         if ((a_world - st.acc_lp_world).norm() > params_.accel_reject_spike_m_s2) {
             ++diag_.accel_rejected;  // differs strongly from the recent average
             return;
         }
-        updateAccCoefficients(dt);
-        const Eigen::Vector3d y = b0_ * a_world + st.acc_lp_s0;
-        st.acc_lp_s0 = b1_ * a_world - a1_ * y + st.acc_lp_s1;
-        st.acc_lp_s1 = b2_ * a_world - a2_ * y;
+        const Coefficients& c = coef_;
+        const Eigen::Vector3d y = c.b0 * a_world + st.acc_lp_s0;
+        st.acc_lp_s0 = c.b1 * a_world - c.a1 * y + st.acc_lp_s1;
+        st.acc_lp_s1 = c.b2 * a_world - c.a2 * y;
         st.acc_lp_world = y;
     }
     const double ln = st.acc_lp_world.norm();
@@ -207,10 +222,13 @@ void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
     const double phi = std::atan2(s, v.dot(kUpWorld));
     diag_.tilt_error_rad = phi;
     if (s < 1e-12) return;
-    const double alpha = params_.tilt_tau_s > 0.0 ? std::min(1.0, dt / params_.tilt_tau_s) : 1.0;
+    const double alpha = coef_.alpha_tilt;
     const double angle = alpha * phi;
     diag_.tilt_correction_rad = angle;
-    applyWorldRotation(quatFromAxisAngle(axis / s, angle), dt);
+    // alpha = 1: the rotation taking v onto up is normalize(1 + v.up, v x up), no trigonometry needed.
+    const Eigen::Quaterniond corr = alpha >= 1.0 ? Eigen::Quaterniond(1.0 + v.dot(kUpWorld), axis.x(), axis.y(), axis.z()).normalized()
+                                                 : quatFromAxisAngle(axis / s, angle);
+    applyWorldRotation(corr, axis * (angle / s));
 }
 
 void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
@@ -244,7 +262,7 @@ void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
         st.mag_candidate_dip_rad = dip;
         st.mag_candidate_time_s = 0.0;
     } else {
-        const double kc = lowpassGain(dt, p.mag_current_tau_s);
+        const double kc = coef_.k_mag_current;
         st.mag_norm_lp += kc * (norm - st.mag_norm_lp);
         st.mag_dip_lp_rad += kc * (dip - st.mag_dip_lp_rad);
     }
@@ -252,7 +270,7 @@ void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
     bool disturbed = !have_ref || std::abs(st.mag_norm_lp - st.mag_ref_norm) > p.mag_norm_threshold_rel * st.mag_ref_norm ||
                      std::abs(st.mag_dip_lp_rad - st.mag_ref_dip_rad) > p.mag_dip_threshold_rad;
 
-    const double kr = lowpassGain(dt, p.mag_ref_tau_s);
+    const double kr = coef_.k_mag_ref;
     if (std::abs(st.mag_norm_lp - st.mag_candidate_norm) < p.mag_norm_threshold_rel * st.mag_candidate_norm &&
         std::abs(st.mag_dip_lp_rad - st.mag_candidate_dip_rad) < p.mag_dip_threshold_rad) {
         st.mag_candidate_norm += kr * (st.mag_norm_lp - st.mag_candidate_norm);
@@ -292,7 +310,7 @@ void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
     st.mag_ref_norm += kr * (st.mag_norm_lp - st.mag_ref_norm);
     st.mag_ref_dip_rad += kr * (st.mag_dip_lp_rad - st.mag_ref_dip_rad);
 
-    const double horizontal = std::hypot(m_world.x(), m_world.z());
+    const double horizontal = std::sqrt(m_world.x() * m_world.x() + m_world.z() * m_world.z());
     if (horizontal < p.mag_min_horizontal_rel * norm) {
         ++diag_.mag_rejected;  // field nearly vertical: no heading information
         return;
@@ -333,14 +351,14 @@ void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
     ++ref->score;
     ++diag_.mag_used;
     // Eq. (12): alpha_2 = dt / mag_tau_s, faster (1/n) while the initial heading is being found.
-    double k = p.mag_tau_s > 0.0 ? std::min(1.0, dt / p.mag_tau_s) : 1.0;
+    double k = coef_.k_mag;
     if (st.mag_init_k > 0.0) {
         k = std::max(k, st.mag_init_k);
         st.mag_init_k = st.mag_init_k / (st.mag_init_k + 1.0);
         if (st.mag_init_k < k) st.mag_init_k = 0.0;
     }
     diag_.yaw_correction_rad = k * err;
-    applyWorldRotation(yawRotation(k * err), dt);
+    applyWorldRotation(yawRotation(k * err), Eigen::Vector3d(0.0, k * err, 0.0));
 }
 
 void Fusion::recenterYaw() {

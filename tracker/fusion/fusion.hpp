@@ -173,9 +173,10 @@ private:
     void tiltStep(const Eigen::Vector3d& accel_imu, double dt);
     void restStep(const Eigen::Vector3d& gyro_cal_imu, const Eigen::Vector3d& accel_imu, double dt);
     void magStep(const ImuSample& s, double dt, double gyro_norm);
-    void applyWorldRotation(const Eigen::Quaterniond& corr_world, double dt);  // correction + bias integral
+    // Correction (and its rotation vector, rad) + bias integral.
+    void applyWorldRotation(const Eigen::Quaterniond& corr_world, const Eigen::Vector3d& rotvec_world);
     void rotateWorld(const Eigen::Quaterniond& corr_world);  // world frame turns: q and the accel average
-    void updateAccCoefficients(double dt);
+    void updateCoefficients(double dt);
 
     FusionParams params_;
     calibration::GyroCalibration gyro_cal_;
@@ -183,9 +184,18 @@ private:
     FusionState state_;
     FusionDiagnostics diag_;
     Eigen::Vector3d omega_imu_ = Eigen::Vector3d::Zero();
-    // Butterworth coefficients for the last dt (recomputed when dt changes).
-    double coef_dt_ = -1.0;
-    double b0_ = 0, b1_ = 0, b2_ = 0, a1_ = 0, a2_ = 0;
+    // Coefficients derived from params and dt (VQF's Coefficients), recomputed when dt or the params change.
+    struct Coefficients {
+        double dt = -1.0;                            // s, the sample interval they were computed for
+        double b0 = 0, b1 = 0, b2 = 0, a1 = 0, a2 = 0;  // Butterworth low-pass of the accel average
+        double k_rest_lp = 1.0;    // first-order gains 1 - exp(-dt / tau)
+        double k_rest_bias = 1.0;
+        double k_mag_current = 1.0;
+        double k_mag_ref = 1.0;
+        double k_mag = 1.0;        // alpha_2 of eq. (12)
+        double alpha_tilt = 1.0;   // alpha of eq. (10)
+    };
+    Coefficients coef_;
 };
 
 }  // namespace riftlab::tracker

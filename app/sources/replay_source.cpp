@@ -1,0 +1,73 @@
+#include "app/sources/replay_source.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace riftlab::app {
+
+Expected<std::unique_ptr<ReplaySource>> ReplaySource::open(const std::string& path, const ReplayOptions& options) {
+    auto log = tracker::log::readImuLog(path);
+    if (!log) return log.error();
+    return fromLog(std::move(log.value()), options, path);
+}
+
+Expected<std::unique_ptr<ReplaySource>> ReplaySource::fromLog(tracker::log::ImuLog log, const ReplayOptions& options,
+                                                              std::string path) {
+    if (!(options.speed > 0.0) || !std::isfinite(options.speed)) {
+        return makeError(ErrorCode::kInvalidArgument, "replay: speed must be a positive number");
+    }
+    if (log.records.empty()) return makeError(ErrorCode::kParse, path + ": the log holds no samples to replay");
+    return std::unique_ptr<ReplaySource>(new ReplaySource(std::move(log), options, std::move(path)));
+}
+
+ReplaySource::ReplaySource(tracker::log::ImuLog log, const ReplayOptions& options, std::string path)
+    : log_(std::move(log)), options_(options), path_(std::move(path)) {
+    t_first_ = log_.records.front().sample.t_s;
+    duration_s_ = log_.records.back().sample.t_s - t_first_;
+    std::vector<double> dts;
+    dts.reserve(log_.records.size());
+    for (std::size_t i = 1; i < log_.records.size(); ++i) {
+        dts.push_back(log_.records[i].sample.t_s - log_.records[i - 1].sample.t_s);
+    }
+    if (!dts.empty()) {
+        std::nth_element(dts.begin(), dts.begin() + static_cast<long>(dts.size() / 2), dts.end());
+        median_period_s_ = dts[dts.size() / 2];
+    }
+}
+
+void ReplaySource::read(double now_s, std::vector<tracker::ImuSample>& out) {
+    const double shift = options_.rebase_time ? t_first_ : 0.0;
+    for (;;) {
+        if (next_ >= log_.records.size()) {
+            if (!options_.loop) return;
+            next_ = 0;
+            loop_offset_s_ += duration_s_ + median_period_s_;
+        }
+        const tracker::log::LogRecord& r = log_.records[next_];
+        const double t = r.sample.t_s - shift + loop_offset_s_;
+        if ((t - (options_.rebase_time ? 0.0 : t_first_)) / options_.speed > now_s) return;
+        tracker::ImuSample s = r.sample;
+        s.t_s = t;
+        if (next_ > 0 && median_period_s_ > 0.0) {
+            const double dt = r.sample.t_s - log_.records[next_ - 1].sample.t_s;
+            if (dt > 1.5 * median_period_s_) {
+                stats_.lost_samples += static_cast<std::int64_t>(std::llround(dt / median_period_s_)) - 1;
+            }
+        }
+        out.push_back(s);
+        ++next_;
+        ++stats_.packets;
+        ++stats_.samples;
+    }
+}
+
+std::string ReplaySource::description() const {
+    const double rate_hz = median_period_s_ > 0.0 ? 1.0 / median_period_s_ : 0.0;
+    return "log " + path_ + " (" + std::to_string(log_.records.size()) + " samples, " +
+           std::to_string(static_cast<int>(std::lround(duration_s_))) + " s at " +
+           std::to_string(static_cast<int>(std::lround(rate_hz))) + " Hz" +
+           (options_.speed != 1.0 ? ", speed x" + std::to_string(options_.speed) : std::string()) +
+           (options_.loop ? ", looped" : "") + ")";
+}
+
+}  // namespace riftlab::app

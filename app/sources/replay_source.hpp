@@ -1,0 +1,56 @@
+// ReplaySource: a SampleSource over a recorded log (riftlab CSV or BROAD, read with riftlab_log). Samples are
+// delivered on the caller's clock: read(now_s) returns those with (t_s - t_first) / speed <= now_s. Times are
+// rebased so the first sample is at t_s = 0 (optional). Gaps in the log (an interval above 1.5 times the median
+// sample period) count as lost samples in stats(). Not thread-safe; one consumer.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/sources/sample_source.hpp"
+#include "tracker/expected.hpp"
+#include "tracker/log/imu_log.hpp"
+
+namespace riftlab::app {
+
+struct ReplayOptions {
+    double speed = 1.0;         // replay speed factor (2 = twice as fast), > 0; default 1
+    bool rebase_time = true;    // shift times so the first sample is at 0 s; default true
+    bool loop = false;          // start again at the end (times keep increasing); default false
+};
+
+class ReplaySource final : public SampleSource {
+public:
+    // Reads the whole log. Errors: the reader's (kNotFound, kParse with file:line:column), kInvalidArgument for a
+    // bad option, kParse for a log without samples.
+    static Expected<std::unique_ptr<ReplaySource>> open(const std::string& path, const ReplayOptions& options = {});
+    // Over a log already in memory (tests, the simulator).
+    static Expected<std::unique_ptr<ReplaySource>> fromLog(tracker::log::ImuLog log, const ReplayOptions& options = {},
+                                                          std::string description_path = "(memory)");
+
+    void read(double now_s, std::vector<tracker::ImuSample>& out) override;
+    bool live() const override { return false; }
+    bool finished() const override { return !options_.loop && next_ >= log_.records.size(); }
+    std::string description() const override;
+    SourceStats stats() const override { return stats_; }
+
+    const tracker::log::ImuLog& log() const { return log_; }
+    double durationS() const { return duration_s_; }       // s of samples in the log
+    double medianPeriodS() const { return median_period_s_; }  // s
+
+private:
+    ReplaySource(tracker::log::ImuLog log, const ReplayOptions& options, std::string path);
+
+    tracker::log::ImuLog log_;
+    ReplayOptions options_;
+    std::string path_;
+    double t_first_ = 0.0;
+    double duration_s_ = 0.0;
+    double median_period_s_ = 0.0;
+    double loop_offset_s_ = 0.0;  // added to times after each loop
+    std::size_t next_ = 0;
+    SourceStats stats_;
+};
+
+}  // namespace riftlab::app
