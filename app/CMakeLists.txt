@@ -31,3 +31,7 @@ target_link_libraries(riftlab_app_lib PUBLIC riftlab_platform)
 add_subdirectory(plot)
 target_sources(riftlab_app_lib PRIVATE sources/sim_source.cpp)
 target_link_libraries(riftlab_app_lib PUBLIC riftlab_plot)
+
+# The DK1 over hidapi and the DK1 emulator: --source device|emulator|raw:FILE, riftlab info and record (issue 4).
+target_sources(riftlab_app_lib PRIVATE sources/device_source.cpp)
+target_link_libraries(riftlab_app_lib PUBLIC riftlab_hid_real riftlab_hid_emu)

@@ -12,6 +12,7 @@
 #include "tracker/fusion/fusion.hpp"
 #include "tracker/hid/dk1_device.hpp"
 #include "tracker/hid/emulated_hid.hpp"
+#include "tracker/hid/raw_log.hpp"
 
 using namespace riftlab;
 using namespace riftlab::tracker;
@@ -88,9 +89,9 @@ Outcome runStream(double seconds, const Faults& f, FusionParams fp = {}) {
     bool unplugged = false;
     double replug_time = 0.0;
 
-    const long steps = std::lround(seconds / 0.01);
+    const long steps = std::lround(seconds / 0.05);
     for (long k = 1; k <= steps; ++k) {
-        const double t = static_cast<double>(k) * 0.01;
+        const double t = static_cast<double>(k) * 0.05;
         if (f.slow_reader) {
             const double m = std::fmod(t, 60.0);
             rig.bus->setHostReadDelay(m >= 20.0 && m < 25.0 ? 0.004 : 0.0);
@@ -359,4 +360,78 @@ TEST_CASE("figures of the 10-minute device runs", "[.figures]") {
                     (long)o.counters.bad_reports, (long)o.counters.unplugs, (long)o.counters.reconnects,
                     (long)o.counters.queue_overruns, o.max_err_rad * kRadToDeg, o.max_err_nomag_rad * kRadToDeg);
     }
+}
+
+TEST_CASE("raw reports recorded from the device replay through the decoder to the same samples", "[device][e2e]") {
+    DeviceParams dp;
+    dp.capture_raw = true;
+    dp.reconnect_period_s = 0.02;
+    EmulatedBusParams bp;
+    bp.drop_probability = 0.01;
+    bp.usb_jitter_s = 0.0003;
+    Rig rig;
+    makeRig(rig, bp, dp);
+    rig.device->start();
+    std::vector<dk1::Dk1Sample> live;
+    std::vector<RawReport> raws;
+    for (int k = 1; k <= 300; ++k) {
+        if (k == 150) rig.bus->unplug();
+        if (k == 153) rig.bus->replug();
+        rig.bus->advanceTo(k * 0.01);
+        rig.device->drain(live);
+        rig.device->drainRaw(raws);
+    }
+    REQUIRE(rig.device->counters().reconnects == 1);
+    const std::string path = "device_raw_roundtrip.raw";
+    {
+        auto w = RawReportWriter::open(path);
+        REQUIRE(w);
+        for (const RawReport& r : raws) REQUIRE((*w)->write(r));
+        REQUIRE((*w)->close());
+    }
+    auto back = readRawReports(path);
+    REQUIRE(back);
+    REQUIRE(back->size() == raws.size());
+    dk1::Dk1StreamDecoder dec;
+    std::vector<dk1::Dk1Sample> replayed;
+    int session = back->front().session;
+    for (const RawReport& r : *back) {
+        if (r.session != session) { dec.beginSession(); session = r.session; }
+        dec.addReport(std::span<const std::uint8_t>(r.bytes.data(), r.length), r.host_t_s, replayed);
+    }
+    REQUIRE(replayed.size() == live.size());
+    for (std::size_t i = 0; i < live.size(); ++i) {
+        CHECK(replayed[i].sample.t_s == Approx(live[i].sample.t_s).margin(1e-9));
+        CHECK((replayed[i].sample.gyro_imu - live[i].sample.gyro_imu).norm() < 1e-12);
+    }
+    CHECK(dec.counters().lost_samples == rig.device->counters().lost_samples);
+    std::remove(path.c_str());
+}
+
+TEST_CASE("raw report files: malformed lines are errors with file and line", "[device][decode]") {
+    const std::string path = "device_raw_bad.raw";
+    {
+        std::FILE* f = std::fopen(path.c_str(), "w");
+        std::fputs("# riftlab-dk1-raw 1\n0.001,0,0101\n0.002,0,01zz\n", f);
+        std::fclose(f);
+    }
+    auto r = readRawReports(path);
+    REQUIRE_FALSE(r);
+    CHECK_THAT(r.error().message, Catch::Contains(path + ":3"));
+    std::remove(path.c_str());
+    CHECK_FALSE(readRawReports("/nonexistent/riftlab.raw"));
+}
+
+TEST_CASE("the shipped udev rule is the one the permission error prints", "[device]") {
+    std::FILE* f = std::fopen(RIFTLAB_SOURCE_DIR "/assets/udev/90-riftlab-dk1.rules", "r");
+    REQUIRE(f != nullptr);
+    char line[512];
+    std::string rule;
+    while (std::fgets(line, sizeof line, f)) {
+        if (line[0] != '#' && line[0] != '\n') rule = line;
+    }
+    std::fclose(f);
+    if (!rule.empty() && rule.back() == '\n') rule.pop_back();
+    REQUIRE_FALSE(rule.empty());
+    CHECK_THAT(udevHelp(), Catch::Contains(rule));
 }

@@ -292,6 +292,10 @@ DerivedOptics deriveOptics(const DisplayInfoReport& d) {
     o.v_center_m = d.v_center_um * 1e-6;
     o.lens_separation_m = d.lens_separation_um * 1e-6;
     o.uses_report_distortion = (d.distortion_type & 0x0F) == 2;
+    // K floats that are NaN or infinite (a corrupt report) describe no lens: keep the SDK's DK1 constants instead.
+    for (std::size_t i = 0; i < 4; ++i) {
+        o.uses_report_distortion = o.uses_report_distortion && std::isfinite(d.distortion_k[i]);
+    }
     if (o.uses_report_distortion) {
         o.eye_to_screen_m = 0.5 * (d.eye_to_screen_left_um + d.eye_to_screen_right_um) * 1e-6;
         for (std::size_t i = 0; i < 4; ++i) o.distortion_k[i] = d.distortion_k[i];

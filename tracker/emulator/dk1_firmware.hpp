@@ -22,7 +22,9 @@ struct FirmwareParams {
     double mag_rate_hz = 220.0;              // HMC5983 output rate, Hz; readings repeat between updates; 220
     dk1::RangeReport boot_range{0, 4, 1000, 1300};  // g, deg/s, mgauss at power-on (SDK raises mag to 2500)
     dk1::DisplayInfoReport display{};        // firmware defaults (type 1, 1280x800, 149760 x 93600 um, ...)
-    dk1::CalibrationReport calibration{};    // factory calibration answered by report 3 (already applied)
+    // Factory calibration answered by report 3 (applied by the firmware before packing, so only reported): small
+    // plausible offsets (counts of 1e-4 SI) and identity matrices, at 25 C.
+    dk1::CalibrationReport calibration{0, {150, -80, 40}, {12, -7, 3}, {}, {}, 2500};
 };
 
 struct FirmwareCounters {

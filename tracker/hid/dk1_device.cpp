@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -76,7 +77,7 @@ std::string udevHelp() {
     return "riftlab needs read/write access to the DK1's hidraw node. Install the udev rule shipped in "
            "assets/udev/90-riftlab-dk1.rules:\n"
            "    SUBSYSTEM==\"hidraw\", ATTRS{idVendor}==\"2833\", ATTRS{idProduct}==\"0001\", MODE=\"0660\", "
-           "TAG+=\"uaccess\"\n"
+           "GROUP=\"plugdev\", TAG+=\"uaccess\"\n"
            "with:\n"
            "    sudo cp assets/udev/90-riftlab-dk1.rules /etc/udev/rules.d/\n"
            "    sudo udevadm control --reload-rules && sudo udevadm trigger\n"
@@ -283,6 +284,7 @@ void Dk1Device::run() {
             }
             dev_ = dev;
             decoder_.beginSession();
+            ++session_;
             flush = true;
             state_ = LinkState::kConnected;
             {
@@ -319,7 +321,7 @@ void Dk1Device::run() {
                 RawReport raw;
                 raw.host_t_s = now;
                 raw.length = static_cast<std::uint8_t>(n);
-                raw.session = static_cast<int>(decoder_.counters().sessions);
+                raw.session = session_;
                 std::memcpy(raw.bytes.data(), buf.data(), static_cast<std::size_t>(n));
                 raw_queue_.push(raw);
             }

@@ -125,6 +125,7 @@ private:
     DeviceInfo info_;
     hid_device* dev_ = nullptr;
     std::uint16_t command_id_ = 0;
+    int session_ = 0;  // connection number (raw capture), reader thread only
     double epoch_s_ = 0.0;
 
     dk1::Dk1StreamDecoder decoder_;   // reader thread only

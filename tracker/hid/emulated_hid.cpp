@@ -274,14 +274,18 @@ int EmulatedBus::readTimeout(hid_device* dev, unsigned char* data, std::size_t l
     }
 }
 
-int EmulatedBus::sendFeature(hid_device* dev, const unsigned char* data, std::size_t length) {
-    Lock lock(m_);
-    if (!live(dev)) return -1;
+EmulatedBus::Handle* EmulatedBus::controlTransfer(hid_device* dev) {
+    if (!live(dev)) return nullptr;
     // Control transfers always complete: they may run past the driven limit (the test thread opens the device).
     now_s_ = std::max(now_s_, params_.real_time ? realNow() : now_s_) + params_.feature_latency_s;
     limit_s_ = std::max(limit_s_, now_s_);
     processUntil(now_s_);
-    Handle* h = live(dev);
+    return live(dev);
+}
+
+int EmulatedBus::sendFeature(hid_device* dev, const unsigned char* data, std::size_t length) {
+    Lock lock(m_);
+    Handle* h = controlTransfer(dev);
     if (!h) return -1;
     ++counters_.feature_sets;
     if (firmware_.setFeature(std::span<const std::uint8_t>(data, length)) < 0) {
@@ -293,11 +297,7 @@ int EmulatedBus::sendFeature(hid_device* dev, const unsigned char* data, std::si
 
 int EmulatedBus::getFeature(hid_device* dev, unsigned char* data, std::size_t length) {
     Lock lock(m_);
-    if (!live(dev)) return -1;
-    now_s_ = std::max(now_s_, params_.real_time ? realNow() : now_s_) + params_.feature_latency_s;
-    limit_s_ = std::max(limit_s_, now_s_);
-    processUntil(now_s_);
-    Handle* h = live(dev);
+    Handle* h = controlTransfer(dev);
     if (!h) return -1;
     ++counters_.feature_gets;
     const int n = firmware_.getFeature(std::span<std::uint8_t>(data, length));

@@ -106,6 +106,7 @@ private:
     bool advanceClock(Lock& lock, double target);  // moves time toward target (may block); false when woken
     void sleepLocked(Lock& lock, double dt);
     Handle* live(hid_device* dev);
+    Handle* controlTransfer(hid_device* dev);  // a GET/SET_FEATURE's time on the bus; nullptr when unplugged
 
     EmulatedBusParams params_;
     std::unique_ptr<sim::SampleGenerator> generator_;

@@ -1,0 +1,132 @@
+#include "app/sources/device_source.hpp"
+
+#include <cmath>
+
+#include "tracker/hid/hid_api_real.hpp"
+#include "tracker/hid/raw_log.hpp"
+#include "tracker/sim/head_motion.hpp"
+#include "tracker/sim/imu_model.hpp"
+
+namespace riftlab::app {
+
+using tracker::hid::Dk1Device;
+
+Expected<std::unique_ptr<DeviceSource>> DeviceSource::openDevice(const tracker::hid::DeviceParams& params) {
+    auto dev = Dk1Device::open(tracker::hid::realHidApi(), params);
+    if (!dev) return dev.error();
+    std::unique_ptr<DeviceSource> s(new DeviceSource());
+    s->device_ = std::move(*dev);
+    s->device_->start();
+    return s;
+}
+
+Expected<std::unique_ptr<DeviceSource>> DeviceSource::openEmulator(
+    std::unique_ptr<tracker::sim::SampleGenerator> generator, bool realtime,
+    const tracker::hid::DeviceParams& params, const tracker::hid::EmulatedBusParams& bus_params) {
+    if (!generator) return makeError(ErrorCode::kInvalidArgument, "the DK1 emulator needs a sample generator");
+    if (std::abs(generator->periodS() - 1e-3) > 1e-9) {
+        return makeError(ErrorCode::kInvalidArgument, "the DK1 emulator runs at 1 kHz; the generator's period is " +
+                                                          std::to_string(generator->periodS()) + " s");
+    }
+    std::unique_ptr<DeviceSource> s(new DeviceSource());
+    tracker::hid::EmulatedBusParams bp = bus_params;
+    bp.real_time = realtime;
+    s->bus_ = std::make_unique<tracker::hid::EmulatedBus>(std::move(generator), bp);
+    tracker::hid::EmulatedBus::install(s->bus_.get());
+    tracker::hid::DeviceParams dp = params;
+    dp.host_epoch_s = 0.0;  // emulated time 0 = the generator's t = 0
+    auto dev = Dk1Device::open(tracker::hid::emulatedHidApi(), dp);
+    if (!dev) {
+        tracker::hid::EmulatedBus::install(nullptr);
+        return dev.error();
+    }
+    s->device_ = std::move(*dev);
+    s->live_ = realtime;
+    s->device_->start();
+    return s;
+}
+
+Expected<std::unique_ptr<DeviceSource>> DeviceSource::openEmulatorScenario(
+    const std::string& scenario, double seconds, std::uint64_t seed, bool realtime,
+    const tracker::hid::DeviceParams& params, const tracker::hid::EmulatedBusParams& bus) {
+    auto motion = tracker::sim::makeScenario(scenario, seconds, seed);
+    if (!motion) return motion.error();
+    auto imu = std::make_unique<tracker::sim::SimulatedImu>(std::move(*motion), tracker::sim::ImuModelParams{}, seed);
+    return openEmulator(std::move(imu), realtime, params, bus);
+}
+
+DeviceSource::~DeviceSource() {
+    if (device_) device_->stop();
+    device_.reset();
+    if (bus_) tracker::hid::EmulatedBus::install(nullptr);
+}
+
+void DeviceSource::readDetailed(double now_s, std::vector<tracker::dk1::Dk1Sample>& out) {
+    if (bus_ && !live_ && std::isfinite(now_s)) bus_->advanceTo(now_s);
+    device_->drain(out);
+}
+
+void DeviceSource::read(double now_s, std::vector<tracker::ImuSample>& out) {
+    scratch_.clear();
+    readDetailed(now_s, scratch_);
+    for (const auto& s : scratch_) out.push_back(s.sample);
+}
+
+std::string DeviceSource::description() const {
+    const auto& i = device_->info();
+    if (bus_) {
+        return std::string("DK1 emulator (") + (live_ ? "real time" : "stepped") + ", serial " + i.serial +
+               ") through the emulated hidapi";
+    }
+    return "Oculus Rift DK1 " + i.serial + " at " + i.path + " (" + std::to_string(device_->params().report_rate_hz) +
+           " Hz reports)";
+}
+
+SourceStats DeviceSource::stats() const {
+    const auto c = device_->counters();
+    SourceStats s;
+    s.packets = c.packets;
+    s.samples = c.samples;
+    s.lost_samples = c.lost_samples;
+    s.queue_overruns = c.queue_overruns;
+    s.reconnects = c.reconnects;
+    s.connected = device_->state() == tracker::hid::LinkState::kConnected;
+    return s;
+}
+
+Expected<std::unique_ptr<RawReplaySource>> RawReplaySource::open(const std::string& path) {
+    auto reports = tracker::hid::readRawReports(path);
+    if (!reports) return reports.error();
+    std::unique_ptr<RawReplaySource> s(new RawReplaySource());
+    s->path_ = path;
+    tracker::dk1::Dk1StreamDecoder dec;
+    int session = reports->empty() ? 0 : reports->front().session;
+    for (const auto& r : *reports) {
+        if (r.session != session) {
+            dec.beginSession();
+            session = r.session;
+        }
+        dec.addReport(std::span<const std::uint8_t>(r.bytes.data(), r.length), r.host_t_s, s->samples_);
+    }
+    s->counters_ = dec.counters();
+    s->stats_.packets = static_cast<std::int64_t>(reports->size());
+    s->stats_.lost_samples = dec.counters().lost_samples;
+    s->stats_.reconnects = std::max<std::int64_t>(0, dec.counters().sessions - 1);
+    if (s->samples_.empty()) return makeError(ErrorCode::kParse, path + ": no sensor samples in the raw reports");
+    return s;
+}
+
+void RawReplaySource::read(double now_s, std::vector<tracker::ImuSample>& out) {
+    while (next_ < samples_.size() && samples_[next_].arrival_host_s <= now_s) {
+        out.push_back(samples_[next_].sample);
+        ++next_;
+        ++stats_.samples;
+    }
+}
+
+std::string RawReplaySource::description() const {
+    return "raw DK1 reports from " + path_ + " (" + std::to_string(stats_.packets) + " reports, " +
+           std::to_string(samples_.size()) + " samples)";
+}
+
+}  // namespace riftlab::app
