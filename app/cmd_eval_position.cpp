@@ -100,7 +100,8 @@ void addEvalPositionCommand(CLI::App& evalcmd, CommandContext& ctx) {
             plot::PlotOptions po;
             po.title = "Position error (" + r.name + ")";
             po.x_label = "time [s]";
-            po.y_label = "position error [m], log scale";
+            po.y_label = "error [m] (log)";
+            po.legend_bottom = true;
             po.log_y = true;
             po.y_min = 1e-3;
             po.y_max = std::max(1.0, std::pow(10.0, std::ceil(std::log10(std::max(1e-3, r.double_integration_error_m)))));

@@ -49,6 +49,8 @@ void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
         bool no_files = false;
         std::string out = "eval-prediction";
         double plot_window_s = 3.0;
+        double skip_start_s = 0.5;
+        double rest_speed_rad_s = 0.05;
     };
     auto o = std::make_shared<Opts>();
     CLI::App* sub = evalcmd.add_subcommand(
@@ -63,6 +65,10 @@ void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
         ->capture_default_str();
     sub->add_flag("--no-files", o->no_files, "Write no CSV/PNG files");
     sub->add_option("--plot-window-s", o->plot_window_s, "Length of the Fig. 9 window, s")->capture_default_str();
+    sub->add_option("--skip-start-s", o->skip_start_s, "Leave the first seconds (filter start-up) unscored")
+        ->capture_default_str()->check(CLI::NonNegativeNumber);
+    sub->add_option("--rest-speed", o->rest_speed_rad_s, "Still below this |omega| (rest jitter), rad/s")
+        ->capture_default_str()->check(CLI::PositiveNumber);
     sub->callback([o, &ctx] {
         std::vector<eval::PredictorConfig> configs;
         for (const std::string& n : o->predictors) {
@@ -88,6 +94,8 @@ void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
             ep.horizons_s.push_back(h * 1e-3);
         }
         ep.movement_only = o->movement_only;
+        ep.skip_start_s = o->skip_start_s;
+        ep.rest_speed_rad_s = o->rest_speed_rad_s;
 
         std::vector<eval::OrientationTrack> tracks;
         for (const std::string& f : o->files) {

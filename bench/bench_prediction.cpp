@@ -2,6 +2,7 @@
 // 10-minute 1 kHz simulated log: the filter once, then each predictor alone and all four together at the default
 // horizons (20, 40, 60, 100 ms). Ends with eval_prediction_10min_s=<seconds for all four>.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -16,6 +17,12 @@ namespace riftlab::bench {
 namespace {
 double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+// CPU time of this (single-threaded) process, s: what the run costs on an idle core, whatever the machine's load.
+double cpuNow() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 }  // namespace
 
@@ -53,17 +60,21 @@ int benchPrediction(const std::vector<std::string>& args) {
 
     const eval::PredictionEvalParams ep;  // horizons 20, 40, 60, 100 ms
     const auto all = eval::defaultPredictorSet();
-    std::vector<double> per(all.size(), 1e30);
-    double both = 1e30;
+    std::vector<double> per(all.size(), 1e30), per_cpu(all.size(), 1e30);
+    double both = 1e30, both_cpu = 1e30;
     for (int r = 0; r < repeats; ++r) {
         for (std::size_t k = 0; k < all.size(); ++k) {
             t0 = std::chrono::steady_clock::now();
+            const double c0 = cpuNow();
             const auto res = eval::evaluatePrediction({&track}, {all[k]}, ep);
+            per_cpu[k] = std::min(per_cpu[k], cpuNow() - c0);
             per[k] = std::min(per[k], secondsSince(t0));
             if (res.empty()) return 1;
         }
         t0 = std::chrono::steady_clock::now();
+        const double c0 = cpuNow();
         const auto res = eval::evaluatePrediction({&track}, all, ep);
+        both_cpu = std::min(both_cpu, cpuNow() - c0);
         both = std::min(both, secondsSince(t0));
         if (r == 0) {
             for (const auto& x : res) {
@@ -72,15 +83,19 @@ int benchPrediction(const std::vector<std::string>& args) {
             }
         }
     }
-    std::printf("best of %d runs, 4 horizons each:\n", repeats);
+    std::printf("best of %d runs, 4 horizons each (wall clock; CPU time of the process in brackets):\n", repeats);
     for (std::size_t k = 0; k < all.size(); ++k) {
-        std::printf("  %-12s %.3f s  %.0f ns/sample (%.0f ns per sample and horizon)\n", all[k].name.c_str(), per[k],
-                    per[k] / static_cast<double>(n) * 1e9, per[k] / static_cast<double>(n) / 4.0 * 1e9);
+        std::printf("  %-12s %.3f s [%.3f s]  %.0f ns/sample [%.0f]\n", all[k].name.c_str(), per[k], per_cpu[k],
+                    per[k] / static_cast<double>(n) * 1e9, per_cpu[k] / static_cast<double>(n) * 1e9);
     }
-    std::printf("  all four     %.3f s  %.0f ns/sample\n", both, both / static_cast<double>(n) * 1e9);
+    std::printf("  all four     %.3f s [%.3f s]  %.0f ns/sample [%.0f]\n", both, both_cpu,
+                both / static_cast<double>(n) * 1e9, both_cpu / static_cast<double>(n) * 1e9);
     for (std::size_t k = 0; k < all.size(); ++k) {
         std::printf("eval_prediction_%s_ns_per_sample=%.1f\n", all[k].name.c_str(), per[k] / static_cast<double>(n) * 1e9);
+        std::printf("eval_prediction_%s_cpu_ns_per_sample=%.1f\n", all[k].name.c_str(),
+                    per_cpu[k] / static_cast<double>(n) * 1e9);
     }
+    std::printf("eval_prediction_10min_cpu_s=%.4f\n", both_cpu * 600.0 / seconds);
     std::printf("filter_once_10min_s=%.4f\n", filter_s * 600.0 / seconds);
     std::printf("eval_prediction_10min_s=%.4f\n", both * 600.0 / seconds);
     return 0;

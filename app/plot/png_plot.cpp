@@ -168,12 +168,14 @@ Expected<void> writeLinePlot(const std::string& path, const std::vector<Series>&
     }
 
     // Title, axis labels (y label above the axis, horizontal), legend at the top right inside the plot.
-    c.text((o.width_px - Canvas::textWidth(o.title, 3)) / 2.0, 8, o.title, black, 3);
+    const int title_scale = Canvas::textWidth(o.title, 3) > o.width_px - 20 ? 2 : 3;  // long titles: smaller
+    c.text((o.width_px - Canvas::textWidth(o.title, title_scale)) / 2.0, 8, o.title, black, title_scale);
     c.text(left + (pw - Canvas::textWidth(o.x_label, 2)) / 2.0, top + ph + 38, o.x_label, grey, 2);
     c.text(10, top - 22, o.y_label, grey, 2);
     int lw = 0;
     for (const Series& s : series) lw = std::max(lw, Canvas::textWidth(s.label, 2));
-    const int lx = left + pw - lw - 60, ly = top + 12;
+    const int lx = left + pw - lw - 60;
+    const int ly = o.legend_bottom ? top + ph - 22 * static_cast<int>(series.size()) - 10 : top + 12;
     c.rect(lx - 8, ly - 8, left + pw - 10, ly + 22 * static_cast<int>(series.size()) + 2, {250, 250, 250});
     for (std::size_t k = 0; k < series.size(); ++k) {
         const int y = ly + 22 * static_cast<int>(k);

@@ -5,7 +5,6 @@
 #include <cstring>
 
 #include "tests/support/matchers.hpp"
-#include "tracker/fusion/fusion.hpp"
 #include "tracker/math.hpp"
 #include "tracker/sim/imu_model.hpp"
 #include "tracker/units.hpp"
@@ -75,14 +74,11 @@ TEST_CASE("ideal sensors: the gyro integrates to the truth, the accelerometer re
     p.errors_enabled = false;
     p.quantize = false;
     SimulatedImu imu(*makeScenario("look_around", 5.0, 11), p, 11);
-    FusionParams gyro_only;  // pure gyro integration: the corrections would pull toward the (ideal) sensors
-    gyro_only.tilt_enabled = false;
-    gyro_only.mag_enabled = false;
-    gyro_only.rest_bias_enabled = false;
-    gyro_only.motion_bias_enabled = false;
-    Fusion f(gyro_only);
-    for (int i = 0; i < 5000; ++i) f.update(imu.next());
-    CHECK_THAT(f.worldFromImu(), IsNearRotation(imu.truth().world_from_head, 1e-6));
+    // Integrating each sample's rate over its interval (paper eq. 2) reproduces the truth: the simulated gyro is
+    // the mean rate of the interval.
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    for (int i = 0; i < 5000; ++i) q = (q * quatFromRotationVector(imu.next().gyro_imu * 1e-3)).normalized();
+    CHECK_THAT(q, IsNearRotation(imu.truth().world_from_head, 1e-7));  // rounding over 5000 steps
 
     SimulatedImu still(*makeScenario("rest", 1.0, 1), p, 1);
     const ImuSample s = still.next();

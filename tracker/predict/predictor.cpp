@@ -118,6 +118,7 @@ void Predictor::reset() {
     t_last_ = 0.0;
     omega_.setZero();
     alpha_.setZero();
+    jerk_.setZero();
     raw_omega_.setZero();
     speed_ = 0.0;
     adaptive_dt_s_ = 0.0;
@@ -133,9 +134,11 @@ void Predictor::rebuildAdaptive(double dt_s) {
     const int na = samples(ap.accel_window_s, ap.accel_order + 1);
     auto v = makeFir(nv, std::min(ap.velocity_order, nv - 1), 0);
     auto a = makeFir(na, std::min(ap.accel_order, na - 1), 1);
-    if (v && a) {
+    auto j = makeFir(na, std::min(ap.accel_order, na - 1), std::min(2, std::min(ap.accel_order, na - 1)));
+    if (v && a && j) {
         avel_ = std::move(*v);
         aacc_ = std::move(*a);
+        ajerk_ = std::move(*j);
         adaptive_dt_s_ = dt_s;
     }
 }
@@ -195,9 +198,24 @@ void Predictor::addSample(double t_s, const Eigen::Vector3d& omega_head) {
             else omega_ = omega_head;
             if (adaptive_dt_s_ > 0.0 && count_ >= aacc_.n) {
                 const double dta = periodOver(aacc_.n);
-                alpha_ = dta > 0.0 ? Eigen::Vector3d(apply(aacc_) / dta) : Eigen::Vector3d::Zero();
+                jerk_.setZero();
+                if (params_.adaptive.jerk_gain != 0.0 && dta > 0.0 && params_.adaptive.accel_order >= 2 &&
+                    ajerk_.n == aacc_.n) {
+                    // Both derivatives of the same fit in one pass over the window.
+                    const Eigen::Vector3d* w = &ring_[static_cast<std::size_t>(pos_ + kMaxWindow - aacc_.n)];
+                    Eigen::Vector3d sa = Eigen::Vector3d::Zero(), sj = Eigen::Vector3d::Zero();
+                    for (int i = 0; i < aacc_.n; ++i) {
+                        sa += aacc_.c[static_cast<std::size_t>(i)] * w[i];
+                        sj += ajerk_.c[static_cast<std::size_t>(i)] * w[i];
+                    }
+                    alpha_ = sa / dta;
+                    jerk_ = sj / (dta * dta);
+                } else {
+                    alpha_ = dta > 0.0 ? Eigen::Vector3d(apply(aacc_) / dta) : Eigen::Vector3d::Zero();
+                }
             } else {
                 alpha_.setZero();
+                jerk_.setZero();
             }
             break;
         }
@@ -231,7 +249,8 @@ Eigen::Vector3d Predictor::predictedRotation(double horizon_s) const {
             return constantAccelerationRotation(omega_, params_.accel_scale * alpha_, h);
         case PredictorKind::kAdaptive: {
             const auto& ap = params_.adaptive;
-            const Eigen::Vector3d a = ap.accel_gain * alpha_;
+            const double ramp = horizonFraction(speed_, ap.gain_full_speed_rad_s, 0.0);
+            const Eigen::Vector3d a = (ap.accel_gain * ramp) * alpha_;
             const double speed = speed_;
             if (speed < 1e-9) return a * (0.5 * h * h);
             // Split alpha along omega (speeding up / slowing down, where reversals happen) and across it (the
@@ -241,7 +260,9 @@ Eigen::Vector3d Predictor::predictedRotation(double horizon_s) const {
             const Eigen::Vector3d a_perp = a - a_par * u;
             const double along = axisDisplacement(speed, a_par, ap.accel_decay_s, h, ap.stop_at_reversal);
             const double across = axisDisplacement(0.0, 1.0, ap.accel_decay_s, h, false);
-            return u * along + a_perp * across;
+            Eigen::Vector3d rv = u * along + a_perp * across;
+            if (ap.jerk_gain != 0.0) rv += (ap.jerk_gain * ramp * h * h * h / 6.0) * jerk_;
+            return rv;
         }
     }
     return Eigen::Vector3d::Zero();

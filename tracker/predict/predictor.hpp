@@ -26,7 +26,9 @@ enum class PredictorKind {
 const char* predictorName(PredictorKind kind);
 std::optional<PredictorKind> predictorFromName(std::string_view name);
 
-// Parameters of predictor (4). Windows are in seconds, so one parameter set works at 1 kHz (DK1) and 285.7 Hz
+// Parameters of predictor (4): omega nearly raw, alpha and jerk from a 30 ms cubic Savitzky-Golay fit, the
+// extrapolation omega(s) = omega + g_a alpha tau (1 - e^(-s/tau)) + g_j jerk s^2 / 2, horizon shortened when slow.
+// Windows are in seconds, so one parameter set works at 1 kHz (DK1) and 285.7 Hz
 // (BROAD); the number of samples is rounded from window / sample period.
 struct AdaptivePredictorParams {
     double velocity_window_s = 0.0035;      // s, SG window for omega (order velocity_order): nearly raw. Default 3.5 ms
@@ -34,9 +36,13 @@ struct AdaptivePredictorParams {
     double accel_window_s = 0.030;          // s, SG window for alpha: a long cubic fit (low lag, low noise). 30 ms
     int accel_order = 3;                    // polynomial order of the alpha fit. Default 3
     double accel_gain = 0.8;                // scale on the alpha term (BROAD: 0.8 beats 1.0 and 0.5). Default 0.8
-    double accel_decay_s = 1.0;             // s, time constant of the decay of alpha over the horizon. Default 1
+    double accel_decay_s = 0.2;             // s, time constant of the decay of alpha over the horizon. Default 0.2
     bool stop_at_reversal = false;          // decelerating: the extrapolated speed stops at zero. Default off
     double jitter_speed_rad_s = 0.35;       // rad/s, below this the horizon shrinks (smoothstep). Default 0.35
+    double jerk_gain = 0.4;                 // scale on the jerk term j h^3 / 6 (j from the alpha fit, order >= 2).
+                                            // Default 0.4 (BROAD fast files: p99 7.4 -> 6.0 deg at 40 ms)
+    double gain_full_speed_rad_s = 0.0;     // rad/s, alpha and jerk terms ramp in (smoothstep) up to this speed;
+                                            // 0 = always full. Default 0
 };
 
 struct PredictionParams {
@@ -104,7 +110,7 @@ private:
     PredictionParams params_;
     PredictorDiagnostics diag_;
     Fir vel_, acc_;            // methods 2 and 3 (sample windows)
-    Fir avel_, aacc_;          // method 4 (built from the measured sample period)
+    Fir avel_, aacc_, ajerk_;  // method 4 (built from the measured sample period)
     double adaptive_dt_s_ = 0; // period the adaptive FIRs were built for
     // History of omega, stored twice (at i and i + kMaxWindow) so the newest n samples are contiguous.
     std::array<Eigen::Vector3d, 2 * kMaxWindow> ring_{};
@@ -114,6 +120,7 @@ private:
     double t_last_ = 0.0;
     Eigen::Vector3d omega_ = Eigen::Vector3d::Zero();
     Eigen::Vector3d alpha_ = Eigen::Vector3d::Zero();
+    Eigen::Vector3d jerk_ = Eigen::Vector3d::Zero();  // rad/s^3, method 4 with jerk_gain
     Eigen::Vector3d raw_omega_ = Eigen::Vector3d::Zero();
     double speed_ = 0.0;  // |omega_|
 };
