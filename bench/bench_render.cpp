@@ -5,6 +5,7 @@
 // (default: the number of CPUs).
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +23,14 @@ namespace riftlab::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// CPU time of the whole process (all llvmpipe threads), ms: on a shared machine, wall time depends on the load;
+// this does not, and CPU / thread count approximates the wall time on idle cores.
+double processCpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
@@ -105,7 +114,7 @@ int benchRender(const std::vector<std::string>& args) {
     };
     const render::FrameTimingParams timing_params;
 
-    std::vector<double> eye_l, eye_r, dist, dist_tw, frame, frame_tw;
+    std::vector<double> eye_l, eye_r, dist, dist_tw, frame, frame_tw, frame_cpu;
     const int warmup = 5;
     for (int k = -warmup; k < frames; ++k) {
         const double vsync = (k + warmup) * timing_params.vsync_period_s;
@@ -138,9 +147,11 @@ int benchRender(const std::vector<std::string>& args) {
         p.timewarp_enabled = false;
         (void)r.setParams(p);
         t0 = Clock::now();
+        const double c0 = processCpuMs();
         r.renderFrame(poseAt, timing, fbo);
         glFinish();
         const double f = msSince(t0);
+        const double fc = processCpuMs() - c0;
         p.timewarp_enabled = true;
         p.timewarp_per_scanline = true;
         (void)r.setParams(p);
@@ -154,6 +165,7 @@ int benchRender(const std::vector<std::string>& args) {
         dist.push_back(d);
         dist_tw.push_back(dtw);
         frame.push_back(f);
+        frame_cpu.push_back(fc);
         frame_tw.push_back(ftw);
     }
     // Read-back (headless only; a window swaps instead), for scale.
@@ -170,12 +182,15 @@ int benchRender(const std::vector<std::string>& args) {
     std::printf("  full frame               %7.2f  %7.2f   (budget 16.67 at 60 Hz: %s)\n", m_frame,
                 percentile(frame, 0.9), m_frame < 1000.0 / 60.0 ? "met" : "NOT met");
     std::printf("  full frame + timewarp    %7.2f  %7.2f\n", m_frame_tw, percentile(frame_tw, 0.9));
+    std::printf("  full frame, CPU time     %7.2f  %7.2f   (all threads; the load-independent cost)\n",
+                median(frame_cpu), percentile(frame_cpu, 0.9));
     std::printf("  read-back %dx%d          %7.2f (once; not part of the frame)\n", img.width, img.height, readback);
     std::printf("render_scene_left_ms_median=%.3f\n", median(eye_l));
     std::printf("render_scene_right_ms_median=%.3f\n", median(eye_r));
     std::printf("render_distortion_ms_median=%.3f\n", median(dist));
     std::printf("render_timewarp_extra_ms=%.3f\n", median(dist_tw) - median(dist));
     std::printf("render_frame_timewarp_ms_median=%.3f\n", m_frame_tw);
+    std::printf("render_frame_cpu_ms_median=%.3f\n", median(frame_cpu));
     std::printf("render_frame_ms_median=%.3f\n", m_frame);
     return 0;
 }

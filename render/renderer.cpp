@@ -21,7 +21,7 @@ Expected<std::unique_ptr<StereoRenderer>> StereoRenderer::create(const RenderCon
     r->distortion_ = std::move(*distortion);
     const GlProgram& p = r->distortion_;
     r->loc_ = {uniformLocation(p, "u_eye_buffer"),
-               uniformLocation(p, "u_lens_center"), uniformLocation(p, "u_screen_center"),
+               uniformLocation(p, "u_lens_center"),
                uniformLocation(p, "u_scale"), uniformLocation(p, "u_scale_in"), uniformLocation(p, "u_k"),
                uniformLocation(p, "u_chroma"), uniformLocation(p, "u_viewport"), uniformLocation(p, "u_projection"),
                uniformLocation(p, "u_timewarp"), uniformLocation(p, "u_warp_start"), uniformLocation(p, "u_warp_end")};
@@ -84,27 +84,33 @@ Expected<void> StereoRenderer::setOutputSize(int width_px, int height_px) {
 Expected<void> StereoRenderer::rebuildEyeBuffer() {
     const glm::ivec2 size =
         render::eyeBufferSize(params_, derived_, config_.output_width_px, config_.output_height_px);
-    if (size.x == eye_buffer_.width && size.y == eye_buffer_.height && eye_buffer_.framebuffer) return {};
-    auto target = makeRenderTarget(size.x, size.y, true);
-    if (!target) return target.error();
-    eye_buffer_ = std::move(*target);
+    const int half = (size.x + 1) / 2;
+    if (half == eye_buffer_[0].width && size.y == eye_buffer_[0].height && eye_buffer_[0].framebuffer) return {};
+    for (RenderTarget& buffer : eye_buffer_) {
+        auto target = makeRenderTarget(half, size.y, true);
+        if (!target) return target.error();
+        buffer = std::move(*target);
+        // Sampling past the buffer gives black: the lens area's edge and what timewarp uncovers.
+        const float black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+        glBindTexture(GL_TEXTURE_2D, buffer.color.id());
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
+        glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, black);
+        glBindTexture(GL_TEXTURE_2D, 0);
+    }
     return {};
 }
 
 void StereoRenderer::renderEye(Eye eye, const HeadPose& pose) {
     const EyeSetup setup = eyeSetup(params_, derived_, eye);
-    const int half = eye_buffer_.width / 2;
-    const int x0 = eye == Eye::kLeft ? 0 : half;
-    const int w = eye == Eye::kLeft ? half : eye_buffer_.width - half;
-    glBindFramebuffer(GL_FRAMEBUFFER, eye_buffer_.framebuffer.id());
-    glViewport(x0, 0, w, eye_buffer_.height);
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(x0, 0, w, eye_buffer_.height);
+    const RenderTarget& buffer = eye_buffer_[static_cast<int>(eye)];
+    glBindFramebuffer(GL_FRAMEBUFFER, buffer.framebuffer.id());
+    glViewport(0, 0, buffer.width, buffer.height);
+    glDisable(GL_SCISSOR_TEST);
     const glm::vec3 c = scene_->description().clear_color;
     glClearColor(c.r, c.g, c.b, 1.0f);
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glDisable(GL_SCISSOR_TEST);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);
@@ -122,12 +128,10 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
     glDisable(GL_BLEND);
     glDisable(GL_CULL_FACE);
     glDisable(GL_SCISSOR_TEST);
-    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+    // No clear: the two eye meshes cover the whole output.
 
     glUseProgram(distortion_.id());
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, eye_buffer_.color.id());
     glUniform1i(loc_.eye_buffer, 0);
     glBindVertexArray(quad_vao_.id());
     const bool warp = warp_start != nullptr && warp_end != nullptr;
@@ -136,7 +140,7 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
         const EyeSetup setup = eyeSetup(params_, derived_, eye);
         const DistortionUniforms u = distortionUniforms(params_, derived_, eye);
         glUniform2fv(loc_.lens_center, 1, glm::value_ptr(u.lens_center));
-        glUniform2fv(loc_.screen_center, 1, glm::value_ptr(u.screen_center));
+        glBindTexture(GL_TEXTURE_2D, eye_buffer_[e].color.id());
         glUniform2fv(loc_.scale, 1, glm::value_ptr(u.scale));
         glUniform2fv(loc_.scale_in, 1, glm::value_ptr(u.scale_in));
         glUniform4fv(loc_.k, 1, glm::value_ptr(u.k));

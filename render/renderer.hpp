@@ -47,7 +47,8 @@ public:
     const DerivedOptics& derived() const { return derived_; }
     const RenderConfig& config() const { return config_; }
     const Scene& scene() const { return *scene_; }
-    glm::ivec2 eyeBufferSize() const { return {eye_buffer_.width, eye_buffer_.height}; }
+    // Both eye buffers side by side (each eye has its own buffer of half this width).
+    glm::ivec2 eyeBufferSize() const { return {eye_buffer_[0].width + eye_buffer_[1].width, eye_buffer_[0].height}; }
 
     // A whole frame: for each eye asks `poses` for eye_mid_s and draws the scene; then, with timewarp on, asks again
     // for the first and last scan line (or eye_mid_s when not per scan line) and distorts into target_framebuffer,
@@ -70,7 +71,7 @@ private:
     StereoParams params_;
     DerivedOptics derived_;
     std::unique_ptr<Scene> scene_;
-    RenderTarget eye_buffer_;
+    std::array<RenderTarget, 2> eye_buffer_;  // [left, right], black border
     GlProgram distortion_;
     GlVertexArray quad_vao_;
     GlBuffer quad_vbo_;
@@ -79,7 +80,7 @@ private:
     static constexpr int kMeshColumns = 40;  // distortion mesh cells per eye
     static constexpr int kMeshRows = 50;
     struct DistortionLocations {
-        GLint eye_buffer = -1, lens_center = -1, screen_center = -1, scale = -1, scale_in = -1,
+        GLint eye_buffer = -1, lens_center = -1, scale = -1, scale_in = -1,
               k = -1, chroma = -1, viewport = -1, projection = -1, timewarp = -1, warp_start = -1, warp_end = -1;
     } loc_;
 };

@@ -1,21 +1,14 @@
 #version 330 core
-// Distortion pass, per fragment: three samples of the eye buffer at the mesh-interpolated points, black outside
-// the lens area (distorted point beyond the eye's buffer: ScreenCenter +- (0.25, 0.5)) and where timewarp looks
-// past the rendered eye buffer. llvmpipe is CPU-bound, so all the per-point math lives in distortion.vert.
+// Distortion pass, per fragment: three samples of the eye's buffer at the mesh-interpolated points (distortion.vert
+// does all the per-point math: llvmpipe is CPU-bound). The buffer's black border (GL_CLAMP_TO_BORDER) blacks out
+// everything beyond the lens area and whatever timewarp uncovers, with no per-fragment tests.
 uniform sampler2D u_eye_buffer;
-uniform vec2 u_screen_center;
-uniform vec4 u_viewport;        // the eye's (x, y, w, h) in the eye buffer
-in vec4 v_red;
-in vec4 v_green;
-in vec4 v_blue;
+in vec2 v_red;
+in vec2 v_green;
+in vec2 v_blue;
 out vec4 o_color;
 
-float channel(vec4 p, int c) {
-    bool outside = any(greaterThan(abs(p.xy - u_screen_center), vec2(0.25, 0.5))) ||
-                   any(lessThan(p.zw, u_viewport.xy)) || any(greaterThan(p.zw, u_viewport.xy + u_viewport.zw));
-    return outside ? 0.0 : texture(u_eye_buffer, p.zw)[c];
-}
-
 void main() {
-    o_color = vec4(channel(v_red, 0), channel(v_green, 1), channel(v_blue, 2), 1.0);
+    o_color = vec4(texture(u_eye_buffer, v_red).r, texture(u_eye_buffer, v_green).g, texture(u_eye_buffer, v_blue).b,
+                   1.0);
 }

@@ -15,10 +15,11 @@ uniform vec3 u_projection;      // (P00, P11, lens centre offset in NDC x) of th
 uniform int u_timewarp;         // 0 off, 1 on
 uniform mat3 u_warp_start;      // render_head_from_display_head at the first scan line (top)
 uniform mat3 u_warp_end;        // ... at the last scan line (bottom)
-// Per channel: xy = distorted point (for the lens-area test), zw = the point to sample after timewarp.
-out vec4 v_red;
-out vec4 v_green;
-out vec4 v_blue;
+// Per channel: the point to sample after timewarp, in the eye's own buffer (0..1; outside it the black border
+// shows, which is also where the lens area ends: ScreenCenter +- (0.25, 0.5) of the SDK formula).
+out vec2 v_red;
+out vec2 v_green;
+out vec2 v_blue;
 
 // Timewarp: the eye-buffer point seen along the displayed direction, in the frame as it was rendered. Directions
 // that leave the front are pushed far outside the buffer (black).
@@ -41,8 +42,8 @@ void main() {
     vec2 green = u_lens_center + u_scale * theta1;
     vec2 red = u_lens_center + u_scale * theta1 * (u_chroma.x + u_chroma.y * r2);
     vec2 blue = u_lens_center + u_scale * theta1 * (u_chroma.z + u_chroma.w * r2);
-    v_red = vec4(red, warp(red, scan_fraction));
-    v_green = vec4(green, warp(green, scan_fraction));
-    v_blue = vec4(blue, warp(blue, scan_fraction));
+    v_red = (warp(red, scan_fraction) - u_viewport.xy) / u_viewport.zw;
+    v_green = (warp(green, scan_fraction) - u_viewport.xy) / u_viewport.zw;
+    v_blue = (warp(blue, scan_fraction) - u_viewport.xy) / u_viewport.zw;
     gl_Position = vec4(a_uv * 2.0 - 1.0, 0.0, 1.0);
 }
