@@ -45,9 +45,15 @@ for t in "${targets[@]}"; do
     [ -d "$seed" ] || { echo "fuzz: ${t} has no seed corpus at ${seed}" >&2; failed=1; continue; }
     dict=()
     [ -f "tests/fuzz/${t}.dict" ] && dict=(-dict="tests/fuzz/${t}.dict")
+    # Input size limit: a HID report is at most 64 bytes (feature reports 69), so larger inputs only cost time.
+    case "$t" in
+        fuzz_dk1_*) max_len=256 ;;
+        fuzz_config) max_len=16384 ;;
+        *) max_len=65536 ;;
+    esac
     echo "--- fuzz: ${t} for ${seconds} s (log ${logf})"
     set +e
-    "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+    "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" -print_final_stats=1 \
         -artifact_prefix="${art}/" "${dict[@]}" "$work" "$seed" >"$logf" 2>&1
     rc=$?
     set -e

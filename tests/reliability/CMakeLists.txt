@@ -9,8 +9,16 @@ set(_rel_defs RIFTLAB_FUZZ_CORPUS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus")
 if(EXISTS ${PROJECT_SOURCE_DIR}/tracker/dk1/CMakeLists.txt)
     list(APPEND _rel_sources ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_dk1_input_report.cpp
          ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_dk1_feature_reports.cpp)
+    list(APPEND _rel_sources test_stream_faults.cpp)
     list(APPEND _rel_defs RIFTLAB_HAVE_DK1=1)
 endif()
 
 riftlab_add_tests(riftlab_reliability_tests LABELS "unit" SOURCES ${_rel_sources} LIBS ${_rel_libs})
 target_compile_definitions(riftlab_reliability_tests PRIVATE ${_rel_defs})
+
+# The recorder killed with SIGKILL (runs build/bin/riftlab, so it needs the app target).
+if(TARGET riftlab)
+    riftlab_add_tests(riftlab_reliability_record_tests LABELS "unit" SOURCES test_record_kill.cpp LIBS riftlab_log)
+    target_compile_definitions(riftlab_reliability_record_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
+    add_dependencies(riftlab_reliability_record_tests riftlab)
+endif()
