@@ -1,15 +1,141 @@
-#include "app/commands.hpp"
-
+// `riftlab calibrate`: the magnetometer calibration (paper sec. 6): collects magnetometer samples from a source (turn
+// the headset through every direction) or a whole log, fits the ellipsoid (hard and soft iron, tracker/calibration),
+// prints the fit and its residual, and stores it in the config file (mag_calibration.*), which the demo applies.
+// Units: the magnetometer's own (gauss on the DK1); times in s.
+#include <chrono>
+#include <cstdio>
 #include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/config.hpp"
+#include "app/progress.hpp"
+#include "app/sources/source_factory.hpp"
+#include "app/ui/mag_wizard.hpp"
 
 namespace riftlab::app {
 
+namespace {
+
+struct CalibrateOptions {
+    std::string source = "auto";
+    std::string log;
+    double seconds = 60.0;
+    std::string config_path;
+    bool dry_run = false;
+    std::uint64_t seed = 1;
+    bool quiet = false;
+};
+
+int runCalibrate(const CalibrateOptions& o) {
+    const bool explicit_config = !o.config_path.empty();
+    const std::string config_path = explicit_config ? o.config_path : defaultConfigPath();
+    // The file may not exist yet: calibrate creates it.
+    Expected<AppConfig> config = loadConfig(config_path, true);
+    if (!config) {
+        std::cerr << "riftlab calibrate: " << config.error().message << "\n";
+        return kExitUsage;
+    }
+    Expected<SourceSpec> spec = parseSourceSpec(o.log.empty() ? o.source : "replay:" + o.log);
+    if (!spec) {
+        std::cerr << "riftlab calibrate: " << spec.error().message << "\n";
+        return kExitUsage;
+    }
+    SourceOptions source_options;
+    source_options.default_scenario = "look_around";
+    source_options.seed = o.seed;
+    source_options.sim_seconds = o.seconds;
+    Expected<OpenedSource> opened = openSource(*spec, source_options);
+    if (!opened) {
+        std::cerr << "riftlab calibrate: " << opened.error().message << "\n";
+        return kExitFailure;
+    }
+    SampleSource& source = *opened->source;
+    std::cout << opened->first_line << "\n";
+    if (source.live()) {
+        std::cout << "turn the headset slowly through every direction: look up, down, all around, tilt it left and "
+                     "right, until the coverage is full\n";
+    }
+
+    ui::MagWizard wizard;
+    wizard.start();
+    std::vector<tracker::ImuSample> buffer;
+    ProgressOptions progress_options;
+    progress_options.quiet = o.quiet;
+    progress_options.unit = "% of directions";
+    Progress progress("calibrate", 100, progress_options);
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double step_s = 0.1;
+    double t = 0.0;
+    // Live sources deliver in real time; logs and the simulated head are stepped as fast as they go.
+    while (t < o.seconds && !source.finished()) {
+        t += step_s;
+        if (source.live()) {
+            std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t));
+        }
+        buffer.clear();
+        source.read(t, buffer);
+        for (const tracker::ImuSample& s : buffer) {
+            if (s.mag_valid) wizard.addSample(s.mag_imu);
+        }
+        progress.set(static_cast<std::int64_t>(100.0 * wizard.coverage()));
+        // Stop early once the sphere is covered (live: no need to keep turning).
+        if (source.live() && wizard.coverage() >= 0.95 && wizard.samples() >= 4 * ui::MagWizard::kMinSamples) break;
+    }
+    progress.finish();
+    std::printf("collected %zu magnetometer samples over %.1f s, coverage %.0f%% of the directions\n",
+                wizard.samples(), t, 100.0 * wizard.coverage());
+    if (const auto why = wizard.fit()) {
+        std::cerr << "riftlab calibrate: no calibration: " << *why << "\n";
+        return kExitFailure;
+    }
+    const ui::MagFitResult& r = *wizard.result();
+    std::printf("hard iron offset: %.5f %.5f %.5f\n", r.offset.x(), r.offset.y(), r.offset.z());
+    std::printf("soft iron matrix: [%.5f %.5f %.5f; %.5f %.5f %.5f; %.5f %.5f %.5f]\n", r.matrix(0, 0),
+                r.matrix(0, 1), r.matrix(0, 2), r.matrix(1, 0), r.matrix(1, 1), r.matrix(1, 2), r.matrix(2, 0),
+                r.matrix(2, 1), r.matrix(2, 2));
+    std::printf("field %.4f, RMS residual %.5f (%.2f%% of the field)\n", r.field_norm, r.residual,
+                100.0 * r.relative_residual);
+    if (r.relative_residual > 0.1) {
+        std::cout << "warning: the residual is above 10 %: magnetic disturbances nearby, or the headset was moved "
+                     "through a changing field; consider calibrating again elsewhere\n";
+    }
+    if (o.dry_run) {
+        std::cout << "dry run: the configuration was not changed\n";
+        return kExitOk;
+    }
+    AppConfig updated = *config;
+    wizard.accept(updated);
+    if (auto ok = saveConfig(config_path, updated); !ok) {
+        std::cerr << "riftlab calibrate: " << ok.error().message << "\n";
+        return kExitFailure;
+    }
+    std::cout << "saved the calibration (mag_calibration.*) to " << config_path << "\n";
+    return kExitOk;
+}
+
+}  // namespace
+
 void addCalibrateCommand(CLI::App& app, CommandContext& ctx) {
-    CLI::App* sub = app.add_subcommand("calibrate", "(calibrate: being built)");
-    sub->callback([&ctx] {
-        std::cerr << "riftlab calibrate: not built yet\n";
-        ctx.exit_code = kExitFailure;
-    });
+    auto opts = std::make_shared<CalibrateOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "calibrate", "Magnetometer calibration (ellipsoid fit) from a source or a log, saved in the config file");
+    sub->add_option("--source", opts->source, "auto | device | emulator | sim[:SCENARIO] | replay:FILE | raw:FILE")
+        ->capture_default_str();
+    sub->add_option("--log", opts->log, "Fit over this whole log instead (riftlab CSV or BROAD)");
+    sub->add_option("--seconds", opts->seconds, "Longest collection time, s")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    sub->add_option("--config", opts->config_path,
+                    "Config file to update (default: $XDG_CONFIG_HOME/riftlab/config.json or "
+                    "~/.config/riftlab/config.json)");
+    sub->add_flag("--dry-run", opts->dry_run, "Fit and print, but leave the config file alone");
+    sub->add_option("--seed", opts->seed, "Seed of the simulated head")->capture_default_str();
+    sub->add_flag("--quiet", opts->quiet, "No progress bar");
+    sub->callback([opts, &ctx] { ctx.exit_code = runCalibrate(*opts); });
 }
 
 }  // namespace riftlab::app

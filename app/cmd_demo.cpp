@@ -2,6 +2,7 @@
 // is available (full screen on the Rift's 1280x800 monitor when one is found), otherwise -- or with --headless --
 // OSMesa frames written as PNG with a per-frame CSV (sample age, horizon, predicted vs later-observed error).
 // Times in s on the source's timeline (the source starts at 0); angles in the CSV in deg, durations in ms.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -55,6 +56,7 @@ struct DemoOptions {
     bool save_config = false;
     bool no_ui = false;
     std::string replay;
+    int replay_bench = 0;
     int png_every = 1;
     std::uint64_t seed = 1;
     double seconds = 600.0;
@@ -67,6 +69,13 @@ tracker::TrackerParams trackerParams(const AppConfig& c) {
     p.prediction = c.prediction;
     p.neck = c.neck;
     p.torso = c.torso;
+    if (c.mag_calibration.valid) {  // the fit `riftlab calibrate` or the wizard stored
+        const auto& m = c.mag_calibration;
+        p.fusion.mag_calibration.hard_iron = Eigen::Vector3d(m.offset[0], m.offset[1], m.offset[2]);
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) p.fusion.mag_calibration.soft_iron(i, j) = m.matrix[std::size_t(3 * i + j)];
+        }
+    }
     return p;
 }
 
@@ -299,9 +308,33 @@ int runDemo(const DemoOptions& o) {
         }
         replay.setEvaluator(ui::makeReplayEvaluator(replay.track()));
         auto s = replay.evaluate(config);
-        if (s) {
-            std::printf("replay: whole-log evaluation of %zu samples (%.1f s of log) took %.3f s\n",
-                        replay.log().records.size(), replay.durationS(), *s);
+        if (!s) {
+            std::cerr << "riftlab demo: --replay: " << s.error().message << "\n";
+            return kExitFailure;
+        }
+        std::printf("replay: whole-log evaluation of %zu samples (%.1f s of log) took %.3f s\n",
+                    replay.log().records.size(), replay.durationS(), *s);
+        for (const ui::ReplayEvalRow& r : replay.rows()) {
+            std::printf("  %-12s horizon %5.1f ms  mean %.4f deg  p99 %.4f deg  worst %.4f deg\n",
+                        r.predictor.c_str(), r.horizon_ms, r.mean_deg, r.p99_deg, r.worst_deg);
+        }
+        if (o.replay_bench > 0) {
+            // What moving the horizon slider does: each step re-evaluates the whole log.
+            std::vector<double> times;
+            AppConfig c = config;
+            for (int i = 0; i < o.replay_bench; ++i) {
+                c.horizon.fixed_ms = 10.0 + 90.0 * i / std::max(1, o.replay_bench - 1);
+                auto t = replay.evaluate(c);
+                if (!t) break;
+                times.push_back(*t);
+                std::printf("replay: horizon %5.1f ms -> re-evaluated in %.3f s\n", c.horizon.fixed_ms, *t);
+            }
+            std::sort(times.begin(), times.end());
+            if (!times.empty()) {
+                std::printf("replay_eval_s_median=%.4f\nreplay_eval_s_max=%.4f\n", times[times.size() / 2],
+                            times.back());
+            }
+            (void)replay.evaluate(config);
         }
         tuning.setReplayPanel(&replay);
     }
@@ -313,12 +346,16 @@ int runDemo(const DemoOptions& o) {
     std::vector<FrameRow> rows;
     std::deque<std::size_t> pending;  // rows whose target time the tracker has not reached yet
     double last_error_deg = std::numeric_limits<double>::quiet_NaN();
+    double tilt_correction_deg = 0.0, yaw_correction_deg = 0.0;  // applied since the last frame
     const auto drain = [&](double now_s) {
         buffer.clear();
         source.read(now_s, buffer);
         for (const auto& s : buffer) {
             tracker.addSample(s);
             if (s.mag_valid) tuning.addMagSample(s.mag_imu);
+            const auto& fd = tracker.fusion().diagnostics();
+            tilt_correction_deg += std::abs(fd.tilt_correction_rad) * kRadToDeg;
+            yaw_correction_deg += std::abs(fd.yaw_correction_rad) * kRadToDeg;
         }
         const double newest = tracker.diagnostics().newest_t_s;
         while (!pending.empty() && rows[pending.front()].target_t_s <= newest) {
@@ -410,6 +447,9 @@ int runDemo(const DemoOptions& o) {
         live.horizon_ms = row.horizon_ms;
         live.packet_rate_hz = packet_rate_hz;
         live.lost_samples = static_cast<double>(st.lost_samples);
+        live.tilt_correction_deg = tilt_correction_deg;
+        live.yaw_correction_deg = yaw_correction_deg;
+        tilt_correction_deg = yaw_correction_deg = 0.0;
         tuning.addLive(live);
         tuning.status().frame = k;
         tuning.status().fps = headless ? config.app.frame_rate_hz : (k > 0 ? static_cast<double>(k) / wallS() : 0.0);
@@ -544,6 +584,10 @@ void addDemoCommand(CLI::App& app, CommandContext& ctx) {
     sub->add_flag("--no-ui", opts->no_ui, "Hide the tuning overlay");
     sub->add_option("--replay", opts->replay,
                     "Replay mode: play this log and show the whole-log prediction evaluation in the UI");
+    sub->add_option("--replay-bench", opts->replay_bench,
+                    "With --replay: move the horizon over N values, re-evaluating the whole log each time, and "
+                    "print the times")
+        ->check(CLI::NonNegativeNumber);
     sub->add_option("--seed", opts->seed, "Seed of the simulated head")->capture_default_str();
     sub->add_option("--seconds", opts->seconds, "Length of the simulated head's run, s")
         ->check(CLI::PositiveNumber)

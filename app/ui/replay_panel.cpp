@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 
 #include "tracker/units.hpp"
 
@@ -56,11 +57,18 @@ ReplayEvaluator makeReplayEvaluator(std::shared_ptr<const tracker::eval::Orienta
         }
         tracker::eval::PredictionEvalParams params;
         params.horizons_s = {config.horizon.fixed_ms * 1e-3};
-        const std::vector<tracker::eval::PredictionResult> results =
-            tracker::eval::evaluatePrediction({track.get()}, predictors, params);
+        // One task per predictor: evaluatePrediction is pure, so the four run in parallel on the UI's behalf.
+        std::vector<std::future<std::vector<tracker::eval::PredictionResult>>> tasks;
+        for (const auto& p : predictors) {
+            tasks.push_back(std::async(std::launch::async, [&track, p, params] {
+                return tracker::eval::evaluatePrediction({track.get()}, {p}, params);
+            }));
+        }
         std::vector<ReplayEvalRow> rows;
-        for (const auto& r : results) {
-            rows.push_back({r.predictor, r.horizon_s * 1e3, r.mean_deg, r.p99_deg, r.worst_deg});
+        for (auto& t : tasks) {
+            for (const auto& r : t.get()) {
+                rows.push_back({r.predictor, r.horizon_s * 1e3, r.mean_deg, r.p99_deg, r.worst_deg});
+            }
         }
         return rows;
     };

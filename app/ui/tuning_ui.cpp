@@ -119,8 +119,8 @@ TuningUi::TuningUi(const AppConfig& config, std::string config_path)
         PlotSeries("prediction horizon", "ms", w),
         PlotSeries("packet rate", "Hz", w),
         PlotSeries("lost samples (total)", "", w),
-        PlotSeries("tilt correction", "deg", w),
-        PlotSeries("yaw correction", "deg", w),
+        PlotSeries("tilt correction per frame", "deg", w),
+        PlotSeries("yaw correction per frame", "deg", w),
     };
 }
 
