@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "tracker/frames.hpp"
 #include "tracker/math.hpp"
@@ -32,6 +33,30 @@ Eigen::Quaterniond yawRotation(double a) {
 
 // Heading of a world vector in the horizontal plane: angle from north (-Z) towards east (+X), rad.
 double headingOf(const Eigen::Vector3d& v_world) { return std::atan2(v_world.x(), -v_world.z()); }
+
+// exp map of one gyro step: Taylor series for the usual small step (|rv| < 0.05 rad: truncation below 1e-17
+// relative), the exact trigonometric form otherwise. Saves sin/cos at 1 kHz.
+Eigen::Quaterniond stepRotation(const Eigen::Vector3d& rv) {
+    const double t2 = rv.squaredNorm();
+    if (t2 < 0.05 * 0.05) {
+        const double h2 = 0.25 * t2;  // (theta / 2)^2
+        const double c = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)));
+        const double k = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0))));
+        return Eigen::Quaterniond(c, rv.x() * k, rv.y() * k, rv.z() * k);
+    }
+    return quatFromRotationVector(rv);
+}
+
+// atan2(y, x) for x > 0 and |y| < 0.1 x by its series (error below 1e-10 rad), else std::atan2: the tilt and
+// heading errors are small almost always.
+double smallAtan2(double y, double x) {
+    if (x > 0.0 && std::abs(y) < 0.1 * x) {
+        const double r = y / x;
+        const double r2 = r * r;
+        return r * (1.0 - r2 * (1.0 / 3.0 - r2 * (1.0 / 5.0 - r2 * (1.0 / 7.0 - r2 / 9.0))));
+    }
+    return std::atan2(y, x);
+}
 
 Eigen::Vector3d clipBias(const Eigen::Vector3d& b, double clip) { return b.cwiseMax(-clip).cwiseMin(clip); }
 
@@ -122,7 +147,7 @@ void Fusion::update(const ImuSample& s) {
     const Eigen::Vector3d gyro_cal = gyro_cal_.apply(s.gyro_imu, s.temperature_c);
     omega_imu_ = gyro_cal - state_.gyro_bias_imu;
     // Eqs. (1)-(2): body-frame rate, right multiplication; exact for a constant rate over the interval.
-    state_.world_from_imu = (state_.world_from_imu * quatFromRotationVector(omega_imu_ * dt)).normalized();
+    state_.world_from_imu = state_.world_from_imu * stepRotation(omega_imu_ * dt);
 
     diag_.tilt_correction_rad = 0.0;
     diag_.yaw_correction_rad = 0.0;
@@ -136,10 +161,11 @@ void Fusion::update(const ImuSample& s) {
         }
     }
     diag_.reference_count = static_cast<int>(state_.mag_references.size());
+    state_.world_from_imu.normalize();  // once per sample, after integration and corrections
 }
 
 void Fusion::rotateWorld(const Eigen::Quaterniond& corr) {
-    state_.world_from_imu = (corr * state_.world_from_imu).normalized();
+    state_.world_from_imu = corr * state_.world_from_imu;  // normalised at the end of update()
     // The accel average lives in the world frame: it turns with the world.
     const Eigen::Matrix3d r = corr.toRotationMatrix();
     state_.acc_lp_s0 = r * state_.acc_lp_s0;
@@ -185,8 +211,8 @@ void Fusion::restStep(const Eigen::Vector3d& gyro_cal, const Eigen::Vector3d& ac
 
 void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
     FusionState& st = state_;
-    const double n = accel.norm();
-    if (!(n > 0.0) || std::abs(n / kStandardGravity - 1.0) > params_.accel_reject_norm_rel) {
+    if (params_.accel_reject_norm_rel < std::numeric_limits<double>::infinity() &&
+        !(std::abs(accel.norm() / kStandardGravity - 1.0) <= params_.accel_reject_norm_rel)) {
         ++diag_.accel_rejected;  // far from g: mostly linear acceleration (eq. 9 preprocessing)
         return;
     }
@@ -219,7 +245,7 @@ void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
     // Eq. (10): tilt axis in the horizontal plane (v x up), angle phi between v and up.
     const Eigen::Vector3d axis = v.cross(kUpWorld);
     const double s = axis.norm();
-    const double phi = std::atan2(s, v.dot(kUpWorld));
+    const double phi = smallAtan2(s, v.dot(kUpWorld));
     diag_.tilt_error_rad = phi;
     if (s < 1e-12) return;
     const double alpha = coef_.alpha_tilt;
@@ -315,7 +341,6 @@ void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
         ++diag_.mag_rejected;  // field nearly vertical: no heading information
         return;
     }
-    const double heading = headingOf(m_world);
 
     // Reference point near the current orientation (eq. 11); a new one where none is near.
     MagReference* ref = nullptr;
@@ -341,12 +366,17 @@ void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
         // The first reference of the first field is magnetic north (shifted by recenterYaw); later ones keep
         // the heading the gyro has now (paper: true north is irrelevant, references are consistent with each
         // other).
-        r.heading_rad = st.mag_north_defined ? heading : st.heading_offset_rad;
+        r.heading_rad = st.mag_north_defined ? headingOf(m_world) : st.heading_offset_rad;
+        r.heading_sin = std::sin(r.heading_rad);
+        r.heading_cos = std::cos(r.heading_rad);
         st.mag_north_defined = true;
         st.mag_references.push_back(r);
         ref = &st.mag_references.back();
     }
-    const double err = wrapPi(heading - ref->heading_rad);
+    // err = heading - ref heading, as the angle between the horizontal field and the reference direction.
+    const double hx = m_world.x() * ref->heading_cos - (-m_world.z()) * ref->heading_sin;  // sin(err) * |h|
+    const double hy = (-m_world.z()) * ref->heading_cos + m_world.x() * ref->heading_sin;  // cos(err) * |h|
+    const double err = smallAtan2(hx, hy);
     diag_.yaw_error_rad = err;
     ++ref->score;
     ++diag_.mag_used;
@@ -371,6 +401,8 @@ void Fusion::recenterYaw() {
     state_.heading_offset_rad = wrapPi(state_.heading_offset_rad + yaw);
     for (MagReference& ref : state_.mag_references) {
         ref.heading_rad = wrapPi(ref.heading_rad + yaw);
+        ref.heading_sin = std::sin(ref.heading_rad);
+        ref.heading_cos = std::cos(ref.heading_rad);
         ref.world_from_imu = (corr * ref.world_from_imu).normalized();
     }
 }

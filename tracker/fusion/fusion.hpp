@@ -82,6 +82,8 @@ struct FusionParams {
 struct MagReference {
     Eigen::Quaterniond world_from_imu = Eigen::Quaterniond::Identity();  // orientation when it was stored
     double heading_rad = 0.0;  // horizontal mag heading (east of -Z) in the world frame stored with it
+    double heading_sin = 0.0;  // sin and cos of heading_rad (kept with it)
+    double heading_cos = 1.0;
     int score = 0;             // consistency score (+ on agreement, - on vertical disagreement)
 };
 
