@@ -38,7 +38,7 @@ Expected<void> RawReportWriter::write(const RawReport& r) {
         hex[2 * i + 1] = digits[r.bytes[i] & 0xF];
     }
     hex[2 * r.length] = 0;
-    if (std::fprintf(f_, "%.6f,%d,%s\n", r.host_t_s, r.session, hex) < 0) {
+    if (std::fprintf(f_, "%.9f,%d,%s\n", r.host_t_s, r.session, hex) < 0) {
         return makeError(ErrorCode::kIo, "write failed on " + path_ + ": " + std::strerror(errno));
     }
     return {};
