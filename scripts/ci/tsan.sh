@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # CI stage: ThreadSanitizer over the threaded code only: the device reader thread and its queue (tracker/hid,
-# driven by the DK1 emulator through the emulated hidapi), the render loop, and the reliability tests that start
-# threads. Build: the `tsan` preset (build-tsan, -O1 -g, assertions on); only the test executables listed below are
-# built, and each is run whole (its test cases are emulator-driven), so the stage stays a few minutes.
+# driven by the DK1 emulator through the emulated hidapi) and the reliability tests that start threads. The render
+# loop gets its line here once a threaded render-loop test exists (none did when this was written). Build: the `tsan`
+# preset (build-tsan, -O1 -g, assertions on); only the test executables listed below are built, and each is run
+# whole (its test cases are emulator-driven), so the stage stays a few minutes.
 # Usage: bash scripts/ci/tsan.sh
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
@@ -13,9 +14,8 @@ export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
 # Test executable (CMake target) and the Catch2 test spec to run in it ("" = all of its test cases).
 # A target that does not exist yet (its area has not landed) is skipped with a message.
 tsan_tests=(
-    "tests_device|"
-    "tests_render|[loop]"
-    "tests_reliability|[threads]"
+    "riftlab_device_tests|"
+    "riftlab_reliability_device_tests|"
 )
 
 step cmake --preset tsan

@@ -22,3 +22,9 @@ if(TARGET riftlab)
     target_compile_definitions(riftlab_reliability_record_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
     add_dependencies(riftlab_reliability_record_tests riftlab)
 endif()
+
+# Through the whole device path (reader thread on the emulated bus): also run by the TSan stage.
+if(TARGET riftlab_hid_emu)
+    riftlab_add_tests(riftlab_reliability_device_tests LABELS "unit" SOURCES test_device_faults.cpp
+                      LIBS riftlab_hid_emu)
+endif()
