@@ -435,3 +435,26 @@ TEST_CASE("the shipped udev rule is the one the permission error prints", "[devi
     REQUIRE_FALSE(rule.empty());
     CHECK_THAT(udevHelp(), Catch::Contains(rule));
 }
+
+TEST_CASE("a 0.4 s USB stall: the firmware's 254-sample reset never reaches the tracker as a zero sample",
+          "[device][e2e]") {
+    Rig rig;
+    makeRig(rig, EmulatedBusParams{});
+    rig.device->start();
+    std::vector<dk1::Dk1Sample> batch;
+    for (int k = 1; k <= 100; ++k) rig.bus->advanceTo(k * 0.01);
+    rig.bus->stall(0.4);
+    for (int k = 101; k <= 200; ++k) rig.bus->advanceTo(k * 0.01);
+    rig.device->drain(batch);
+    CHECK(rig.bus->firmwareCounters().resets_254 >= 1);
+    const DeviceCounters c = rig.device->counters();
+    CHECK(c.corrupt_slots >= 1);
+    CHECK(c.lost_samples >= 253);
+    CHECK(c.stalls == 0);  // 0.4 s is below the 0.5 s stall timeout
+    long ticks = 0;
+    for (const dk1::Dk1Sample& s : batch) {
+        CHECK(s.sample.accel_imu.norm() > 9.0);
+        ticks += s.span_ms;
+    }
+    CHECK(ticks == std::lround((batch.back().sample.t_s - batch.front().sample.t_s) * 1000.0) + 1);
+}

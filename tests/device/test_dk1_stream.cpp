@@ -175,3 +175,23 @@ TEST_CASE("the firmware's 254-sample reset: the zero-filled slot never reaches t
     CHECK(dec.counters().measured_ticks + dec.counters().lost_samples == span);
     CHECK(dec.counters().lost_samples >= 253);
 }
+
+TEST_CASE("firmware that ignored HMD mode is remapped on the host", "[device][decode]") {
+    // Sensor coordinates: the firmware sends accel/gyro (x, z, -y) and mag fields (f0, f2, -f1) of the HMD values.
+    SensorReport r;
+    r.sample_count = 1;
+    r.timestamp_ms = 7;
+    r.slots[0].accel = {1000, 3000, -2000};  // HMD (1000, 2000, 3000)
+    r.slots[0].gyro = {10, 30, -20};         // HMD (10, 20, 30)
+    r.mag_fields = {100, 200, -300};         // HMD fields (x, z, y) = (100, 300, 200): mag (100, 200, 300)
+    const auto bytes = encodeSensorReport(r);
+    StreamParams p;
+    p.sensor_coordinates = true;
+    Dk1StreamDecoder dec(p);
+    std::vector<Dk1Sample> out;
+    REQUIRE(dec.addReport(bytes, 0.0075, out));
+    REQUIRE(out.size() == 1);
+    CHECK(out[0].sample.accel_imu.isApprox(Eigen::Vector3d(0.1, 0.2, 0.3)));
+    CHECK(out[0].sample.gyro_imu.isApprox(Eigen::Vector3d(0.001, 0.002, 0.003)));
+    CHECK(out[0].sample.mag_imu.isApprox(Eigen::Vector3d(0.01, 0.02, 0.03)));
+}
