@@ -207,7 +207,7 @@ int renderSequence(const RenderOptions& o, render::StereoRenderer& renderer, GLu
     const render::FrameTimingParams timing_params;
     using Clock = std::chrono::steady_clock;
     double worst_distortion_age_ms = 0.0;
-    int printed = 0;
+    int printed = 0;  // frames rendered
     for (int k = 0; k < o.frames; ++k) {
         const double frame_start = std::max(sim_now, 0.1 + k * timing_params.vsync_period_s);
         const auto wall0 = Clock::now();
@@ -250,12 +250,15 @@ int renderSequence(const RenderOptions& o, render::StereoRenderer& renderer, GLu
             }
         }
         if (!o.quiet) {
+            // Late: the distortion pass started after the frame's scan-out began (it missed its vsync).
+            const bool late = distortion_start > timing.vsync_s;
             std::printf("frame %d vsync_s=%.4f scene: sample_age_ms=%.2f horizon_ms=%.2f | distortion%s: "
-                        "sample_age_ms=%.2f horizon_ms=%.2f\n",
+                        "sample_age_ms=%.2f horizon_ms=%.2f%s\n",
                         k, timing.vsync_s, scene_age_ms, scene_horizon_ms,
-                        report.timewarp_applied ? " (timewarp)" : "", distortion_age_ms, distortion_horizon_ms);
-            ++printed;
+                        report.timewarp_applied ? " (timewarp)" : "", distortion_age_ms, distortion_horizon_ms,
+                        late ? " LATE (missed its vsync)" : "");
         }
+        ++printed;
         if (source.finished()) break;
     }
     std::printf("frames=%d timewarp=%d distortion_sample_age_ms_max=%.2f\n", printed, o.timewarp ? 1 : 0,
