@@ -24,6 +24,7 @@
 #include "app/platform/imgui_gl_backend.hpp"
 #include "app/pose_bridge.hpp"
 #include "app/progress.hpp"
+#include "app/sources/device_source.hpp"
 #include "app/sources/source_factory.hpp"
 #include "app/ui/replay_panel.hpp"
 #include "app/ui/tuning_ui.hpp"
@@ -370,7 +371,12 @@ int runDemo(const DemoOptions& o) {
     const double warmup_s = 0.1;  // the filter sees this much data before the first frame
     drain(warmup_s);
     const auto wall0 = std::chrono::steady_clock::now();
-    const auto wallS = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
+    // A live DK1 (or the real-time emulator) stamps samples with its own clock: use it as the loop's clock.
+    const auto* device = dynamic_cast<const DeviceSource*>(&source);
+    const auto wallS = [&] {
+        if (device && device->live()) return device->nowS() - warmup_s;  // the clock is then the device's
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    };
     ProgressOptions progress_options;
     progress_options.quiet = o.quiet || !headless;
     progress_options.unit = "frames";

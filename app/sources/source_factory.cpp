@@ -2,8 +2,9 @@
 
 #include <filesystem>
 
+#include "app/sources/device_source.hpp"
+#include "app/sources/replay_source.hpp"
 #include "app/sources/sim_source.hpp"
-#include "tracker/log/imu_log.hpp"
 #include "tracker/sim/head_motion.hpp"
 
 namespace riftlab::app {
@@ -12,39 +13,6 @@ namespace {
 
 const char* kSourceHelp =
     "use one of: auto, device, emulator, emulator:SCENARIO, sim, sim:SCENARIO, replay:FILE, raw:FILE";
-
-// A log (riftlab CSV or BROAD) replayed on the caller's clock; times are rebased so the first sample is at 0.
-class LogReplaySource final : public SampleSource {
-public:
-    LogReplaySource(tracker::log::ImuLog log, std::string path) : log_(std::move(log)), path_(std::move(path)) {
-        if (!log_.records.empty()) t0_ = log_.records.front().sample.t_s;
-    }
-    void read(double now_s, std::vector<tracker::ImuSample>& out) override {
-        while (next_ < log_.records.size() && log_.records[next_].sample.t_s - t0_ <= now_s) {
-            tracker::ImuSample s = log_.records[next_].sample;
-            s.t_s -= t0_;
-            out.push_back(s);
-            ++next_;
-            ++stats_.samples;
-            ++stats_.packets;
-        }
-    }
-    bool live() const override { return false; }
-    bool finished() const override { return next_ >= log_.records.size(); }
-    std::string description() const override {
-        const double dur = log_.records.empty() ? 0.0 : log_.records.back().sample.t_s - t0_;
-        return "log " + path_ + " (" + std::to_string(log_.records.size()) + " samples, " +
-               std::to_string(static_cast<int>(dur)) + " s)";
-    }
-    SourceStats stats() const override { return stats_; }
-
-private:
-    tracker::log::ImuLog log_;
-    std::string path_;
-    double t0_ = 0.0;
-    std::size_t next_ = 0;
-    SourceStats stats_;
-};
 
 Expected<OpenedSource> openSim(const std::string& scenario, const SourceOptions& o) {
     Expected<SimSource> sim = SimSource::create(scenario, o.sim_seconds, o.seed);
@@ -99,34 +67,46 @@ std::string toString(const SourceSpec& spec) {
     return "?";
 }
 
+namespace {
+
+template <typename T>
+Expected<OpenedSource> opened(Expected<std::unique_ptr<T>> source, const std::string& prefix = "source: ") {
+    if (!source) return source.error();
+    OpenedSource out;
+    out.source = std::move(*source);
+    out.first_line = prefix + out.source->description();
+    return out;
+}
+
+std::string firstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+}  // namespace
+
 Expected<OpenedSource> openSource(const SourceSpec& spec, const SourceOptions& options) {
     const std::string scenario = spec.arg.empty() ? options.default_scenario : spec.arg;
     switch (spec.kind) {
         case SourceKind::kSim: return openSim(scenario, options);
-        case SourceKind::kReplay: {
-            Expected<tracker::log::ImuLog> log = tracker::log::readImuLog(spec.arg);
-            if (!log) return log.error();
-            if (log->records.empty()) {
-                return makeError(ErrorCode::kParse, spec.arg + ": the log holds no samples");
-            }
-            OpenedSource out;
-            out.source = std::make_unique<LogReplaySource>(std::move(*log), spec.arg);
-            out.first_line = "source: " + out.source->description();
-            return out;
-        }
-        case SourceKind::kAuto: {
-            // No DK1 reader is built into this version yet: say so, and use the simulated head.
-            Expected<OpenedSource> sim = openSim(scenario, options);
-            if (!sim) return sim;
-            sim->first_line = "source: no Rift found (no DK1 device support in this build), using the " +
-                              sim->source->description();
-            return sim;
-        }
-        case SourceKind::kDevice:
+        case SourceKind::kReplay: return opened(ReplaySource::open(spec.arg));
+        case SourceKind::kRaw: return opened(RawReplaySource::open(spec.arg));
+        case SourceKind::kDevice: return opened(DeviceSource::openDevice());
         case SourceKind::kEmulator:
-        case SourceKind::kRaw:
-            return makeError(ErrorCode::kUnsupported,
-                             "--source " + toString(spec) + ": not available in this build yet; use sim or replay:FILE");
+            return opened(DeviceSource::openEmulatorScenario(scenario, options.sim_seconds, options.seed,
+                                                             options.realtime));
+        case SourceKind::kAuto: {
+            Expected<std::unique_ptr<DeviceSource>> device = DeviceSource::openDevice();
+            if (device) return opened(std::move(device), "source: Rift found: ");
+            // No Rift (or one we may not open): the simulated head on the emulator, and the first line says why.
+            const Error why = device.error();
+            Expected<OpenedSource> emu = opened(DeviceSource::openEmulatorScenario(
+                scenario, options.sim_seconds, options.seed, options.realtime));
+            if (!emu) return emu;
+            const std::string reason = why.code == ErrorCode::kNotFound ? "no Rift found"
+                                                                       : "the Rift cannot be used: " + firstLine(why.message);
+            emu->first_line = "source: " + reason + ", using the simulated head '" + scenario +
+                              "' on the DK1 emulator (" + emu->source->description() + ")";
+            if (why.code != ErrorCode::kNotFound) emu->first_line += "\n" + why.message;
+            return emu;
+        }
     }
     return makeError(ErrorCode::kInternal, "unknown source kind");
 }
