@@ -26,14 +26,14 @@ enum class PredictorKind {
 const char* predictorName(PredictorKind kind);
 std::optional<PredictorKind> predictorFromName(std::string_view name);
 
-// Parameters of predictor (4): omega nearly raw, alpha and jerk from a 30 ms cubic Savitzky-Golay fit, the
+// Parameters of predictor (4): omega nearly raw, alpha and jerk from a 20 ms cubic Savitzky-Golay fit, the
 // extrapolation omega(s) = omega + g_a alpha tau (1 - e^(-s/tau)) + g_j jerk s^2 / 2, horizon shortened when slow.
 // Windows are in seconds, so one parameter set works at 1 kHz (DK1) and 285.7 Hz
 // (BROAD); the number of samples is rounded from window / sample period.
 struct AdaptivePredictorParams {
     double velocity_window_s = 0.0035;      // s, SG window for omega (order velocity_order): nearly raw. Default 3.5 ms
     int velocity_order = 1;                 // polynomial order of the omega fit. Default 1
-    double accel_window_s = 0.030;          // s, SG window for alpha: a long cubic fit (low lag, low noise). 30 ms
+    double accel_window_s = 0.020;          // s, SG window for alpha and jerk: a cubic fit (BROAD: 20 ms best). 20 ms
     int accel_order = 3;                    // polynomial order of the alpha fit. Default 3
     double accel_gain = 0.8;                // scale on the alpha term (BROAD: 0.8 beats 1.0 and 0.5). Default 0.8
     double accel_decay_s = 0.2;             // s, time constant of the decay of alpha over the horizon. Default 0.2
