@@ -542,10 +542,11 @@ int runDemo(const DemoOptions& o) {
         worst = std::max(worst, r.error_deg);
         ++n;
     }
-    const std::string csv_path = (std::filesystem::path(headless ? o.out : ".") / "frames.csv").string();
-    if (headless || !o.out.empty()) {
+    // The CSV goes to the output folder in a window too (frames are only written headless).
+    const std::string csv_path = (std::filesystem::path(o.out) / "frames.csv").string();
+    {
         std::error_code ec;
-        std::filesystem::create_directories(std::filesystem::path(csv_path).parent_path(), ec);
+        std::filesystem::create_directories(o.out, ec);
         if (auto ok = writeCsv(csv_path, rows); !ok) {
             std::cerr << "riftlab demo: " << ok.error().message << "\n";
             return kExitFailure;
