@@ -179,7 +179,7 @@ TEST_CASE("non-finite numbers are rejected", "[app][config]") {
     CHECK_FALSE(validateValue(*d, std::numeric_limits<double>::infinity()).ok());
 }
 
-TEST_CASE("--set KEY=VALUE parses by the parameter's type", "[app][config]") {
+TEST_CASE("set KEY=VALUE (the --set option) parses by the parameter's type", "[app][config]") {
     AppConfig c;
     REQUIRE(setFromText(c, "app.frame_rate_hz=75").ok());
     CHECK(c.app.frame_rate_hz == 75.0);

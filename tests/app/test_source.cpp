@@ -7,7 +7,7 @@ using namespace riftlab;
 using namespace riftlab::app;
 using Catch::Matchers::Contains;
 
-TEST_CASE("--source forms parse and print back", "[app][source]") {
+TEST_CASE("source forms (--source) parse and print back", "[app][source]") {
     struct Case {
         const char* text;
         SourceKind kind;
@@ -34,7 +34,7 @@ TEST_CASE("--source forms parse and print back", "[app][source]") {
     }
 }
 
-TEST_CASE("--source errors say what is accepted", "[app][source]") {
+TEST_CASE("source errors (--source) say what is accepted", "[app][source]") {
     for (const char* bad : {"", "rift", "auto:x", "device:1", "replay", "replay:", "raw:", "sim:", "Sim"}) {
         INFO(bad);
         auto s = parseSourceSpec(bad);
