@@ -1,11 +1,14 @@
 // End to end through the hidapi calls: Dk1Device (reader thread, open sequence, keep-alive, reconnect) on the
 // emulated bus (DK1 firmware emulator), driven faster than real time. The tracker fed from the device path is compared
-// with the tracker fed the emulator's source samples directly.
+// with the tracker fed the emulator's source samples directly: the samples the emulated sensor produced, in the
+// firmware's fixed units (Dk1Firmware's on_converted_sample hook), and, as an extra figure, the unquantised generator
+// samples (which lack the DK1's own 1e-4 steps and 220 Hz magnetometer hold).
 #include <catch2/catch.hpp>
 #include <cerrno>
 #include <cmath>
 #include <deque>
 #include <memory>
+#include <mutex>
 
 #include "tests/device/test_generators.hpp"
 #include "tests/support/matchers.hpp"
@@ -50,7 +53,11 @@ struct Faults {
 struct Outcome {
     long delivered = 0, measured_ticks = 0, bridged_ticks = 0, wrong_value = 0, non_finite = 0, not_increasing = 0;
     long first_index = -1, last_index = -1;
-    double max_err_rad = 0.0;  // orientation error, device path vs direct, over the whole run
+    double max_err_conv_rad = 0.0;  // orientation error, device path vs the converted sensor samples, whole run
+    double max_err_conv_nomag_rad = 0.0;  // the same with the magnetometer off
+    long converted_fed = 0;  // converted samples given to the reference tracker
+    long reference_gap_ticks = 0;  // ticks without a converted sample (unplugged): the reference got the source one
+    double max_err_rad = 0.0;  // orientation error, device path vs the unquantised generator samples, whole run
     double max_err_nomag_rad = 0.0;  // the same with the magnetometer off (tilt, bias and gyro only)
     double first_over_t_s = -1.0;  // first time the error passed 0.01 deg (diagnostics)
     double first_over1_t_s = -1.0;  // first time the error passed 1 deg (diagnostics)
@@ -67,6 +74,14 @@ Outcome runStream(double seconds, const Faults& f, FusionParams fp = {}) {
     if (f.drops) bp.drop_probability = 0.01;
     bp.firmware.mag_rate_hz = f.mag_rate_hz;
     if (f.garbage) bp.garbage_probability = 0.001;
+    // The sensor's converted samples, in tick order (the bus ticks the firmware under its own lock, on the thread
+    // that advances it; the mutex keeps this independent of which thread that is).
+    std::mutex converted_m;
+    std::deque<ImuSample> converted;
+    bp.firmware.on_converted_sample = [&](const emulator::ConvertedSample& c) {
+        std::lock_guard<std::mutex> lock(converted_m);
+        converted.push_back(c.sample);
+    };
     DeviceParams dp;
     dp.reconnect_period_s = 0.01;
     Rig rig;
@@ -76,11 +91,12 @@ Outcome runStream(double seconds, const Faults& f, FusionParams fp = {}) {
     SmoothRotationGenerator source;  // the same deterministic stream the emulator is fed
     std::deque<ImuSample> recent;    // source samples by index (front = recent_first)
     std::deque<ImuSample> pending;   // source samples read ahead, not yet given to the direct tracker
-    long recent_first = 1, next_index = 1;
+    long recent_first = 1, next_index = 1, reference_next = 1;
     Fusion direct(fp), via_device(fp);
     FusionParams no_mag = fp;
     no_mag.mag_enabled = false;
     Fusion direct_nomag(no_mag), via_device_nomag(no_mag);
+    Fusion reference(fp), reference_nomag(no_mag);  // fed the converted sensor samples
     Outcome o;
     std::vector<dk1::Dk1Sample> batch;
     double last_t = -1.0;
@@ -133,8 +149,29 @@ Outcome runStream(double seconds, const Faults& f, FusionParams fp = {}) {
             while (recent.size() > 600) { recent.pop_front(); ++recent_first; }
             if (o.first_index < 0) {
                 o.first_index = idx;
+                reference_next = idx;
                 direct.update(recent.back());  // both trackers start at the same sample
                 direct_nomag.update(recent.back());
+            }
+            {  // Bring the reference up to this sample's time, one sample per tick from the first index on: the
+               // converted sample of that tick, or, for ticks the unplugged sensor never produced, the source sample.
+                std::lock_guard<std::mutex> lock(converted_m);
+                for (; reference_next <= idx; ++reference_next) {
+                    while (!converted.empty() && std::lround(converted.front().t_s * 1000.0) < reference_next) {
+                        converted.pop_front();
+                    }
+                    if (!converted.empty() && std::lround(converted.front().t_s * 1000.0) == reference_next) {
+                        reference.update(converted.front());
+                        reference_nomag.update(converted.front());
+                        converted.pop_front();
+                        ++o.converted_fed;
+                    } else if (reference_next >= recent_first) {
+                        const ImuSample& src = recent[static_cast<std::size_t>(reference_next - recent_first)];
+                        reference.update(src);
+                        reference_nomag.update(src);
+                        ++o.reference_gap_ticks;
+                    }
+                }
             }
             o.last_index = idx;
             via_device.update(x);
@@ -158,6 +195,10 @@ Outcome runStream(double seconds, const Faults& f, FusionParams fp = {}) {
             }
             mean /= s.mean_of_ms;
             if ((x.gyro_imu - mean).cwiseAbs().maxCoeff() > 1.0001e-4) ++o.wrong_value;
+            o.max_err_conv_rad = std::max(o.max_err_conv_rad,
+                                          angleBetween(via_device.worldFromImu(), reference.worldFromImu()));
+            o.max_err_conv_nomag_rad = std::max(
+                o.max_err_conv_nomag_rad, angleBetween(via_device_nomag.worldFromImu(), reference_nomag.worldFromImu()));
             const double err = angleBetween(via_device.worldFromImu(), direct.worldFromImu());
             if (err > 0.01 * kDegToRad && o.first_over_t_s < 0) o.first_over_t_s = x.t_s;
             if (err > 1.0 * kDegToRad && o.first_over1_t_s < 0) o.first_over1_t_s = x.t_s;
@@ -178,7 +219,9 @@ TEST_CASE("device path: 10 minutes with wraps, USB jitter and a slow reader matc
     f.slow_reader = true;
     const Outcome o = runStream(600.0, f);
     INFO("delivered " << o.delivered << " measured ticks " << o.measured_ticks << " lost " << o.counters.lost_samples
-                      << " max error " << o.max_err_rad * kRadToDeg << " deg");
+                      << " max error " << o.max_err_rad * kRadToDeg << " deg (generator), "
+                      << o.max_err_conv_rad * kRadToDeg << " deg (converted), no mag "
+                      << o.max_err_conv_nomag_rad * kRadToDeg << " deg");
     CHECK(o.non_finite == 0);
     CHECK(o.not_increasing == 0);
     CHECK(o.wrong_value == 0);
@@ -187,11 +230,39 @@ TEST_CASE("device path: 10 minutes with wraps, USB jitter and a slow reader matc
     CHECK(o.measured_ticks == o.last_index - o.first_index + 1);  // every tick delivered
     CHECK(o.last_index > 599000);
     CHECK(o.counters.packets < o.measured_ticks);  // the slow reader made the firmware average
-    // The transport is exact to 0.01 deg: the tracker without the magnetometer (gyro, tilt, bias) matches.
+    // The reference: the tracker fed every sample the emulated sensor produced (firmware units, mag held at 220 Hz),
+    // one per tick, magnetometer on (default FusionParams) and off. Without the magnetometer exact to 0.01 deg. With
+    // it the averaged reports of the slow reader differ by protocol: slot 0 carries the mean of its ticks (given to
+    // the tracker per tick) and the report one magnetometer reading for all its ticks, up to 4 ms newer than the
+    // sensor's reading at the older ones (0.018 deg measured; 0.0008 deg without the slow reader, test below).
+    CHECK(o.converted_fed == o.last_index - o.first_index + 1);
+    CHECK(o.max_err_conv_rad * kRadToDeg < 0.03);
+    CHECK(o.max_err_conv_nomag_rad * kRadToDeg < 0.01);
+    // Extra figure against the unquantised generator samples. The transport is exact to 0.01 deg: the tracker
+    // without the magnetometer (gyro, tilt, bias) matches.
     CHECK(o.max_err_nomag_rad * kRadToDeg < 0.01);
-    // With the magnetometer the DK1 itself differs from the source: its readings are 1e-4 gauss steps held at
+    // With the magnetometer the DK1 itself differs from the generator: its readings are 1e-4 gauss steps held at
     // 220 Hz, which moves the heading reference by a few hundredths of a degree (0.043 measured; 0.018 with the
     // emulator's mag at 1 kHz, i.e. the rest is the quantisation: 1e-4 / 0.2 gauss horizontal = 0.03 deg).
+    CHECK(o.max_err_rad * kRadToDeg < 0.06);
+}
+
+TEST_CASE("device path: 10 clean minutes (nothing lost, nothing averaged) match the sensor's samples to 0.01 deg",
+          "[device][e2e]") {
+    const Outcome o = runStream(600.0, Faults{});
+    INFO("packets " << o.counters.packets << " max error " << o.max_err_conv_rad * kRadToDeg << " deg (converted), "
+                    << o.max_err_conv_nomag_rad * kRadToDeg << " deg (converted, no mag), "
+                    << o.max_err_rad * kRadToDeg << " deg (generator)");
+    CHECK(o.non_finite == 0);
+    CHECK(o.wrong_value == 0);
+    CHECK(o.counters.lost_samples == 0);
+    CHECK(o.last_index > 599000);
+    CHECK(o.counters.packets >= o.measured_ticks - 1);  // 1 kHz reports (the first may carry two samples)
+    CHECK(o.converted_fed == o.last_index - o.first_index + 1);
+    // Magnetometer on (default FusionParams) and off, against the converted sensor samples.
+    CHECK(o.max_err_conv_rad * kRadToDeg < 0.01);
+    CHECK(o.max_err_conv_nomag_rad * kRadToDeg < 0.01);
+    // Against the unquantised generator the DK1's own 1e-4 steps and 220 Hz hold remain (extra figure).
     CHECK(o.max_err_rad * kRadToDeg < 0.06);
 }
 
@@ -205,7 +276,9 @@ TEST_CASE("device path: 1 % drops, garbage and 5 unplug/replug cycles: all accou
     const Outcome o = runStream(600.0, f);
     INFO("delivered " << o.delivered << " lost " << o.counters.lost_samples << " gaps " << o.counters.gaps
                       << " dropped " << o.bus.reports_dropped << " garbage " << o.bus.reports_garbage
-                      << " bad " << o.counters.bad_reports << " max error " << o.max_err_rad * kRadToDeg << " deg");
+                      << " bad " << o.counters.bad_reports << " max error " << o.max_err_rad * kRadToDeg
+                      << " deg (generator), " << o.max_err_conv_rad * kRadToDeg << " deg (converted), no mag "
+                      << o.max_err_conv_nomag_rad * kRadToDeg << " deg");
     CHECK(o.non_finite == 0);
     CHECK(o.not_increasing == 0);
     CHECK(o.wrong_value == 0);
@@ -217,6 +290,10 @@ TEST_CASE("device path: 1 % drops, garbage and 5 unplug/replug cycles: all accou
     // Every tick between the first and last sample is either delivered or counted lost (and bridged).
     CHECK(o.measured_ticks + o.counters.lost_samples == o.last_index - o.first_index + 1);
     CHECK(o.bridged_ticks == o.counters.lost_samples);
+    // Against the converted sensor samples (magnetometer on and off); while unplugged the sensor produced none.
+    CHECK(o.max_err_conv_rad * kRadToDeg < 0.1);
+    CHECK(o.max_err_conv_nomag_rad * kRadToDeg < 0.1);
+    // Against the unquantised generator samples.
     CHECK(o.max_err_rad * kRadToDeg < 0.1);
     CHECK(o.max_err_nomag_rad * kRadToDeg < 0.1);
 }
@@ -346,19 +423,23 @@ TEST_CASE("unplug is reported and the device reconnects without restarting", "[d
 
 // Prints the figures of the two 10-minute runs (docs/device.md): riftlab_device_tests "[.figures]".
 TEST_CASE("figures of the 10-minute device runs", "[.figures]") {
-    for (int run = 0; run < 2; ++run) {
+    // run 2: the clean run without the slow reader (no averaged reports): what the averaging costs against the
+    // converted samples.
+    for (int run = 0; run < 3; ++run) {
         Faults f;
-        f.slow_reader = true;
+        f.slow_reader = run != 2;
         f.drops = f.garbage = f.replugs = run == 1;
         const Outcome o = runStream(600.0, f);
         std::printf("%s: delivered=%ld measured_ticks=%ld lost=%ld gaps=%ld bridged_ticks=%ld wrong_time=%ld "
                     "non_finite=%ld packets=%ld dropped=%ld garbage=%ld bad_reports=%ld unplugs=%ld reconnects=%ld "
-                    "overruns=%ld max_err_deg=%.5f max_err_nomag_deg=%.5f\n",
-                    run == 0 ? "clean+slow_reader" : "faults", o.delivered, o.measured_ticks,
+                    "overruns=%ld converted_fed=%ld reference_gap_ticks=%ld max_err_conv_deg=%.5f max_err_conv_nomag_deg=%.5f "
+                    "max_err_generator_deg=%.5f max_err_generator_nomag_deg=%.5f\n",
+                    run == 0 ? "clean+slow_reader" : run == 1 ? "faults" : "clean, no slow reader", o.delivered, o.measured_ticks,
                     (long)o.counters.lost_samples, (long)o.counters.gaps, o.bridged_ticks, o.wrong_value, o.non_finite,
                     (long)o.counters.packets, (long)o.bus.reports_dropped, (long)o.bus.reports_garbage,
                     (long)o.counters.bad_reports, (long)o.counters.unplugs, (long)o.counters.reconnects,
-                    (long)o.counters.queue_overruns, o.max_err_rad * kRadToDeg, o.max_err_nomag_rad * kRadToDeg);
+                    (long)o.counters.queue_overruns, o.converted_fed, o.reference_gap_ticks, o.max_err_conv_rad * kRadToDeg,
+                    o.max_err_conv_nomag_rad * kRadToDeg, o.max_err_rad * kRadToDeg, o.max_err_nomag_rad * kRadToDeg);
     }
 }
 

@@ -158,3 +158,43 @@ TEST_CASE("firmware answers feature reports as the DK1 does", "[device][emulator
     CHECK(fw.getFeature(buf) == -1);
     CHECK(fw.setFeature(std::vector<std::uint8_t>{8, 1}) == -1);  // too short
 }
+
+TEST_CASE("the converted-sample hook sees exactly the packed values at 1 kHz and changes no byte",
+          "[device][emulator]") {
+    riftlab::test::SmoothRotationGenerator gen_a(2.0), gen_b(2.0);
+    emulator::FirmwareParams with_hook;
+    std::vector<emulator::ConvertedSample> seen;
+    with_hook.on_converted_sample = [&](const emulator::ConvertedSample& c) { seen.push_back(c); };
+    Dk1Firmware fw(with_hook), plain;
+    setRate1000(fw);
+    setRate1000(plain);
+    for (int i = 0; i < 2000; ++i) {
+        const ImuSample in = gen_a.next();
+        auto rep = fw.tick(in, true);
+        auto rep_plain = plain.tick(gen_b.next(), true);
+        REQUIRE(rep);
+        REQUIRE(rep_plain);
+        CHECK(*rep == *rep_plain);
+        REQUIRE(seen.size() == static_cast<std::size_t>(i + 1));
+        const emulator::ConvertedSample& c = seen.back();
+        CHECK(c.streamed);
+        CHECK(c.sample.t_s == in.t_s);
+        auto d = decodeSensorReport(*rep);
+        REQUIRE(d.report);
+        REQUIRE(d.report->sample_count == 1);
+        CHECK(c.timestamp_ms == d.report->timestamp_ms);
+        const auto& w = d.report->slots[0];
+        for (int k = 0; k < 3; ++k) {
+            const auto ku = static_cast<std::size_t>(k);
+            CHECK(std::lround(c.sample.accel_imu[k] * 1e4) == w.accel[ku]);
+            CHECK(std::lround(c.sample.gyro_imu[k] * 1e4) == w.gyro[ku]);
+        }
+        // Mag registers in the chip's X, Z, Y order.
+        CHECK(std::lround(c.sample.mag_imu.x() * 1e4) == d.report->mag_fields[0]);
+        CHECK(std::lround(c.sample.mag_imu.z() * 1e4) == d.report->mag_fields[1]);
+        CHECK(std::lround(c.sample.mag_imu.y() * 1e4) == d.report->mag_fields[2]);
+        CHECK(std::lround(c.sample.temperature_c * 100.0) == d.report->temperature_centi_c);
+        // Converted values are the source to within one count (rounding with carry) and 220 Hz hold for the mag.
+        CHECK((c.sample.gyro_imu - in.gyro_imu).cwiseAbs().maxCoeff() <= 1.0001e-4);
+    }
+}

@@ -41,6 +41,7 @@ void Dk1Firmware::powerOn() {
     mag_updates_ = -1;
     wire_ = dk1::SensorReport{};
     remainder_.fill(0.0);
+    convert_remainder_.fill(0.0);
     clearPacket();
 }
 
@@ -60,6 +61,27 @@ Dk1Firmware::Slot Dk1Firmware::readImu(const ImuSample& s) const {
     return out;
 }
 
+ConvertedSample Dk1Firmware::convert(const ImuSample& s, std::uint16_t timestamp_ms) {
+    const Slot x = readImu(s);
+    // With no sample pending the next report starts from the packing carries: take them over, so a tick sent alone
+    // (1 kHz reports) gets exactly the packed counts.
+    if (count_ == 0) convert_remainder_ = remainder_;
+    ConvertedSample c;
+    c.timestamp_ms = timestamp_ms;
+    c.sample.t_s = s.t_s;
+    for (int k = 0; k < 3; ++k) {
+        const auto ku = static_cast<std::size_t>(k);
+        c.sample.accel_imu[k] = castWithCarry(x.accel[k] * 1e4, convert_remainder_[ku]) * 1e-4;
+        c.sample.gyro_imu[k] = castWithCarry(x.gyro[k] * 1e4, convert_remainder_[3 + ku]) * 1e-4;
+        // int16 register, wrapping like the packed field (never reached inside the 2.5 gauss range)
+        const std::int32_t m = castWithCarry(mag_gauss_[k] * 1e4, convert_remainder_[static_cast<std::size_t>(6 + (k == 0 ? 0 : 3 - k))]);
+        c.sample.mag_imu[k] = static_cast<std::int16_t>(static_cast<std::uint16_t>(m & 0xFFFF)) * 1e-4;
+    }
+    c.sample.temperature_c = static_cast<double>(static_cast<std::int16_t>(std::lround(x.temp_c * 100.0))) / 100.0;
+    c.sample.mag_valid = true;
+    return c;
+}
+
 std::optional<std::array<std::uint8_t, dk1::kSensorReportSize>> Dk1Firmware::tick(const ImuSample& sample,
                                                                                   bool endpoint_free) {
     ++counters_.ticks;
@@ -73,6 +95,13 @@ std::optional<std::array<std::uint8_t, dk1::kSensorReportSize>> Dk1Firmware::tic
         mag_updates_ = mag_edge;
         const double m_max = range_.mag_range_mgauss * 1e-3;
         mag_gauss_ = sample.mag_imu.cwiseMax(-m_max).cwiseMin(m_max);
+    }
+
+    if (params_.on_converted_sample) {
+        ConvertedSample c = convert(sample, now);
+        const bool keepalive_on = (config_.flags & dk1::config_flags::kCommandKeepAlive) != 0;
+        c.streamed = streaming_ && !(keepalive_on && ticks_since_command_ > keepalive_ms_);
+        params_.on_converted_sample(c);
     }
 
     const bool keepalive_on = (config_.flags & dk1::config_flags::kCommandKeepAlive) != 0;

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -14,6 +15,19 @@
 #include "tracker/imu_sample.hpp"
 
 namespace riftlab::tracker::emulator {
+
+// One IMU tick as the emulated sensor produced it, after the firmware's conversion to its fixed units and before
+// packing: accel in 1e-4 m/s^2 steps and gyro in 1e-4 rad/s steps (range-clamped, rounded with the remainder carried
+// per axis from tick to tick), mag in the int16 1e-4 gauss steps of the reading held at mag_rate_hz, temperature in
+// the 0.01 deg C steps it reports. Values in SI (mag in gauss), t_s = the input sample's time. The carries are taken
+// over from the packing state whenever no sample is pending, so a tick sent alone (1 kHz reports) gets exactly the
+// packed counts; ticks accumulated into one report (slow host, 500 Hz) are converted one by one, while the report
+// holds the mean in slot 0 and a single magnetometer reading.
+struct ConvertedSample {
+    ImuSample sample;              // accel/gyro/mag/temperature in the fixed steps above; mag_valid = true
+    std::uint16_t timestamp_ms = 0;  // the 16-bit tick counter of this sample
+    bool streamed = true;          // false when read while not streaming (the sample is discarded, never sent)
+};
 
 struct FirmwareParams {
     std::string serial = "RLEMU0000001";     // 12 characters, report 10
@@ -25,6 +39,10 @@ struct FirmwareParams {
     // Factory calibration answered by report 3 (applied by the firmware before packing, so only reported): small
     // plausible offsets (counts of 1e-4 SI) and identity matrices, at 25 C.
     dk1::CalibrationReport calibration{0, {150, -80, 40}, {12, -7, 3}, {}, {}, 2500};
+    // Optional test hook: called on every tick while powered (from the thread that calls tick()) with the converted
+    // sample; empty = off (the default). It observes only; packing and counters are the same with or without it.
+    // A copy of the firmware (e.g. EmulatedBus::firmwareSnapshot()) copies the hook too.
+    std::function<void(const ConvertedSample&)> on_converted_sample;
 };
 
 struct FirmwareCounters {
@@ -66,6 +84,7 @@ private:
     void clearPacket();
     std::array<std::uint8_t, dk1::kSensorReportSize> buildReport();
     Slot readImu(const ImuSample& s) const;
+    ConvertedSample convert(const ImuSample& s, std::uint16_t timestamp_ms);
 
     FirmwareParams params_;
     FirmwareCounters counters_;
@@ -91,6 +110,7 @@ private:
     // Persistent report: unused slots keep the bytes of earlier reports; rounding remainders carry over.
     dk1::SensorReport wire_;
     std::array<double, 9> remainder_{};  // accel xyz, gyro xyz, mag fields 0..2
+    std::array<double, 9> convert_remainder_{};  // the same carries, per tick, for on_converted_sample
 };
 
 }  // namespace riftlab::tracker::emulator
