@@ -151,7 +151,7 @@ TEST_CASE("yaw drift from a gyro bias is removed with a calibrated magnetometer"
     // With the magnetometer on, the world is magnetic: -Z north, so the estimate matches the truth absolutely.
     CHECK_THAT(f_on.worldFromImu(), IsNearRotation(truth, 1.0 * kDegToRad));
     CHECK(angleBetween(f_off.worldFromImu(), truth) > 10.0 * kDegToRad);
-    CHECK(f_on.diagnostics().mag_used > n / 2);
+    CHECK(f_on.diagnostics().mag_used > n / 20);  // yaw steps run at 100 Hz (correction_interval_s)
     CHECK(f_on.diagnostics().mag_fields_accepted == 1);
 }
 
@@ -177,7 +177,7 @@ TEST_CASE("a disturbed magnetometer is rejected and does not make the estimate w
             worst_off = std::max(worst_off, tiltErrorRad(f_off, q));
         }
     }
-    CHECK(f_on.diagnostics().mag_rejected > 10000);
+    CHECK(f_on.diagnostics().mag_rejected > 1000);  // 15 s of 100 Hz yaw steps
     CHECK(worst_on < 1.0 * kDegToRad);
     CHECK(worst_off < 1.0 * kDegToRad);
 }

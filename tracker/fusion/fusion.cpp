@@ -239,6 +239,13 @@ void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
         st.acc_lp_s1 = c.b2 * a_world - c.a2 * y;
         st.acc_lp_world = y;
     }
+    double corr_dt = dt;
+    if (st.acc_lp_ready && params_.correction_interval_s > 0.0) {
+        st.tilt_pending_dt_s += dt;
+        if (st.tilt_pending_dt_s < params_.correction_interval_s) return;
+        corr_dt = st.tilt_pending_dt_s;
+        st.tilt_pending_dt_s = 0.0;
+    }
     const double ln = st.acc_lp_world.norm();
     if (!(ln > 0.0)) return;
     const Eigen::Vector3d v = st.acc_lp_world / ln;
@@ -248,7 +255,7 @@ void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
     const double phi = smallAtan2(s, v.dot(kUpWorld));
     diag_.tilt_error_rad = phi;
     if (s < 1e-12) return;
-    const double alpha = coef_.alpha_tilt;
+    const double alpha = params_.tilt_tau_s > 0.0 ? std::min(1.0, corr_dt / params_.tilt_tau_s) : 1.0;
     const double angle = alpha * phi;
     diag_.tilt_correction_rad = angle;
     // alpha = 1: the rotation taking v onto up is normalize(1 + v.up, v x up), no trigonometry needed.
@@ -257,9 +264,17 @@ void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
     applyWorldRotation(corr, axis * (angle / s));
 }
 
-void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
+void Fusion::magStep(const ImuSample& s, double sample_dt, double gyro_norm) {
     FusionState& st = state_;
     const FusionParams& p = params_;
+    double dt = sample_dt;
+    if (p.correction_interval_s > 0.0 && st.mag_norm_lp > 0.0) {
+        st.mag_pending_dt_s += sample_dt;
+        if (st.mag_pending_dt_s < p.correction_interval_s) return;
+        dt = st.mag_pending_dt_s;
+        st.mag_pending_dt_s = 0.0;
+    }
+    const bool per_sample = dt == coef_.dt;
     if (p.mag_auto_calibration && four_point_.add(st.world_from_imu, s.mag_imu)) {
         st.mag_auto_calibration = calibration::MagCalibration{*four_point_.result(), Eigen::Matrix3d::Identity()};
         st.mag_auto_calibrated = true;
@@ -288,7 +303,7 @@ void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
         st.mag_candidate_dip_rad = dip;
         st.mag_candidate_time_s = 0.0;
     } else {
-        const double kc = coef_.k_mag_current;
+        const double kc = per_sample ? coef_.k_mag_current : lowpassGain(dt, p.mag_current_tau_s);
         st.mag_norm_lp += kc * (norm - st.mag_norm_lp);
         st.mag_dip_lp_rad += kc * (dip - st.mag_dip_lp_rad);
     }
@@ -296,7 +311,7 @@ void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
     bool disturbed = !have_ref || std::abs(st.mag_norm_lp - st.mag_ref_norm) > p.mag_norm_threshold_rel * st.mag_ref_norm ||
                      std::abs(st.mag_dip_lp_rad - st.mag_ref_dip_rad) > p.mag_dip_threshold_rad;
 
-    const double kr = coef_.k_mag_ref;
+    const double kr = per_sample ? coef_.k_mag_ref : lowpassGain(dt, p.mag_ref_tau_s);
     if (std::abs(st.mag_norm_lp - st.mag_candidate_norm) < p.mag_norm_threshold_rel * st.mag_candidate_norm &&
         std::abs(st.mag_dip_lp_rad - st.mag_candidate_dip_rad) < p.mag_dip_threshold_rad) {
         st.mag_candidate_norm += kr * (st.mag_norm_lp - st.mag_candidate_norm);
@@ -381,7 +396,7 @@ void Fusion::magStep(const ImuSample& s, double dt, double gyro_norm) {
     ++ref->score;
     ++diag_.mag_used;
     // Eq. (12): alpha_2 = dt / mag_tau_s, faster (1/n) while the initial heading is being found.
-    double k = coef_.k_mag;
+    double k = per_sample ? coef_.k_mag : (p.mag_tau_s > 0.0 ? std::min(1.0, dt / p.mag_tau_s) : 1.0);
     if (st.mag_init_k > 0.0) {
         k = std::max(k, st.mag_init_k);
         st.mag_init_k = st.mag_init_k / (st.mag_init_k + 1.0);

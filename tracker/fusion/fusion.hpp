@@ -76,6 +76,9 @@ struct FusionParams {
     int yaw_max_references = 200;           // default 200
 
     double max_dt_s = 0.1;  // s, longer gaps are integrated as this much and counted, default 0.1
+    // s, the tilt and yaw corrections run at most this often (on the accumulated dt; the accel average is updated
+    // every sample), default 0.01 (100 Hz); 0 = every sample. Saves most of their cost at 1 kHz.
+    double correction_interval_s = 0.01;
 };
 
 // One magnetometer reference point (paper sec. 6).
@@ -101,6 +104,8 @@ struct FusionState {
     Eigen::Vector3d acc_init_sum = Eigen::Vector3d::Zero();
     double acc_init_time_s = 0.0;  // s averaged so far during start-up (until accel_lowpass_tau_s)
     bool acc_lp_ready = false;
+    double tilt_pending_dt_s = 0.0;  // s since the last tilt correction
+    double mag_pending_dt_s = 0.0;   // s since the last yaw step
 
     // Rest detection.
     Eigen::Vector3d rest_gyro_lp = Eigen::Vector3d::Zero();  // rad/s
