@@ -1,9 +1,49 @@
 #!/usr/bin/env bash
-# Installs what is needed, builds riftlab (Release) and runs the whole test suite (every label but `slow`).
-# Usage: bash scripts/test.sh            (from anywhere; CI runs exactly this through .ci/run)
-set -euo pipefail
+# Installs what is needed, builds riftlab and runs the whole test suite, as CI does (.ci/run runs exactly this):
+#   1. Release build, every ctest label but `slow` (unit, gl = OSMesa golden images, broad = BROAD accuracy when
+#      ../shared/data/broad exists);
+#   2. ASan + UBSan build, the `unit` label (scripts/ci/asan.sh);
+#   3. TSan build, the threaded tests: device reader thread and queue on the emulated hidapi (scripts/ci/tsan.sh);
+#   4. libFuzzer: a short run of every fuzz target (scripts/ci/fuzz.sh; RIFTLAB_FUZZ_SECONDS, default 45).
+# Every stage runs even when an earlier one failed; the exit code is non-zero if any failed.
+# Usage: bash scripts/test.sh [--quick]     (--quick: stage 1 only)
+set -uo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
-cmake --build build -j"$(nproc)"
-ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow
+bash scripts/setup.sh || exit 1
+
+quick=0
+[ "${1:-}" = "--quick" ] && quick=1
+jobs="$(nproc)"
+results=()
+failed=0
+t_start=$(date +%s)
+
+run_stage() {
+    local name="$1"; shift
+    local t0 rc
+    t0=$(date +%s)
+    echo "=============== ${name}"
+    "$@"
+    rc=$?
+    results+=("${name}: $([ $rc -eq 0 ] && echo passed || echo "FAILED (exit $rc)") in $(( $(date +%s) - t0 )) s")
+    [ $rc -eq 0 ] || failed=$((failed + 1))
+}
+
+release_stage() {
+    cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release &&
+        cmake --build build -j"$jobs" &&
+        ctest --test-dir build --output-on-failure -j"$jobs" -LE slow 2>&1 | tee build/ctest-release.log
+}
+
+run_stage "release build + tests" release_stage
+if [ $quick -eq 0 ]; then
+    run_stage "asan+ubsan" bash scripts/ci/asan.sh
+    run_stage "tsan" bash scripts/ci/tsan.sh
+    run_stage "fuzz" bash scripts/ci/fuzz.sh --seconds "${RIFTLAB_FUZZ_SECONDS:-45}"
+fi
+
+echo "=============== summary ($(( $(date +%s) - t_start )) s in all)"
+printf '%s\n' "${results[@]}"
+# The Release run's ctest line closes the log (CI reads it); stages that failed make the exit code non-zero.
+grep -E "tests passed, [0-9]+ tests failed out of" build/ctest-release.log 2>/dev/null | tail -1
+[ $failed -eq 0 ]
