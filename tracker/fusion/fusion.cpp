@@ -26,7 +26,8 @@ Eigen::Quaterniond yawRotation(double a) {
     const double h = 0.5 * a;
     if (std::abs(h) < 1e-3) {  // the usual per-sample correction: Taylor terms to below 1e-16
         const double h2 = h * h;
-        return Eigen::Quaterniond(1.0 - h2 / 2.0 + h2 * h2 / 24.0, 0.0, h * (1.0 - h2 / 6.0 + h2 * h2 / 120.0), 0.0);
+        return Eigen::Quaterniond(1.0 - h2 * 0.5 + h2 * h2 * (1.0 / 24.0), 0.0,
+                                  h * (1.0 - h2 * (1.0 / 6.0) + h2 * h2 * (1.0 / 120.0)), 0.0);
     }
     return Eigen::Quaterniond(std::cos(h), 0.0, std::sin(h), 0.0);
 }
@@ -35,13 +36,16 @@ Eigen::Quaterniond yawRotation(double a) {
 double headingOf(const Eigen::Vector3d& v_world) { return std::atan2(v_world.x(), -v_world.z()); }
 
 // exp map of one gyro step: Taylor series for the usual small step (|rv| < 0.05 rad: truncation below 1e-17
-// relative), the exact trigonometric form otherwise. Saves sin/cos at 1 kHz.
+// relative), the exact trigonometric form otherwise. Saves sin/cos at 1 kHz; the series multiplies by constant
+// reciprocals (a division per term cost more than the rest of the gyro step).
 Eigen::Quaterniond stepRotation(const Eigen::Vector3d& rv) {
     const double t2 = rv.squaredNorm();
     if (t2 < 0.05 * 0.05) {
         const double h2 = 0.25 * t2;  // (theta / 2)^2
-        const double c = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)));
-        const double k = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0))));
+        const double c =
+            1.0 - h2 * 0.5 * (1.0 - h2 * (1.0 / 12.0) * (1.0 - h2 * (1.0 / 30.0) * (1.0 - h2 * (1.0 / 56.0))));
+        const double k = 0.5 * (1.0 - h2 * (1.0 / 6.0) *
+                                          (1.0 - h2 * (1.0 / 20.0) * (1.0 - h2 * (1.0 / 42.0) * (1.0 - h2 * (1.0 / 72.0)))));
         return Eigen::Quaterniond(c, rv.x() * k, rv.y() * k, rv.z() * k);
     }
     return quatFromRotationVector(rv);
@@ -53,7 +57,7 @@ double smallAtan2(double y, double x) {
     if (x > 0.0 && std::abs(y) < 0.1 * x) {
         const double r = y / x;
         const double r2 = r * r;
-        return r * (1.0 - r2 * (1.0 / 3.0 - r2 * (1.0 / 5.0 - r2 * (1.0 / 7.0 - r2 / 9.0))));
+        return r * (1.0 - r2 * (1.0 / 3.0 - r2 * (1.0 / 5.0 - r2 * (1.0 / 7.0 - r2 * (1.0 / 9.0)))));
     }
     return std::atan2(y, x);
 }
@@ -68,6 +72,7 @@ void Fusion::setParams(const FusionParams& params) {
     params_ = params;
     gyro_cal_.setParams(params_.gyro_calibration);
     four_point_ = calibration::FourPointCollector(params_.mag_four_point);
+    mag_soft_identity_ = params_.mag_calibration.soft_iron == Eigen::Matrix3d::Identity();
     coef_ = Coefficients{};  // recomputed on the next sample
 }
 
@@ -104,6 +109,11 @@ void Fusion::updateCoefficients(double dt) {
     c.k_mag_ref = lowpassGain(dt, p.mag_ref_tau_s);
     c.k_mag = p.mag_tau_s > 0.0 ? std::min(1.0, dt / p.mag_tau_s) : 1.0;
     c.alpha_tilt = p.tilt_tau_s > 0.0 ? std::min(1.0, dt / p.tilt_tau_s) : 1.0;
+    // Squared rest thresholds (|d| < thr as |d|^2 < thr^2, no square roots; never true for thr <= 0 or NaN).
+    c.rest_gyro_threshold_sq = p.rest_gyro_threshold_rad_s > 0.0 ? p.rest_gyro_threshold_rad_s * p.rest_gyro_threshold_rad_s : 0.0;
+    c.rest_accel_threshold_sq = p.rest_accel_threshold_m_s2 > 0.0 ? p.rest_accel_threshold_m_s2 * p.rest_accel_threshold_m_s2 : 0.0;
+    c.inv_motion_bias_tau = p.motion_bias_tau_s > 0.0 ? 1.0 / p.motion_bias_tau_s : 0.0;
+    c.accel_spike_check = p.accel_reject_spike_m_s2 < std::numeric_limits<double>::infinity();
 }
 
 void Fusion::initialize(const ImuSample& s) {
@@ -155,13 +165,22 @@ void Fusion::update(const ImuSample& s) {
     if (params_.tilt_enabled) tiltStep(s.accel_imu, dt);
     if (params_.mag_enabled) {
         if (s.mag_valid && s.mag_imu.allFinite()) {
-            magStep(s, dt, omega_imu_.norm());
+            magStep(s, dt);
         } else {
             ++diag_.mag_rejected;
         }
     }
     diag_.reference_count = static_cast<int>(state_.mag_references.size());
-    state_.world_from_imu.normalize();  // once per sample, after integration and corrections
+    // Once per sample, after integration and corrections. The unit-quaternion products leave |q|^2 = 1 + e with
+    // e ~ 1e-16, where the first-order factor (3 - |q|^2) / 2 equals 1 / |q| to 3 e^2 / 8 (far below rounding):
+    // no square root or division per sample. A state far from unit (setState) gets the exact normalisation.
+    Eigen::Quaterniond& q = state_.world_from_imu;
+    const double n2 = q.squaredNorm();
+    if (std::abs(n2 - 1.0) < 1e-8) {
+        q.coeffs() *= 1.5 - 0.5 * n2;
+    } else {
+        q.normalize();
+    }
 }
 
 void Fusion::rotateWorld(const Eigen::Quaterniond& corr) {
@@ -174,13 +193,34 @@ void Fusion::rotateWorld(const Eigen::Quaterniond& corr) {
     state_.acc_init_sum = r * state_.acc_init_sum;
 }
 
-void Fusion::applyWorldRotation(const Eigen::Quaterniond& corr, const Eigen::Vector3d& r_world) {
-    rotateWorld(corr);
+void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
+    state_.world_from_imu = corr * state_.world_from_imu;  // normalised at the end of update()
+    // corr = (w, 0, y, 0): the rotation matrix of rotateWorld() reduced to its non-zero terms (c = 1 - 2 y^2,
+    // s = 2 w y); the dropped terms are exact zeros, so the result is the same.
+    const double c = 1.0 - 2.0 * corr.y() * corr.y();
+    const double sn = 2.0 * corr.y() * corr.w();
+    const auto turn = [c, sn](Eigen::Vector3d& v) {
+        const double x = v.x();
+        v.x() = c * x + sn * v.z();
+        v.z() = c * v.z() - sn * x;
+    };
+    turn(state_.acc_lp_s0);
+    turn(state_.acc_lp_s1);
+    turn(state_.acc_lp_world);
+    turn(state_.acc_init_sum);
+}
+
+void Fusion::applyWorldRotation(const Eigen::Quaterniond& corr, const Eigen::Vector3d& r_world, bool yaw_only) {
+    if (yaw_only) {
+        rotateWorldYaw(corr);
+    } else {
+        rotateWorld(corr);
+    }
     if (params_.motion_bias_enabled && !diag_.at_rest && params_.motion_bias_tau_s > 0.0) {
         // A bias error db makes the estimate turn by R db dt in the world; the corrections undo it, so their
         // average, taken back to the imu frame, is -db dt: an integral term on the corrections.
         const Eigen::Vector3d r_imu = state_.world_from_imu.conjugate() * r_world;
-        state_.gyro_bias_imu = clipBias(state_.gyro_bias_imu - r_imu / params_.motion_bias_tau_s,
+        state_.gyro_bias_imu = clipBias(state_.gyro_bias_imu - r_imu * coef_.inv_motion_bias_tau,
                                         params_.bias_clip_rad_s);
     }
 }
@@ -196,8 +236,8 @@ void Fusion::restStep(const Eigen::Vector3d& gyro_cal, const Eigen::Vector3d& ac
     const double k = coef_.k_rest_lp;
     st.rest_gyro_lp += k * (gyro_cal - st.rest_gyro_lp);
     st.rest_acc_lp += k * (accel - st.rest_acc_lp);
-    const bool still = (gyro_cal - st.rest_gyro_lp).norm() < params_.rest_gyro_threshold_rad_s &&
-                       (accel - st.rest_acc_lp).norm() < params_.rest_accel_threshold_m_s2 &&
+    const bool still = (gyro_cal - st.rest_gyro_lp).squaredNorm() < coef_.rest_gyro_threshold_sq &&
+                       (accel - st.rest_acc_lp).squaredNorm() < coef_.rest_accel_threshold_sq &&
                        st.rest_gyro_lp.cwiseAbs().maxCoeff() < params_.bias_clip_rad_s;
     st.rest_time_s = still ? st.rest_time_s + dt : 0.0;
     diag_.at_rest = st.rest_time_s >= params_.rest_min_time_s;
@@ -229,7 +269,7 @@ void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
             st.acc_lp_s1 = (coef_.b2 - coef_.a2) * st.acc_lp_world;
         }
     } else {
-        if ((a_world - st.acc_lp_world).norm() > params_.accel_reject_spike_m_s2) {
+        if (coef_.accel_spike_check && (a_world - st.acc_lp_world).norm() > params_.accel_reject_spike_m_s2) {
             ++diag_.accel_rejected;  // differs strongly from the recent average
             return;
         }
@@ -261,10 +301,10 @@ void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
     // alpha = 1: the rotation taking v onto up is normalize(1 + v.up, v x up), no trigonometry needed.
     const Eigen::Quaterniond corr = alpha >= 1.0 ? Eigen::Quaterniond(1.0 + v.dot(kUpWorld), axis.x(), axis.y(), axis.z()).normalized()
                                                  : quatFromAxisAngle(axis / s, angle);
-    applyWorldRotation(corr, axis * (angle / s));
+    applyWorldRotation(corr, axis * (angle / s), false);
 }
 
-void Fusion::magStep(const ImuSample& s, double sample_dt, double gyro_norm) {
+void Fusion::magStep(const ImuSample& s, double sample_dt) {
     FusionState& st = state_;
     const FusionParams& p = params_;
     double dt = sample_dt;
@@ -285,7 +325,9 @@ void Fusion::magStep(const ImuSample& s, double sample_dt, double gyro_norm) {
         st.mag_candidate_time_s = 0.0;
         st.mag_references.clear();
     }
+    // Identity soft iron (the default): m - hard_iron, which is what the matrix product gives exactly.
     const Eigen::Vector3d m = st.mag_auto_calibrated ? st.mag_auto_calibration.apply(s.mag_imu)
+                              : mag_soft_identity_   ? Eigen::Vector3d(s.mag_imu - p.mag_calibration.hard_iron)
                                                      : p.mag_calibration.apply(s.mag_imu);
     const double norm = m.norm();
     if (!(norm > 0.0) || !std::isfinite(norm)) {
@@ -318,7 +360,7 @@ void Fusion::magStep(const ImuSample& s, double sample_dt, double gyro_norm) {
         st.mag_candidate_dip_rad += kr * (st.mag_dip_lp_rad - st.mag_candidate_dip_rad);
         // A new field counts as steady only while the head moves (a still head sees any field as steady); the
         // very first field is taken from the first seconds, moving or not.
-        if (!have_ref || gyro_norm >= p.mag_new_min_gyro_rad_s) st.mag_candidate_time_s += dt;
+        if (!have_ref || omega_imu_.norm() >= p.mag_new_min_gyro_rad_s) st.mag_candidate_time_s += dt;
     } else {
         st.mag_candidate_norm = st.mag_norm_lp;
         st.mag_candidate_dip_rad = st.mag_dip_lp_rad;
@@ -403,7 +445,7 @@ void Fusion::magStep(const ImuSample& s, double sample_dt, double gyro_norm) {
         if (st.mag_init_k < k) st.mag_init_k = 0.0;
     }
     diag_.yaw_correction_rad = k * err;
-    applyWorldRotation(yawRotation(k * err), Eigen::Vector3d(0.0, k * err, 0.0));
+    applyWorldRotation(yawRotation(k * err), Eigen::Vector3d(0.0, k * err, 0.0), true);
 }
 
 void Fusion::recenterYaw() {

@@ -179,10 +179,12 @@ private:
     void initialize(const ImuSample& s);
     void tiltStep(const Eigen::Vector3d& accel_imu, double dt);
     void restStep(const Eigen::Vector3d& gyro_cal_imu, const Eigen::Vector3d& accel_imu, double dt);
-    void magStep(const ImuSample& s, double dt, double gyro_norm);
+    void magStep(const ImuSample& s, double dt);  // uses this sample's bias-corrected rate omega_imu_
     // Correction (and its rotation vector, rad) + bias integral.
-    void applyWorldRotation(const Eigen::Quaterniond& corr_world, const Eigen::Vector3d& rotvec_world);
+    // yaw_only: corr_world turns about world up only (w, 0, y, 0).
+    void applyWorldRotation(const Eigen::Quaterniond& corr_world, const Eigen::Vector3d& rotvec_world, bool yaw_only);
     void rotateWorld(const Eigen::Quaterniond& corr_world);  // world frame turns: q and the accel average
+    void rotateWorldYaw(const Eigen::Quaterniond& corr_world);  // the same for a rotation about world up only
     void updateCoefficients(double dt);
 
     FusionParams params_;
@@ -191,6 +193,7 @@ private:
     FusionState state_;
     FusionDiagnostics diag_;
     Eigen::Vector3d omega_imu_ = Eigen::Vector3d::Zero();
+    bool mag_soft_identity_ = true;  // params_.mag_calibration.soft_iron is exactly I (setParams)
     // Coefficients derived from params and dt (VQF's Coefficients), recomputed when dt or the params change.
     struct Coefficients {
         double dt = -1.0;                            // s, the sample interval they were computed for
@@ -201,6 +204,11 @@ private:
         double k_mag_ref = 1.0;
         double k_mag = 1.0;        // alpha_2 of eq. (12)
         double alpha_tilt = 1.0;   // alpha of eq. (10)
+        // From the params alone (no square roots or divisions per sample).
+        double rest_gyro_threshold_sq = 0.0;   // (rad/s)^2
+        double rest_accel_threshold_sq = 0.0;  // (m/s^2)^2
+        double inv_motion_bias_tau = 0.0;      // 1/s
+        bool accel_spike_check = false;        // accel_reject_spike_m_s2 is finite
     };
     Coefficients coef_;
 };
