@@ -442,8 +442,10 @@ Expected<ParamValue> validateValue(const ParamDescriptor& d, const ParamValue& v
 Expected<void> setFromText(AppConfig& config, std::string_view assignment) {
     const std::size_t eq = assignment.find('=');
     if (eq == std::string_view::npos) {
-        return makeError(ErrorCode::kInvalidArgument,
-                         "'" + std::string(assignment) + "' is not KEY=VALUE (e.g. app.frame_rate_hz=30)");
+        // Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on "'" + std::string(...).
+        std::string message(1, '\'');
+        message.append(assignment).append("' is not KEY=VALUE (e.g. app.frame_rate_hz=30)");
+        return makeError(ErrorCode::kInvalidArgument, std::move(message));
     }
     const std::string key(assignment.substr(0, eq));
     const std::string text(assignment.substr(eq + 1));
