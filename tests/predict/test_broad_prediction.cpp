@@ -60,5 +60,6 @@ TEST_CASE("BROAD slow rotation: adaptive predictor at 40 and 20 ms", "[predict][
     CHECK(r20.mean_deg <= 0.094);
     // No more jitter at rest than constant velocity with shortening.
     const auto v40 = run(tracks, PredictorKind::kConstantVelocity, 0.04);
+    INFO("rest jitter 40 ms: adaptive " << r40.rest_jitter_deg << " velocity " << v40.rest_jitter_deg);
     CHECK(r40.rest_jitter_deg <= v40.rest_jitter_deg);
 }

@@ -126,6 +126,7 @@ TEST_CASE("the adaptive predictor does not extrapolate through a stop", "[predic
     pa.adaptive.accel_gain = 1.0;
     pa.adaptive.stop_at_reversal = true;
     pa.adaptive.jitter_speed_rad_s = 0.0;  // no shortening: this test is about the stop
+    pa.adaptive.feedback_horizon_s = 0.0;  // nor the error feedback (tested below)
     Predictor adaptive(pa);
     Predictor accel(paramsFor(PredictorKind::kConstantAcceleration));
     for (int i = 1; i <= 230; ++i) {
@@ -137,6 +138,38 @@ TEST_CASE("the adaptive predictor does not extrapolate through a stop", "[predic
     const Eigen::Quaterniond truth = quatFromRotationVector(Eigen::Vector3d(0, 0.5 * 8.0 * 0.02 * 0.02, 0));
     CHECK_THAT(adaptive.predict(Eigen::Quaterniond::Identity(), h), IsNearRotation(truth, 1e-6));
     CHECK(angleBetween(accel.predict(Eigen::Quaterniond::Identity(), h), truth) > 0.01);
+}
+
+TEST_CASE("the adaptive predictor's error feedback learns the scale of its alpha term", "[predict]") {
+    // Constant angular acceleration: with no decay and no jerk the model is exact at alpha gain 1, so a predictor
+    // told to use half the acceleration must learn k = 2 from its own past errors, and then predict exactly.
+    const Eigen::Vector3d w0(0.5, 1.0, -0.3), a(2.0, -1.0, 0.5);
+    PredictionParams pa = paramsFor(PredictorKind::kAdaptive);
+    pa.adaptive.accel_decay_s = 0.0;
+    pa.adaptive.jerk_gain = 0.0;
+    pa.adaptive.accel_gain = 0.5;
+    pa.adaptive.jitter_speed_rad_s = 0.0;
+    pa.adaptive.feedback_max_gain = 3.0;
+    pa.adaptive.feedback_prior_rad2 = 1e-12;  // the alpha term here is small (x.x ~ 1e-6 rad^2)
+    Predictor off_p = [&] {
+        PredictionParams q = pa;
+        q.adaptive.feedback_horizon_s = 0.0;
+        return Predictor(q);
+    }();
+    Predictor fb(pa);
+    for (int i = 1; i <= 1000; ++i) {
+        const double t = i * 1e-3;
+        fb.addSample(t, w0 + a * t);
+        off_p.addSample(t, w0 + a * t);
+    }
+    CHECK(fb.feedbackGain() == Approx(2.0).margin(0.05));
+    CHECK(off_p.feedbackGain() == 1.0);
+    const double h = 0.04;
+    const Eigen::Vector3d w1 = w0 + a * 1.0;
+    const Eigen::Quaterniond truth = quatFromRotationVector(constantAccelerationRotation(w1, a, h));
+    // Left: the Magnus term h^3/12 omega x alpha, which (4) does not model (about 5e-5 rad here).
+    CHECK(angleBetween(fb.predict(Eigen::Quaterniond::Identity(), h), truth) < 1e-4);
+    CHECK(angleBetween(off_p.predict(Eigen::Quaterniond::Identity(), h), truth) > 5e-4);
 }
 
 TEST_CASE("invalid settings are refused and leave the predictor usable", "[predict]") {

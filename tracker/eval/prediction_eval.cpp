@@ -17,7 +17,8 @@ Eigen::Quaterniond nlerp(const Eigen::Quaterniond& a, const Eigen::Quaterniond& 
     const double sign = a.coeffs().dot(b.coeffs()) < 0.0 ? -1.0 : 1.0;
     Eigen::Quaterniond q;
     q.coeffs() = (1.0 - u) * a.coeffs() + (u * sign) * b.coeffs();
-    return q.normalized();
+    q.coeffs() *= 1.0 / std::sqrt(q.coeffs().squaredNorm());  // one division, not four
+    return q;
 }
 
 // Angle between two unit quaternions, rad.
@@ -38,6 +39,14 @@ struct TruthCursor {
     }
 };
 
+// 2 asin(sn) for sn = sqrt(s2) = sin(angle / 2), w = |cos(angle / 2)|: a series below sn = 0.2 (error < 1e-9 rad),
+// atan2 above. The branch tests s2, so the square root overlaps the polynomial.
+inline double angleOfSinHalf(double s2, double w) {
+    const double sn = std::sqrt(s2);
+    if (s2 < 0.04) return 2.0 * sn * (1.0 + s2 * (1.0 / 6 + s2 * (3.0 / 40 + s2 * (5.0 / 112 + s2 * (35.0 / 1152)))));
+    return 2.0 * std::atan2(sn, w);
+}
+
 // Angle between exp(r) and the unit quaternion d, rad. cos(|r|/2) and sin(|r|/2)/|r| from their series below 1 rad
 // (error < 1e-12): the evaluation runs this for every sample, predictor and horizon.
 inline double angleExpTo(const Eigen::Vector3d& r, const Eigen::Quaterniond& d) {
@@ -56,12 +65,7 @@ inline double angleExpTo(const Eigen::Vector3d& r, const Eigen::Quaterniond& d) 
     const Eigen::Vector3d kr = k * r;
     const double w = std::abs(c * d.w() + kr.dot(d.vec()));
     const Eigen::Vector3d v = c * d.vec() - d.w() * kr - kr.cross(d.vec());
-    const double sn = v.norm();
-    if (sn < 0.2) {
-        const double s2 = sn * sn;
-        return 2.0 * sn * (1.0 + s2 * (1.0 / 6 + s2 * (3.0 / 40 + s2 * (5.0 / 112 + s2 * (35.0 / 1152)))));
-    }
-    return 2.0 * std::atan2(sn, w);
+    return angleOfSinHalf(v.squaredNorm(), w);
 }
 
 struct Accum {
@@ -139,6 +143,8 @@ std::vector<PredictionResult> evaluatePrediction(const std::vector<const Orienta
     for (Accum& a : acc) a.errors_deg.reserve(total);
 
     std::vector<Predictor> pred;
+    std::vector<char> is_none(np);
+    for (std::size_t k = 0; k < np; ++k) is_none[k] = predictors[k].params.kind == PredictorKind::kNone;
     for (const OrientationTrack* track : tracks) {
         if (!track || track->samples.size() < 2) continue;
         const auto& s = track->samples;
@@ -150,7 +156,9 @@ std::vector<PredictionResult> evaluatePrediction(const std::vector<const Orienta
         const double t_score = s.front().t_s + params.skip_start_s;
         for (std::size_t i = 0; i < s.size(); ++i) {
             const OrientationSample& now = s[i];
-            for (Predictor& p : pred) p.addSample(now.t_s, now.omega_head);
+            for (std::size_t k = 0; k < np; ++k) {
+                if (!is_none[k]) pred[k].addSample(now.t_s, now.omega_head);
+            }
             if (now.t_s < t_score) continue;
             const bool scored = !params.movement_only || now.movement;
             const bool is_still = still[i];
@@ -162,11 +170,24 @@ std::vector<PredictionResult> evaluatePrediction(const std::vector<const Orienta
                 if (target > t_end) continue;
                 // The truth seen from the current estimate: predictions are now * exp(r), so the error is the
                 // angle between exp(r) and d, and the jitter (prediction vs no prediction) is |r|.
+                // Both are unit quaternions, so d is one to rounding (no renormalisation).
                 Eigen::Quaterniond d = Eigen::Quaterniond::Identity();
-                if (scored) d = (now_inv * cursor[h].at(s, target)).normalized();
+                if (scored) d = now_inv * cursor[h].at(s, target);
+                // The error of "none" (r = 0) is the angle of d, computed once for all such predictors.
+                const double e_none =
+                    scored ? angleOfSinHalf(d.vec().squaredNorm(), std::abs(d.w())) * kRadToDeg : 0.0;
                 for (std::size_t k = 0; k < np; ++k) {
-                    const Eigen::Vector3d r = pred[k].predictedRotation(horizon);
                     Accum& a = acc[k * nh + h];
+                    if (is_none[k]) {
+                        if (scored) {
+                            a.errors_deg.push_back(static_cast<float>(e_none));
+                            a.sum_deg += e_none;
+                            a.worst_deg = std::max(a.worst_deg, e_none);
+                        }
+                        if (is_still) ++a.rest;  // adds no jitter
+                        continue;
+                    }
+                    const Eigen::Vector3d r = pred[k].predictedRotation(horizon);
                     if (scored) {
                         const double e = angleExpTo(r, d) * kRadToDeg;
                         a.errors_deg.push_back(static_cast<float>(e));

@@ -75,6 +75,7 @@ Predictor::Predictor(const PredictionParams& params) {
         // that check it.
         (void)setParams(PredictionParams{});
     }
+    reset();
 }
 
 Expected<Predictor::Fir> Predictor::makeFir(int window, int order, int derivative) const {
@@ -122,6 +123,13 @@ void Predictor::reset() {
     raw_omega_.setZero();
     speed_ = 0.0;
     adaptive_dt_s_ = 0.0;
+    cum_rot_.setZero();
+    for (auto& v : fb_cum_) v.setZero();
+    for (auto& v : fb_v_) v.setZero();
+    for (auto& v : fb_x_) v.setZero();
+    fb_sxy_ = 0.0;
+    fb_sxx_ = 0.0;
+    fb_gain_ = 1.0;
 }
 
 void Predictor::rebuildAdaptive(double dt_s) {
@@ -160,6 +168,8 @@ void Predictor::addSample(double t_s, const Eigen::Vector3d& omega_head) {
     ring_[static_cast<std::size_t>(pos_)] = omega_head;
     ring_[static_cast<std::size_t>(pos_ + kMaxWindow)] = omega_head;
     ring_t_[static_cast<std::size_t>(pos_)] = t_s;
+    if (diag_.samples > 0) cum_rot_ += omega_head * (t_s - t_last_);
+    fb_cum_[static_cast<std::size_t>(pos_)] = cum_rot_;
     pos_ = (pos_ + 1) % kMaxWindow;
     count_ = std::min(count_ + 1, static_cast<int>(kMaxWindow));
     t_last_ = t_s;
@@ -221,6 +231,56 @@ void Predictor::addSample(double t_s, const Eigen::Vector3d& omega_head) {
         }
     }
     speed_ = omega_.norm();
+    if (params_.kind == PredictorKind::kAdaptive && params_.adaptive.feedback_horizon_s > 0.0 &&
+        adaptive_dt_s_ > 0.0) {
+        updateFeedback(t_s, omega_head);
+    }
+}
+
+void Predictor::updateFeedback(double t_s, const Eigen::Vector3d& /*omega_head*/) {
+    const auto& ap = params_.adaptive;
+    const int now = (pos_ - 1 + kMaxWindow) % kMaxWindow;
+    const int n_back = std::clamp(static_cast<int>(std::lround(ap.feedback_horizon_s / adaptive_dt_s_)), 1,
+                                  static_cast<int>(kMaxWindow) - 1);
+    if (count_ > n_back) {
+        const int old = (now - n_back + kMaxWindow) % kMaxWindow;
+        const std::size_t o = static_cast<std::size_t>(old);
+        // Measured rotation since the old sample, minus the velocity part of the old extrapolation.
+        const Eigen::Vector3d e = (cum_rot_ - fb_cum_[o]) - fb_v_[o];
+        const Eigen::Vector3d& x = fb_x_[o];
+        const double w = ap.feedback_tau_s > 0.0 ? std::min(1.0, (t_s - ring_t_[static_cast<std::size_t>(
+                                                                       (now - 1 + kMaxWindow) % kMaxWindow)]) /
+                                                                       ap.feedback_tau_s)
+                                                 : 1.0;
+        fb_sxy_ += w * (x.dot(e) - fb_sxy_);
+        fb_sxx_ += w * (x.squaredNorm() - fb_sxx_);
+        const double prior = std::max(ap.feedback_prior_rad2, 1e-30);
+        if (!std::isfinite(fb_sxy_) || !std::isfinite(fb_sxx_)) fb_sxy_ = fb_sxx_ = 0.0;  // clean recovery
+        fb_gain_ = std::clamp((fb_sxy_ + prior) / (fb_sxx_ + prior), ap.feedback_min_gain, ap.feedback_max_gain);
+    }
+    // The extrapolation made now, at the feedback horizon (full horizon, k = 1), split into its two parts.
+    adaptiveParts(ap.feedback_horizon_s, fb_v_[static_cast<std::size_t>(now)], fb_x_[static_cast<std::size_t>(now)]);
+}
+
+void Predictor::adaptiveParts(double h, Eigen::Vector3d& velocity_part, Eigen::Vector3d& accel_part) const {
+    const auto& ap = params_.adaptive;
+    const double ramp = horizonFraction(speed_, ap.gain_full_speed_rad_s, 0.0);
+    const Eigen::Vector3d a = (ap.accel_gain * ramp) * alpha_;
+    const double speed = speed_;
+    velocity_part = omega_ * h;
+    if (speed < 1e-9) {
+        accel_part = a * (0.5 * h * h);
+    } else {
+        // Split alpha along omega (speeding up / slowing down, where reversals happen) and across it (the axis
+        // turning), and extrapolate each with the decaying-acceleration model.
+        const Eigen::Vector3d u = omega_ / speed;
+        const double a_par = a.dot(u);
+        const Eigen::Vector3d a_perp = a - a_par * u;
+        const double along = axisDisplacement(speed, a_par, ap.accel_decay_s, h, ap.stop_at_reversal);
+        const double across = axisDisplacement(0.0, 1.0, ap.accel_decay_s, h, false);
+        accel_part = u * (along - speed * h) + a_perp * across;
+    }
+    if (ap.jerk_gain != 0.0) accel_part += (ap.jerk_gain * ramp * h * h * h / 6.0) * jerk_;
 }
 
 double Predictor::horizonUsedS(double horizon_s) const {
@@ -248,21 +308,9 @@ Eigen::Vector3d Predictor::predictedRotation(double horizon_s) const {
         case PredictorKind::kConstantAcceleration:
             return constantAccelerationRotation(omega_, params_.accel_scale * alpha_, h);
         case PredictorKind::kAdaptive: {
-            const auto& ap = params_.adaptive;
-            const double ramp = horizonFraction(speed_, ap.gain_full_speed_rad_s, 0.0);
-            const Eigen::Vector3d a = (ap.accel_gain * ramp) * alpha_;
-            const double speed = speed_;
-            if (speed < 1e-9) return a * (0.5 * h * h);
-            // Split alpha along omega (speeding up / slowing down, where reversals happen) and across it (the
-            // axis turning), and extrapolate each with the decaying-acceleration model.
-            const Eigen::Vector3d u = omega_ / speed;
-            const double a_par = a.dot(u);
-            const Eigen::Vector3d a_perp = a - a_par * u;
-            const double along = axisDisplacement(speed, a_par, ap.accel_decay_s, h, ap.stop_at_reversal);
-            const double across = axisDisplacement(0.0, 1.0, ap.accel_decay_s, h, false);
-            Eigen::Vector3d rv = u * along + a_perp * across;
-            if (ap.jerk_gain != 0.0) rv += (ap.jerk_gain * ramp * h * h * h / 6.0) * jerk_;
-            return rv;
+            Eigen::Vector3d v, x;
+            adaptiveParts(h, v, x);
+            return v + fb_gain_ * x;
         }
     }
     return Eigen::Vector3d::Zero();

@@ -43,6 +43,17 @@ struct AdaptivePredictorParams {
                                             // Default 0.4 (BROAD fast files: p99 7.4 -> 6.0 deg at 40 ms)
     double gain_full_speed_rad_s = 0.0;     // rad/s, alpha and jerk terms ramp in (smoothstep) up to this speed;
                                             // 0 = always full. Default 0
+    // Error feedback (causal): the rotation the predictor extrapolated feedback_horizon_s ago is compared with the
+    // rotation the gyro then measured (integral of omega over that interval), and the scale k on the alpha + jerk
+    // terms is the exponentially weighted least-squares fit k = (<x.e> + prior) / (<x.x> + prior), x the alpha+jerk
+    // part of the old extrapolation, e the measured rotation minus its velocity part; k clamped to
+    // [feedback_min_gain, feedback_max_gain].
+    double feedback_horizon_s = 0.04;       // s, horizon the feedback is measured at; 0 = off (k = 1). Default 40 ms
+                                            // (BROAD slow 40 ms p99 2.044 -> 1.729 deg, fast 6.11 -> 5.52)
+    double feedback_tau_s = 0.1;            // s, time constant of the exponential weights. Default 0.1
+    double feedback_prior_rad2 = 1e-5;      // rad^2, pull towards k = 1 (weights average to 1). Default 1e-5
+    double feedback_min_gain = 0.0;         // lower clamp of k. Default 0
+    double feedback_max_gain = 1.2;         // upper clamp of k. Default 1.2
 };
 
 struct PredictionParams {
@@ -106,6 +117,9 @@ private:
     Expected<Fir> makeFir(int window, int order, int derivative) const;
     Eigen::Vector3d apply(const Fir& f) const;
     void rebuildAdaptive(double dt_s);
+    // Predictor (4) at horizon h (not shortened): velocity part and alpha + jerk part (before the feedback scale).
+    void adaptiveParts(double h_s, Eigen::Vector3d& velocity_part, Eigen::Vector3d& accel_part) const;
+    void updateFeedback(double t_s, const Eigen::Vector3d& omega_head);
 
     PredictionParams params_;
     PredictorDiagnostics diag_;
@@ -123,6 +137,16 @@ private:
     Eigen::Vector3d jerk_ = Eigen::Vector3d::Zero();  // rad/s^3, method 4 with jerk_gain
     Eigen::Vector3d raw_omega_ = Eigen::Vector3d::Zero();
     double speed_ = 0.0;  // |omega_|
+    // Error feedback of method (4): per ring slot the integral of omega up to that sample and the two parts of the
+    // extrapolation made there at feedback_horizon_s; weighted sums and the resulting scale.
+    std::array<Eigen::Vector3d, kMaxWindow> fb_cum_{};
+    std::array<Eigen::Vector3d, kMaxWindow> fb_v_{};
+    std::array<Eigen::Vector3d, kMaxWindow> fb_x_{};
+    Eigen::Vector3d cum_rot_ = Eigen::Vector3d::Zero();  // rad, integral of omega since reset
+    double fb_sxy_ = 0.0, fb_sxx_ = 0.0;                 // rad^2, weighted means
+    double fb_gain_ = 1.0;                               // k
+public:
+    double feedbackGain() const { return fb_gain_; }  // the scale k on the alpha + jerk terms of (4) now
 };
 
 }  // namespace riftlab::tracker
