@@ -1,5 +1,6 @@
 // The DK1 sample stream: timestamps, wraps, lost samples, averaged slots, the firmware's 254-sample reset.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <vector>
 
 #include "tests/device/test_generators.hpp"
@@ -148,6 +149,73 @@ TEST_CASE("a reconnect continues the timeline on the 1 ms lattice and bridges th
     CHECK(out[out.size() - 2].sample.t_s == Approx(first.sample.t_s - 1e-3));
     CHECK(dec.counters().lost_samples == 299);
     CHECK(dec.counters().sessions == 2);
+}
+
+TEST_CASE("a timestamp discontinuity re-anchors to the host clock; a real stall longer than a wrap does not",
+          "[device][timestamp]") {
+    // 1 kHz reports, one sample each, arriving 0.2 ms after their tick; returns the next tick.
+    auto feed = [](Dk1StreamDecoder& dec, std::vector<Dk1Sample>& out, std::uint16_t ts, double& host, int n) {
+        for (int i = 0; i < n; ++i) {
+            host += 1e-3;
+            REQUIRE(dec.addReport(report(ts, 1), host, out));
+            ts = static_cast<std::uint16_t>(ts + 1);
+        }
+        return ts;
+    };
+    auto monotonic_on_host = [](const std::vector<Dk1Sample>& out) {
+        long bad = 0;
+        for (std::size_t i = 1; i < out.size(); ++i) {
+            if (!(out[i].sample.t_s > out[i - 1].sample.t_s)) ++bad;
+            if (std::abs(out[i].sample.host_t_s - (out[i].arrival_host_s - 2e-4)) > 2e-3) ++bad;
+        }
+        return bad;
+    };
+    SECTION("the counter steps back 500 ms while the host sees 2 ms") {
+        Dk1StreamDecoder dec;
+        std::vector<Dk1Sample> out;
+        double host = 5.0002;
+        std::uint16_t ts = feed(dec, out, 65400, host, 300);  // crosses the wrap: 1 wrap
+        const double t_before = out.back().sample.t_s;
+        host += 1e-3;  // one report lost on the way
+        ts = static_cast<std::uint16_t>(ts + 1 - 500);
+        feed(dec, out, ts, host, 300);
+        CHECK(dec.counters().timestamp_discontinuities == 1);
+        CHECK(dec.counters().wraps == 1);
+        CHECK(dec.counters().sessions == 1);
+        CHECK(dec.counters().lost_samples == 1);  // the one report the host time says is missing, not 65k
+        REQUIRE(out.size() == 601);
+        CHECK(out[300].kind == SampleKind::kBridged);
+        CHECK(out[301].sample.t_s - t_before == Approx(2e-3).margin(1e-9));
+        CHECK(out.back().sample.t_s - t_before == Approx(0.301).margin(1e-9));
+        CHECK(monotonic_on_host(out) == 0);
+    }
+    SECTION("the counter leaps 10 s ahead while the host sees 1 ms") {
+        Dk1StreamDecoder dec;
+        std::vector<Dk1Sample> out;
+        double host = 2.0002;
+        std::uint16_t ts = feed(dec, out, 100, host, 300);
+        const double t_before = out.back().sample.t_s;
+        feed(dec, out, static_cast<std::uint16_t>(ts + 10000), host, 300);
+        CHECK(dec.counters().timestamp_discontinuities == 1);
+        CHECK(dec.counters().lost_samples == 0);
+        CHECK(out.back().sample.t_s - t_before == Approx(0.300).margin(1e-9));
+        CHECK(monotonic_on_host(out) == 0);
+    }
+    SECTION("a stall of 70 s on both clocks (longer than a wrap) stays a counted gap") {
+        Dk1StreamDecoder dec;
+        std::vector<Dk1Sample> out;
+        double host = 1.0002;
+        std::uint16_t ts = feed(dec, out, 1000, host, 300);
+        const double t_before = out.back().sample.t_s;
+        host += 70.0 - 1e-3;
+        ts = static_cast<std::uint16_t>(ts + 70000 - 1);
+        feed(dec, out, ts, host, 300);
+        CHECK(dec.counters().timestamp_discontinuities == 0);
+        CHECK(dec.counters().wraps == 1);
+        CHECK(dec.counters().lost_samples == 70000 - 1 + 1);  // plus slot 0 of the first report after the jump
+        CHECK(out.back().sample.t_s - t_before == Approx(70.299).margin(1e-9));
+        CHECK(monotonic_on_host(out) == 0);
+    }
 }
 
 TEST_CASE("the firmware's 254-sample reset: the zero-filled slot never reaches the tracker", "[device][timestamp]") {

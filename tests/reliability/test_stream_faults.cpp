@@ -202,17 +202,29 @@ TEST_CASE("stream fault: the timestamp jumping back never makes time go backward
     double host = 1.0;
     std::uint16_t ts = stream(d, sink, 3000, host, 200);
     const double t_before = sink.last_t;
+    const double host_before = host;
     // The firmware's counter goes back 100 ms (no USB re-enumeration) while the host sees 1 ms pass.
     ts = static_cast<std::uint16_t>(ts - 100);
-    stream(d, sink, ts, host, 200);
+    std::vector<dk1::Dk1Sample> out;
+    host += 1e-3;
+    REQUIRE(d.addReport(report(1, ts), host, out));
+    REQUIRE(out.size() == 1);
+    const dk1::Dk1Sample first_after = out.front();
+    sink.take(out);
+    ts = static_cast<std::uint16_t>(ts + 1);
+    stream(d, sink, ts, host, 199);
     INFO("lost " << d.counters().lost_samples << " overlap " << d.counters().overlap_samples << " corrupt "
-                 << d.counters().corrupt_slots << " gaps " << d.counters().gaps << " last_t " << sink.last_t
-                 << " before " << t_before);
-    CHECK(sink.last_t > t_before);
-    CHECK(d.counters().gaps == 1);
-    // Observed (docs/reliability.md, a known weakness): with the host hint of 1 ms the step back is taken as a wrap,
-    // i.e. 65436 ticks forward, counted lost (plus the untrusted slot 0) and bridged by one held sample: the tracker
-    // timeline leaps about 65.4 s ahead while the host saw 0.2 s. Safe (monotonic, finite, counted), not ideal.
-    CHECK(d.counters().lost_samples == 65436 + 1);
+                 << d.counters().corrupt_slots << " gaps " << d.counters().gaps << " discontinuities "
+                 << d.counters().timestamp_discontinuities << " last_t " << sink.last_t << " before " << t_before);
+    // A timestamp discontinuity: counted, the device timeline re-anchored to the host's elapsed time (1 ms), so
+    // nothing is lost, no 65k-tick leap, and the host times from the clock filter stay on the arrivals.
+    CHECK(d.counters().timestamp_discontinuities == 1);
+    CHECK(d.counters().lost_samples == 0);
+    CHECK(d.counters().gaps == 0);
+    CHECK(d.counters().wraps == 0);
+    CHECK(first_after.sample.t_s - t_before == Approx(1e-3).margin(1e-9));
+    CHECK(first_after.sample.host_t_s == Approx(host_before + 1e-3).margin(2e-3));
+    CHECK(sink.last_t - t_before == Approx(host - host_before).margin(3e-3));  // 0.2 s on both clocks
+    CHECK(sink.samples == 400);
     CHECK(sink.healthy());
 }

@@ -1,5 +1,6 @@
 #include "tracker/dk1/dk1_stream.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -89,25 +90,42 @@ bool Dk1StreamDecoder::addReport(std::span<const std::uint8_t> bytes, double arr
     // Session-local tick of the oldest sample.
     std::int64_t oldest_local = 0;
     bool after_reset = false;
-    const bool first_of_session = !have_session_;
+    bool reanchor = !have_session_;
     if (!have_session_) {
         oldest_local = r.timestamp_ms;
         ++counters_.sessions;
     } else {
-        const std::int64_t delta =
-            unwrapDeltaMs(last_ts_, r.timestamp_ms, (arrival - last_arrival_s_) * 1000.0);
-        oldest_local = last_oldest_local_ms_ + delta;
-        counters_.wraps += (oldest_local >> 16) - (last_oldest_local_ms_ >> 16);
-        const std::int64_t lost_before = delta - last_count_;
-        // 254 accumulated samples: the firmware zero-fills slot 0 and restarts the count; averages that follow
-        // include the zero sample, so slot 0 of the first report after such a jump cannot be trusted.
-        after_reset = lost_before >= 252;
+        const double host_elapsed_ms = (arrival - last_arrival_s_) * 1000.0;
+        const std::int64_t delta = unwrapDeltaMs(last_ts_, r.timestamp_ms, host_elapsed_ms);
+        // The delta nearest the host's elapsed time may be negative (unwrapDeltaMs only offers forward ones).
+        const bool steps_back = host_elapsed_ms >= 0.0 && delta < 65536 &&
+                                std::abs(static_cast<double>(delta - 65536) - host_elapsed_ms) <
+                                    std::abs(static_cast<double>(delta) - host_elapsed_ms);
+        // The newest sample may not map to a host time (much) after the report arrived.
+        const std::int64_t newest_ms_if_continuous = last_oldest_local_ms_ + delta + n - 1 + offset_ms_;
+        const double lead_s = clock_.hostTime(static_cast<double>(newest_ms_if_continuous) * 1e-3) - arrival;
+        const double tolerance_s = std::max(params_.max_timestamp_lead_s,
+                                            params_.max_timestamp_lead_fraction * std::max(0.0, host_elapsed_ms) * 1e-3);
+        if (steps_back || (std::isfinite(lead_s) && lead_s > tolerance_s)) {
+            ++counters_.timestamp_discontinuities;
+            reanchor = true;
+            oldest_local = r.timestamp_ms;  // a fresh local timeline, placed below from the host clock
+        } else {
+            oldest_local = last_oldest_local_ms_ + delta;
+            counters_.wraps += (oldest_local >> 16) - (last_oldest_local_ms_ >> 16);
+            const std::int64_t lost_before = delta - last_count_;
+            // 254 accumulated samples: the firmware zero-fills slot 0 and restarts the count; averages that follow
+            // include the zero sample, so slot 0 of the first report after such a jump cannot be trusted.
+            after_reset = lost_before >= 252;
+        }
     }
+    const bool first_of_session = reanchor;
     const std::int64_t newest_local = oldest_local + n - 1;
 
-    if (!have_session_) {
+    if (reanchor) {
         // Place the session on the tracker timeline. The first session starts at the host clock's ms; a later one
-        // continues the earlier timeline through the clock filter (host - device offset), floored to the 1 ms lattice.
+        // continues the earlier timeline through the clock filter (host - device offset), floored to the 1 ms lattice;
+        // so does a timestamp discontinuity, which keeps the filter's offset valid (host times stay right).
         const double o = ever_ ? clock_.offsetAt(lastTimeS()) : 0.0;
         const double newest_tracker_s = arrival - (std::isfinite(o) ? o : 0.0);
         offset_ms_ = static_cast<std::int64_t>(std::floor(newest_tracker_s * 1000.0 + 1e-6)) - newest_local;

@@ -42,6 +42,14 @@ struct StreamParams {
     // as the SDK does. true
     bool per_tick_samples = true;
     bool sensor_coordinates = false;  // the device ignored HMD mode (config bit 0x40 still set): remap on the host
+    // Timestamp discontinuity: a report whose unwrapped delta (wraps chosen from the host's elapsed time) is
+    // negative (the counter stepped back: a firmware reset without re-enumeration), or whose newest sample maps to
+    // a host time later than its arrival by more than max(max_timestamp_lead_s, max_timestamp_lead_fraction * host
+    // gap) (the device cannot be ahead of the host), is not read as lost ticks: the device timeline is re-anchored to
+    // the host's elapsed time (through the clock filter), as a reconnect does, and counted. Device time behind the
+    // host is not a discontinuity (read latency, queued reports). s; 0.5 and 1; 0.01
+    double max_timestamp_lead_s = 0.5;
+    double max_timestamp_lead_fraction = 0.01;
     ClockFilterParams clock;
 };
 
@@ -56,6 +64,7 @@ struct StreamCounters {
     std::int64_t overlap_samples = 0;  // samples at or before the last delivered time, dropped
     std::int64_t sessions = 0;         // sessions seen (first report and each reconnect)
     std::int64_t wraps = 0;            // 16-bit timestamp wraps
+    std::int64_t timestamp_discontinuities = 0;  // steps back / leads over the host clock, re-anchored (StreamParams)
     DecodeError last_error = DecodeError::kEmpty;
 };
 
@@ -73,7 +82,8 @@ public:
     // the decoded samples in time order. Returns false (and counts it) for a report that is not a valid report 1.
     bool addReport(std::span<const std::uint8_t> bytes, double arrival_host_s, std::vector<Dk1Sample>& out);
     // The device was reopened (replug, firmware restart): its timestamps restart. The next report is placed on the
-    // tracker timeline from the host clock, on the same 1 ms lattice, and the gap is bridged.
+    // tracker timeline from the host clock, on the same 1 ms lattice, and the gap is bridged. A timestamp
+    // discontinuity within a session (see StreamParams) is placed the same way, without a new session number.
     void beginSession();
 
     const StreamCounters& counters() const { return counters_; }
