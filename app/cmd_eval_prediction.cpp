@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/parallel_eval.hpp"
 #include "app/plot/png_plot.hpp"
 #include "tracker/eval/prediction_eval.hpp"
 #include "tracker/log/imu_log.hpp"
@@ -117,7 +118,7 @@ void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
         std::vector<const eval::OrientationTrack*> ptrs;
         for (const auto& t : tracks) ptrs.push_back(&t);
         const auto t0 = std::chrono::steady_clock::now();
-        const auto results = eval::evaluatePrediction(ptrs, configs, ep);
+        const auto results = evaluatePredictionParallel(ptrs, configs, ep);
         const double eval_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
         if (o->json) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/parallel_eval.hpp"
 #include "bench/bench.hpp"
 #include "tracker/eval/prediction_eval.hpp"
 #include "tracker/sim/imu_model.hpp"
@@ -18,7 +19,7 @@ namespace {
 double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-// CPU time of this (single-threaded) process, s: what the run costs on an idle core, whatever the machine's load.
+// CPU time of this process (all its threads), s: what the run costs, whatever the machine's load.
 double cpuNow() {
     timespec ts{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
@@ -73,7 +74,7 @@ int benchPrediction(const std::vector<std::string>& args) {
         }
         t0 = std::chrono::steady_clock::now();
         const double c0 = cpuNow();
-        const auto res = eval::evaluatePrediction({&track}, all, ep);
+        const auto res = app::evaluatePredictionParallel({&track}, all, ep);  // as riftlab eval prediction
         both_cpu = std::min(both_cpu, cpuNow() - c0);
         both = std::min(both, secondsSince(t0));
         if (r == 0) {

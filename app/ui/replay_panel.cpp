@@ -1,5 +1,7 @@
 #include "app/ui/replay_panel.hpp"
 
+#include "app/parallel_eval.hpp"
+
 #include <imgui.h>
 
 #include <algorithm>
@@ -57,19 +59,10 @@ ReplayEvaluator makeReplayEvaluator(std::shared_ptr<const tracker::eval::Orienta
         }
         tracker::eval::PredictionEvalParams params;
         params.horizons_s = {config.horizon.fixed_ms * 1e-3};
-        // One task per predictor: evaluatePrediction is pure, so the four run in parallel on the UI's behalf.
-        std::vector<std::future<std::vector<tracker::eval::PredictionResult>>> tasks;
-        for (const auto& p : predictors) {
-            tasks.push_back(std::async(std::launch::async, [&track, p, params] {
-                return tracker::eval::evaluatePrediction({track.get()}, {p}, params);
-            }));
-        }
+        // evaluatePrediction is pure: the predictors run on every core, as `riftlab eval prediction` does.
+        const auto results = evaluatePredictionParallel({track.get()}, predictors, params);
         std::vector<ReplayEvalRow> rows;
-        for (auto& t : tasks) {
-            for (const auto& r : t.get()) {
-                rows.push_back({r.predictor, r.horizon_s * 1e3, r.mean_deg, r.p99_deg, r.worst_deg});
-            }
-        }
+        for (const auto& r : results) rows.push_back({r.predictor, r.horizon_s * 1e3, r.mean_deg, r.p99_deg, r.worst_deg});
         return rows;
     };
 }

@@ -2,7 +2,7 @@
 # --source parsing. gl: `riftlab demo` headless (frames, CSV), the tuning UI golden image, and under Xvfb a real
 # window whose screenshot (imagemagick `import -window root`) must show the stereo scene and the panels.
 riftlab_add_tests(riftlab_app_tests LABELS "unit"
-    SOURCES test_config.cpp test_progress.cpp test_ui_model.cpp test_source.cpp
+    SOURCES test_config.cpp test_progress.cpp test_ui_model.cpp test_source.cpp test_parallel_eval.cpp
     LIBS riftlab_app_lib)
 
 if(NOT RIFTLAB_GL_TESTS)

@@ -1,0 +1,44 @@
+#include "app/parallel_eval.hpp"
+
+#include <algorithm>
+#include <future>
+#include <thread>
+
+namespace riftlab::app {
+
+std::vector<tracker::eval::PredictionResult> evaluatePredictionParallel(
+    const std::vector<const tracker::eval::OrientationTrack*>& tracks,
+    const std::vector<tracker::eval::PredictorConfig>& predictors, const tracker::eval::PredictionEvalParams& params,
+    unsigned threads) {
+    using tracker::eval::PredictionResult;
+    using tracker::eval::PredictorConfig;
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t groups = std::min<std::size_t>(threads, predictors.size());
+    if (groups <= 1) return tracker::eval::evaluatePrediction(tracks, predictors, params);
+
+    // Predictor k goes to group k % groups: the costly methods (acceleration, adaptive) land in different groups.
+    std::vector<std::vector<PredictorConfig>> members(groups);
+    for (std::size_t k = 0; k < predictors.size(); ++k) members[k % groups].push_back(predictors[k]);
+    std::vector<std::future<std::vector<PredictionResult>>> tasks;
+    for (std::size_t g = 1; g < groups; ++g) {
+        tasks.push_back(std::async(std::launch::async, [&tracks, &params, &m = members[g]] {
+            return tracker::eval::evaluatePrediction(tracks, m, params);
+        }));
+    }
+    std::vector<std::vector<PredictionResult>> per_group(groups);
+    per_group[0] = tracker::eval::evaluatePrediction(tracks, members[0], params);
+    for (std::size_t g = 1; g < groups; ++g) per_group[g] = tasks[g - 1].get();
+
+    // Back to the single call's order: predictor k's horizons are block k / groups of its group.
+    const std::size_t nh = params.horizons_s.size();
+    std::vector<PredictionResult> out;
+    out.reserve(predictors.size() * nh);
+    for (std::size_t k = 0; k < predictors.size(); ++k) {
+        const auto& r = per_group[k % groups];
+        const std::size_t first = (k / groups) * nh;
+        for (std::size_t h = 0; h < nh && first + h < r.size(); ++h) out.push_back(r[first + h]);
+    }
+    return out;
+}
+
+}  // namespace riftlab::app
