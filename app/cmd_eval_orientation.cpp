@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/progress.hpp"
 #include "tracker/eval/orientation_eval.hpp"
 #include "tracker/log/imu_log.hpp"
 
@@ -52,11 +53,10 @@ int run(const EvalOrientationOptions& o) {
 
     std::vector<eval::OrientationErrors> per_file;
     std::vector<std::string> names;
+    Progress progress("eval orientation", static_cast<std::int64_t>(o.files.size()),
+                      {.quiet = o.quiet || o.files.size() < 2, .unit = "files"});
     for (std::size_t i = 0; i < o.files.size(); ++i) {
         const std::string& path = o.files[i];
-        if (o.files.size() > 1 && !o.quiet) {
-            std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, o.files.size(), path.c_str());
-        }
         auto log = log::readImuLog(path);
         if (!log) {
             std::cerr << "riftlab eval orientation: " << log.error().message << "\n";
@@ -73,6 +73,7 @@ int run(const EvalOrientationOptions& o) {
         const eval::OrientationRun r = eval::runOrientationEval(log->records, params, enu_from_gt);
         per_file.push_back(r.errors);
         names.push_back(log->name);
+        progress.add();
     }
     const eval::OrientationErrors mean = eval::meanErrors(per_file);
 

@@ -13,6 +13,7 @@
 
 #include "app/commands.hpp"
 #include "app/parallel_eval.hpp"
+#include "app/progress.hpp"
 #include "app/plot/png_plot.hpp"
 #include "tracker/eval/prediction_eval.hpp"
 #include "tracker/log/imu_log.hpp"
@@ -99,6 +100,8 @@ void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
         ep.rest_speed_rad_s = o->rest_speed_rad_s;
 
         std::vector<eval::OrientationTrack> tracks;
+        Progress progress("reading and filtering", static_cast<std::int64_t>(o->files.size()),
+                          {.quiet = o->files.size() < 2, .unit = "files"});
         for (const std::string& f : o->files) {
             auto log = tracker::log::readImuLog(f);
             if (!log) {
@@ -114,7 +117,9 @@ void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
                 movement.push_back(r.movement);
             }
             tracks.push_back(eval::runFilter(log->name, samples, tracker::FusionParams{}, movement));
+            progress.add();
         }
+        progress.finish();
         std::vector<const eval::OrientationTrack*> ptrs;
         for (const auto& t : tracks) ptrs.push_back(&t);
         const auto t0 = std::chrono::steady_clock::now();

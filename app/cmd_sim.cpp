@@ -4,6 +4,7 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "app/progress.hpp"
 #include "tracker/frames.hpp"
 #include "tracker/log/imu_log.hpp"
 #include "tracker/sim/imu_model.hpp"
@@ -57,7 +58,9 @@ void addSimCommand(CLI::App& app, CommandContext& ctx) {
             return;
         }
         const long n = static_cast<long>(std::llround(o->seconds / imu.periodS()));
+        Progress progress("sim", n, {.unit = "samples"});
         for (long i = 0; i < n; ++i) {
+            if (i % 1000 == 0) progress.set(i);
             tracker::log::LogRecord rec;
             rec.sample = imu.next();
             rec.gt_orientation = imu.truth().world_from_head * tracker::kHeadFromImu;  // world_from_imu
@@ -68,6 +71,8 @@ void addSimCommand(CLI::App& app, CommandContext& ctx) {
                 return;
             }
         }
+        progress.set(n);
+        progress.finish();
         if (auto r = writer.close(); !r) {
             std::cerr << "riftlab sim: " << r.error().message << "\n";
             ctx.exit_code = kExitFailure;
