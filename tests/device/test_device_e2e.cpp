@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 
+#include "tests/device/device_rig.hpp"
 #include "tests/device/test_generators.hpp"
 #include "tests/support/matchers.hpp"
 #include "tracker/fusion/fusion.hpp"
@@ -24,14 +25,7 @@ using riftlab::test::SmoothRotationGenerator;
 
 namespace {
 
-struct Rig {
-    std::unique_ptr<EmulatedBus> bus;
-    std::unique_ptr<Dk1Device> device;
-    ~Rig() {
-        device.reset();  // stops the reader thread before the bus goes
-        EmulatedBus::install(nullptr);
-    }
-};
+using Rig = riftlab::test::DeviceRig;
 
 void makeRig(Rig& rig, const EmulatedBusParams& bp, DeviceParams dp = {}) {
     rig.bus = std::make_unique<EmulatedBus>(std::make_unique<SmoothRotationGenerator>(), bp);

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "tests/device/device_rig.hpp"
 #include "tests/device/test_generators.hpp"
 #include "tests/reliability/reliability_support.hpp"
 #include "tracker/hid/dk1_device.hpp"
@@ -17,14 +18,7 @@ namespace {
 using namespace riftlab::tracker;
 using namespace riftlab::tracker::hid;
 
-struct Rig {
-    std::unique_ptr<EmulatedBus> bus;
-    std::unique_ptr<Dk1Device> device;
-    ~Rig() {
-        device.reset();  // stops the reader thread before the bus goes
-        EmulatedBus::install(nullptr);
-    }
-};
+using Rig = riftlab::test::DeviceRig;
 
 }  // namespace
 
