@@ -52,6 +52,10 @@ struct Outcome {
     long converted_fed = 0;  // converted samples given to the reference tracker
     long reference_gap_ticks = 0;  // ticks without a converted sample (unplugged): the reference got the source one
     double max_err_rad = 0.0;  // orientation error, device path vs the unquantised generator samples, whole run
+    // The same from t = 35 s on: after the start-up heading, the mean of the first 30 s of mag readings (1/n gains
+    // from the first field at 5 s), during which the heading rests on few readings and the DK1's quantised readings,
+    // held at 220 Hz, give a heading up to 0.1 deg different from the generator's exact ones.
+    double max_err_settled_rad = 0.0;
     double max_err_nomag_rad = 0.0;  // the same with the magnetometer off (tilt, bias and gyro only)
     double first_over_t_s = -1.0;  // first time the error passed 0.01 deg (diagnostics)
     double first_over1_t_s = -1.0;  // first time the error passed 1 deg (diagnostics)
@@ -197,6 +201,7 @@ Outcome runStream(double seconds, const Faults& f, FusionParams fp = {}) {
             if (err > 0.01 * kDegToRad && o.first_over_t_s < 0) o.first_over_t_s = x.t_s;
             if (err > 1.0 * kDegToRad && o.first_over1_t_s < 0) o.first_over1_t_s = x.t_s;
             o.max_err_rad = std::max(o.max_err_rad, err);
+            if (x.t_s >= 35.0) o.max_err_settled_rad = std::max(o.max_err_settled_rad, err);
             o.max_err_nomag_rad = std::max(o.max_err_nomag_rad,
                                            angleBetween(via_device_nomag.worldFromImu(), direct_nomag.worldFromImu()));
         }
@@ -213,7 +218,8 @@ TEST_CASE("device path: 10 minutes with wraps, USB jitter and a slow reader matc
     f.slow_reader = true;
     const Outcome o = runStream(600.0, f);
     INFO("delivered " << o.delivered << " measured ticks " << o.measured_ticks << " lost " << o.counters.lost_samples
-                      << " max error " << o.max_err_rad * kRadToDeg << " deg (generator), "
+                      << " max error " << o.max_err_rad * kRadToDeg << " deg (generator; " << o.max_err_settled_rad * kRadToDeg
+                      << " from 35 s), "
                       << o.max_err_conv_rad * kRadToDeg << " deg (converted), no mag "
                       << o.max_err_conv_nomag_rad * kRadToDeg << " deg");
     CHECK(o.non_finite == 0);
@@ -236,9 +242,12 @@ TEST_CASE("device path: 10 minutes with wraps, USB jitter and a slow reader matc
     // without the magnetometer (gyro, tilt, bias) matches.
     CHECK(o.max_err_nomag_rad * kRadToDeg < 0.01);
     // With the magnetometer the DK1 itself differs from the generator: its readings are 1e-4 gauss steps held at
-    // 220 Hz, which moves the heading reference by a few hundredths of a degree (0.043 measured; 0.018 with the
-    // emulator's mag at 1 kHz, i.e. the rest is the quantisation: 1e-4 / 0.2 gauss horizontal = 0.03 deg).
-    CHECK(o.max_err_rad * kRadToDeg < 0.06);
+    // 220 Hz, which moves the heading reference by a few hundredths of a degree once the start-up heading is found
+    // (0.043 measured before the start-up mean; 0.018 with the emulator's mag at 1 kHz, i.e. the rest is the
+    // quantisation: 1e-4 / 0.2 gauss horizontal = 0.03 deg), and by up to 0.10 deg (measured) during the start-up
+    // mean of the first readings.
+    CHECK(o.max_err_settled_rad * kRadToDeg < 0.06);
+    CHECK(o.max_err_rad * kRadToDeg < 0.12);
 }
 
 TEST_CASE("device path: 10 clean minutes (nothing lost, nothing averaged) match the sensor's samples to 0.01 deg",
@@ -246,7 +255,8 @@ TEST_CASE("device path: 10 clean minutes (nothing lost, nothing averaged) match 
     const Outcome o = runStream(600.0, Faults{});
     INFO("packets " << o.counters.packets << " max error " << o.max_err_conv_rad * kRadToDeg << " deg (converted), "
                     << o.max_err_conv_nomag_rad * kRadToDeg << " deg (converted, no mag), "
-                    << o.max_err_rad * kRadToDeg << " deg (generator)");
+                    << o.max_err_rad * kRadToDeg << " deg (generator; " << o.max_err_settled_rad * kRadToDeg
+                    << " from 35 s)");
     CHECK(o.non_finite == 0);
     CHECK(o.wrong_value == 0);
     CHECK(o.counters.lost_samples == 0);
@@ -256,8 +266,9 @@ TEST_CASE("device path: 10 clean minutes (nothing lost, nothing averaged) match 
     // Magnetometer on (default FusionParams) and off, against the converted sensor samples.
     CHECK(o.max_err_conv_rad * kRadToDeg < 0.01);
     CHECK(o.max_err_conv_nomag_rad * kRadToDeg < 0.01);
-    // Against the unquantised generator the DK1's own 1e-4 steps and 220 Hz hold remain (extra figure).
-    CHECK(o.max_err_rad * kRadToDeg < 0.06);
+    // Against the unquantised generator the DK1's own 1e-4 steps and 220 Hz hold remain (extra figure; see above).
+    CHECK(o.max_err_settled_rad * kRadToDeg < 0.06);
+    CHECK(o.max_err_rad * kRadToDeg < 0.12);
 }
 
 TEST_CASE("device path: 1 % drops, garbage and 5 unplug/replug cycles: all accounted, tracker within 0.1 deg",
@@ -271,7 +282,7 @@ TEST_CASE("device path: 1 % drops, garbage and 5 unplug/replug cycles: all accou
     INFO("delivered " << o.delivered << " lost " << o.counters.lost_samples << " gaps " << o.counters.gaps
                       << " dropped " << o.bus.reports_dropped << " garbage " << o.bus.reports_garbage
                       << " bad " << o.counters.bad_reports << " max error " << o.max_err_rad * kRadToDeg
-                      << " deg (generator), " << o.max_err_conv_rad * kRadToDeg << " deg (converted), no mag "
+                      << " deg (generator; " << o.max_err_settled_rad * kRadToDeg << " from 35 s), " << o.max_err_conv_rad * kRadToDeg << " deg (converted), no mag "
                       << o.max_err_conv_nomag_rad * kRadToDeg << " deg");
     CHECK(o.non_finite == 0);
     CHECK(o.not_increasing == 0);
@@ -287,8 +298,10 @@ TEST_CASE("device path: 1 % drops, garbage and 5 unplug/replug cycles: all accou
     // Against the converted sensor samples (magnetometer on and off); while unplugged the sensor produced none.
     CHECK(o.max_err_conv_rad * kRadToDeg < 0.1);
     CHECK(o.max_err_conv_nomag_rad * kRadToDeg < 0.1);
-    // Against the unquantised generator samples.
-    CHECK(o.max_err_rad * kRadToDeg < 0.1);
+    // Against the unquantised generator samples: within 0.1 deg once the start-up heading is found; during the
+    // start-up mean of the first readings the quantised DK1 readings alone account for up to 0.10 deg (tests above).
+    CHECK(o.max_err_settled_rad * kRadToDeg < 0.1);
+    CHECK(o.max_err_rad * kRadToDeg < 0.15);
     CHECK(o.max_err_nomag_rad * kRadToDeg < 0.1);
 }
 

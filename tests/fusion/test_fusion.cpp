@@ -182,6 +182,124 @@ TEST_CASE("a disturbed magnetometer is rejected and does not make the estimate w
     CHECK(worst_off < 1.0 * kDegToRad);
 }
 
+namespace {
+
+// Heading error of f against the truth, rad (mag on: the world is magnetic, so absolute).
+double headingErrorRad(const Fusion& f, const Eigen::Quaterniond& truth) {
+    return std::abs(riftlab::test::yawOf(f.worldFromImu() * truth.conjugate()));
+}
+
+// Whether a field reading would pass the norm and dip tests against the undisturbed field at orientation q.
+bool passesNormAndDip(const Eigen::Vector3d& m_imu, const Eigen::Quaterniond& q, const Eigen::Vector3d& field_world,
+                      const FusionParams& p) {
+    const auto dip = [](const Eigen::Vector3d& v) { return std::asin(-v.normalized().dot(kUpWorld)); };
+    return std::abs(m_imu.norm() - field_world.norm()) < p.mag_norm_threshold_rel * field_world.norm() &&
+           std::abs(dip(q * m_imu) - dip(field_world)) < p.mag_dip_threshold_rad;
+}
+
+struct AttachedMagnetRun {
+    double worst_heading_err_rad = 0.0;  // during and after the magnet (t > 20 s)
+    long passing_samples = 0;            // disturbed samples that pass the norm and dip tests
+};
+
+// A magnet fixed to the head from t = 20 s to 80 s: its field turns with the head, so the sum sweeps through the
+// reference's norm and dip now and then while the heading it implies is wrong.
+AttachedMagnetRun runAttachedMagnet(const FusionParams& p) {
+    SimImu sim;
+    sim.world_from_imu = [](double t) {
+        return riftlab::test::yawPitch(2.5 * std::sin(0.31 * t), 0.6 * std::sin(0.83 * t));
+    };
+    const Eigen::Vector3d magnet_imu(0.25, 0.1, -0.15);  // gauss, about the earth field's size (0.45)
+    Fusion f(p);
+    AttachedMagnetRun run;
+    for (long i = 0; i <= 100000; ++i) {
+        ImuSample s = sim.sample(i);
+        const Eigen::Quaterniond q = sim.world_from_imu(s.t_s);
+        const bool magnet = s.t_s > 20.0 && s.t_s < 80.0;
+        if (magnet) {
+            s.mag_imu += magnet_imu;
+            if (passesNormAndDip(s.mag_imu, q, sim.field_world, p)) ++run.passing_samples;
+        }
+        f.update(s);
+        if (s.t_s > 20.0) run.worst_heading_err_rad = std::max(run.worst_heading_err_rad, headingErrorRad(f, q));
+    }
+    return run;
+}
+
+}  // namespace
+
+TEST_CASE("a magnet attached to the head that passes the norm and dip tests for moments does not pull the heading",
+          "[fusion]") {
+    const AttachedMagnetRun run = runAttachedMagnet(FusionParams{});
+    INFO("passing samples " << run.passing_samples << ", worst heading error "
+                            << run.worst_heading_err_rad / kDegToRad << " deg");
+    CHECK(run.passing_samples > 500);  // the scenario does sweep through the reference field
+    CHECK(run.worst_heading_err_rad < 0.5 * kDegToRad);
+    // Without the hysteresis (mag_recover_time_s = 0) those moments correct yaw with a wrong heading.
+    FusionParams no_hysteresis;
+    no_hysteresis.mag_recover_time_s = 0.0;
+    const AttachedMagnetRun bad = runAttachedMagnet(no_hysteresis);
+    INFO("without hysteresis: worst heading error " << bad.worst_heading_err_rad / kDegToRad << " deg");
+    CHECK(bad.worst_heading_err_rad > 2.0 * run.worst_heading_err_rad);
+}
+
+TEST_CASE("after a long disturbance the heading is found again quickly", "[fusion]") {
+    // A gyro bias about the vertical while the head keeps moving (no rest to learn it): during a 40 s disturbance
+    // the heading drifts by several degrees; when the field is back (after the 1.5 s hysteresis), it is re-found
+    // within seconds instead of the ~30 s of alpha_2.
+    const auto run = [](const FusionParams& p) {
+        SimImu sim;
+        sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
+        sim.gyro_bias_imu = Eigen::Vector3d(0.0, 0.3, 0.0) * kDegToRad;
+        Fusion f(p);
+        double at_end_of_disturbance = 0.0, err_later = 0.0;
+        for (long i = 0; i <= 70000; ++i) {
+            ImuSample s = sim.sample(i);
+            // Norm far off and never steady (so never taken as a new field): rejected throughout.
+            if (s.t_s > 20.0 && s.t_s < 60.0) s.mag_imu *= 1.6 + 0.4 * std::sin(2.0 * s.t_s);
+            f.update(s);
+            const Eigen::Quaterniond q = sim.world_from_imu(s.t_s);
+            if (i == 60000) at_end_of_disturbance = headingErrorRad(f, q);
+            if (i == 70000) err_later = headingErrorRad(f, q);
+        }
+        return std::pair{at_end_of_disturbance, err_later};
+    };
+    const auto [drift, after] = run(FusionParams{});
+    FusionParams slow;
+    slow.mag_reconverge_samples = 0.0;  // only alpha_2 (mag_tau_s = 30 s)
+    const auto [drift_slow, after_slow] = run(slow);
+    INFO("drift " << drift / kDegToRad << " deg, 10 s later " << after / kDegToRad << " deg (without re-finding: "
+                  << after_slow / kDegToRad << " deg)");
+    CHECK(drift > 3.0 * kDegToRad);
+    CHECK(after < 0.3 * drift);
+    CHECK(after_slow > 0.7 * drift_slow);
+}
+
+TEST_CASE("the start-up heading is the mean of the first mag readings, not the first one", "[fusion]") {
+    // Noisy magnetometer (2 deg of heading noise per reading): 1 s after the first field is accepted, the
+    // heading is within a fraction of the per-reading noise, over several noise seeds.
+    SimImu sim;
+    const Eigen::Quaterniond truth = riftlab::test::yawPitch(0.7, -0.1);
+    sim.world_from_imu = [&](double) { return truth; };
+    double sum_sq = 0.0;
+    const int seeds = 8;
+    for (int seed = 1; seed <= seeds; ++seed) {
+        std::mt19937 rng(seed);
+        std::normal_distribution<double> noise(0.0, 0.447 * 2.0 * kDegToRad);  // gauss, ~2 deg of the field
+        Fusion f;
+        for (long i = 0; i <= 6000; ++i) {
+            ImuSample s = sim.sample(i);
+            s.mag_imu += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+            f.update(s);
+        }
+        const double e = headingErrorRad(f, truth);
+        sum_sq += e * e;
+    }
+    const double rms = std::sqrt(sum_sq / seeds);
+    INFO("heading error RMS over seeds, 1 s after start-up: " << rms / kDegToRad << " deg");
+    CHECK(rms < 0.5 * kDegToRad);
+}
+
 TEST_CASE("the heading starts from the magnetometer; without it, it is arbitrary but steady", "[fusion]") {
     SimImu sim;
     const Eigen::Quaterniond truth = riftlab::test::yawPitch(2.0, 0.1);
@@ -252,7 +370,7 @@ TEST_CASE("bad samples are counted and skipped, never integrated", "[fusion]") {
     m.t_s = 0.001;
     g.update(m);
     CHECK(g.diagnostics().rejected_samples == 0);
-    CHECK(g.diagnostics().mag_rejected >= 1);
+    CHECK(g.diagnostics().mag_absent >= 1);
     CHECK(isFinite(g.worldFromImu()));
 }
 

@@ -165,9 +165,11 @@ void Fusion::update(const ImuSample& s) {
     if (params_.tilt_enabled) tiltStep(s.accel_imu, dt);
     if (params_.mag_enabled) {
         if (s.mag_valid && s.mag_imu.allFinite()) {
-            magStep(s, dt);
+            magStep(s, dt + state_.mag_skipped_dt_s);  // the time since the last reading, not just this sample's dt
+            state_.mag_skipped_dt_s = 0.0;
         } else {
-            ++diag_.mag_rejected;
+            state_.mag_skipped_dt_s += dt;
+            ++diag_.mag_absent;
         }
     }
     diag_.reference_count = static_cast<int>(state_.mag_references.size());
@@ -380,16 +382,32 @@ void Fusion::magStep(const ImuSample& s, double sample_dt) {
             // storing fresh references (the first field defines north instead).
             if (have_ref) st.mag_references.clear();
             disturbed = false;
+            st.mag_clear_time_s = p.mag_recover_time_s;  // a steady field: usable at once
         }
     }
     diag_.mag_disturbed = disturbed;
     st.mag_disturbed = disturbed;
     if (disturbed) {
         st.mag_reject_time_s += dt;
+        st.mag_clear_time_s = 0.0;
+        st.mag_episode_s += dt;
         ++diag_.mag_rejected;
         return;
     }
     st.mag_reject_time_s = 0.0;
+    // Hysteresis: the field must stay undisturbed for mag_recover_time_s after a disturbance.
+    if (st.mag_clear_time_s < p.mag_recover_time_s) {
+        st.mag_clear_time_s += dt;
+        st.mag_episode_s += dt;
+        ++diag_.mag_rejected;
+        if (st.mag_clear_time_s >= p.mag_recover_time_s && st.mag_episode_s >= p.mag_reconverge_after_s &&
+            p.mag_reconverge_samples > 0.0) {
+            // After a long disturbance the gyro alone has carried the heading: find it again like at start-up.
+            st.mag_init_k = std::max(st.mag_init_k, 1.0 / p.mag_reconverge_samples);
+        }
+        return;
+    }
+    st.mag_episode_s = 0.0;
     st.mag_ref_norm += kr * (st.mag_norm_lp - st.mag_ref_norm);
     st.mag_ref_dip_rad += kr * (st.mag_dip_lp_rad - st.mag_ref_dip_rad);
 
@@ -440,9 +458,11 @@ void Fusion::magStep(const ImuSample& s, double sample_dt) {
     // Eq. (12): alpha_2 = dt / mag_tau_s, faster (1/n) while the initial heading is being found.
     double k = per_sample ? coef_.k_mag : (p.mag_tau_s > 0.0 ? std::min(1.0, dt / p.mag_tau_s) : 1.0);
     if (st.mag_init_k > 0.0) {
+        // 1/n: the heading offset is the mean of the errors seen so far, until alpha_2 takes over.
+        const double k_base = k;
         k = std::max(k, st.mag_init_k);
         st.mag_init_k = st.mag_init_k / (st.mag_init_k + 1.0);
-        if (st.mag_init_k < k) st.mag_init_k = 0.0;
+        if (st.mag_init_k < k_base) st.mag_init_k = 0.0;
     }
     diag_.yaw_correction_rad = k * err;
     applyWorldRotation(yawRotation(k * err), Eigen::Vector3d(0.0, k * err, 0.0), true);

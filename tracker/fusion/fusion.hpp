@@ -69,6 +69,15 @@ struct FusionParams {
     double mag_new_min_gyro_rad_s = 20.0 * kDegToRad;  // rad/s, motion needed to count that time, default 20 deg/s
     double mag_max_rejection_time_s = 60.0; // s, after this much rejection a steady new field is taken faster
     double mag_min_horizontal_rel = 0.05;   // horizontal part of the field below this fraction: no heading
+    // A field that only passes the norm and dip tests for moments during a disturbance (a magnet attached to the
+    // head sweeps through the reference's norm and dip as the head turns) must not correct yaw: after a
+    // disturbance the field has to stay undisturbed this long before it is used again, default 1.5 s
+    // (BROAD: 0.75 s lets file 35 through, 1 to 2 s pass all magnet files).
+    double mag_recover_time_s = 1.5;
+    // After a disturbance longer than this (s, default 10) the heading is found again with the start-up gains
+    // 1/n, n starting at mag_reconverge_samples (default 100 corrections = 1 s at 100 Hz; 0 = off).
+    double mag_reconverge_after_s = 10.0;
+    double mag_reconverge_samples = 100.0;
     // Reference points (paper sec. 6): a reference applies within this angle of its orientation. pi (default) =
     // one global reference (best with a calibrated magnetometer); 0.5 rad = the paper's scattered references,
     // robust to uncalibrated hard iron.
@@ -106,6 +115,7 @@ struct FusionState {
     bool acc_lp_ready = false;
     double tilt_pending_dt_s = 0.0;  // s since the last tilt correction
     double mag_pending_dt_s = 0.0;   // s since the last yaw step
+    double mag_skipped_dt_s = 0.0;   // s of samples without a mag reading since the last one
 
     // Rest detection.
     Eigen::Vector3d rest_gyro_lp = Eigen::Vector3d::Zero();  // rad/s
@@ -122,6 +132,8 @@ struct FusionState {
     double mag_candidate_dip_rad = 0.0;
     double mag_candidate_time_s = 0.0;
     double mag_reject_time_s = 0.0;  // s of current rejection
+    double mag_clear_time_s = 0.0;   // s the field has been undisturbed since the last disturbance
+    double mag_episode_s = 0.0;      // s since the field was last used (disturbance plus hysteresis)
     bool mag_disturbed = true;       // true until a reference field exists
     double mag_init_k = 1.0;         // start-up gain 1/n of the heading (0 when done)
     double heading_offset_rad = 0.0;  // recenterYaw(): world heading of magnetic north
@@ -137,6 +149,7 @@ struct FusionDiagnostics {
     long time_gaps = 0;         // dt above max_dt_s
     long accel_rejected = 0;    // accel samples kept out of the tilt average (norm or spike)
     long mag_rejected = 0;      // mag samples not used for yaw (disturbed, no reference, too vertical)
+    long mag_absent = 0;        // samples without a mag reading (mag_valid false or non-finite)
     long mag_used = 0;          // mag samples that corrected yaw
     long mag_fields_accepted = 0;  // reference fields accepted (first one included)
     long mag_auto_fits = 0;     // 4-point hard-iron fits applied
