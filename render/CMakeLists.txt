@@ -25,6 +25,7 @@ target_link_libraries(riftlab_glad PUBLIC ${CMAKE_DL_LIBS})
 add_library(riftlab_render_math STATIC
     optics.cpp
     stereo_math.cpp
+    distortion_mesh.cpp
     frame_timing.cpp
     scene_description.cpp
 )

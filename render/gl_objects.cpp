@@ -1,5 +1,6 @@
 #include "render/gl_objects.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -85,13 +86,24 @@ Expected<GlProgram> buildProgram(const std::string& vert_source, const std::stri
     return program;
 }
 
-Expected<GlProgram> loadProgram(const std::string& dir, const std::string& vert_file, const std::string& frag_file) {
+Expected<GlProgram> loadProgram(const std::string& dir, const std::string& vert_file, const std::string& frag_file,
+                                const std::string& defines) {
     const std::string vp = dir + "/" + vert_file, fp = dir + "/" + frag_file;
     auto vsrc = readText(vp);
     if (!vsrc) return vsrc.error();
     auto fsrc = readText(fp);
     if (!fsrc) return fsrc.error();
-    return buildProgram(*vsrc, vp, *fsrc, fp);
+    if (defines.empty()) return buildProgram(*vsrc, vp, *fsrc, fp);
+    // After the #version line, then #line so the driver's log keeps the file's own line numbers.
+    const auto withDefines = [&defines](const std::string& src) {
+        const size_t v = src.find("#version");
+        const size_t eol = v == std::string::npos ? std::string::npos : src.find('\n', v);
+        if (eol == std::string::npos) return defines + src;
+        const int next_line = 2 + static_cast<int>(std::count(src.begin(), src.begin() + static_cast<long>(eol), '\n'));
+        return src.substr(0, eol + 1) + defines + "#line " + std::to_string(next_line) + "\n" + src.substr(eol + 1);
+    };
+    return buildProgram(withDefines(*vsrc), vp + " [" + defines.substr(0, defines.find('\n')) + "]",
+                        withDefines(*fsrc), fp + " [" + defines.substr(0, defines.find('\n')) + "]");
 }
 
 GLint uniformLocation(const GlProgram& program, const char* name) { return glGetUniformLocation(program.id(), name); }

@@ -61,8 +61,10 @@ GlVertexArray makeVertexArray();
 // Compiles and links; names are used in error messages (file paths, or "imgui.vert" for built-in sources).
 Expected<GlProgram> buildProgram(const std::string& vert_source, const std::string& vert_name,
                                  const std::string& frag_source, const std::string& frag_name);
-// Reads dir/vert_file and dir/frag_file and builds them. Errors: kNotFound (missing file), kParse (compile/link).
-Expected<GlProgram> loadProgram(const std::string& dir, const std::string& vert_file, const std::string& frag_file);
+// Reads dir/vert_file and dir/frag_file and builds them; defines (e.g. "#define TIMEWARP 1\n") go right after each
+// file's #version line. Errors: kNotFound (missing file), kParse (compile/link).
+Expected<GlProgram> loadProgram(const std::string& dir, const std::string& vert_file, const std::string& frag_file,
+                                const std::string& defines = {});
 
 // Uniform location, -1 when the program has none by that name (GL ignores -1).
 GLint uniformLocation(const GlProgram& program, const char* name);

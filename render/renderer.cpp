@@ -6,53 +6,49 @@
 
 namespace riftlab::render {
 
+Expected<StereoRenderer::DistortionProgram> StereoRenderer::loadDistortion(const std::string& shader_dir,
+                                                                          bool timewarp) {
+    auto program = loadProgram(shader_dir, "distortion.vert", "distortion.frag",
+                               timewarp ? "#define TIMEWARP 1\n" : "");
+    if (!program) return program.error();
+    DistortionProgram d;
+    d.program = std::move(*program);
+    const GlProgram& p = d.program;
+    d.eye_buffer = uniformLocation(p, "u_eye_buffer");
+    d.viewport = uniformLocation(p, "u_viewport");
+    d.lens_center = uniformLocation(p, "u_lens_center");
+    d.scale_in = uniformLocation(p, "u_scale_in");
+    d.lens_center_buf = uniformLocation(p, "u_lens_center_buf");
+    d.scale_buf = uniformLocation(p, "u_scale_buf");
+    d.k = uniformLocation(p, "u_k");
+    d.chroma = uniformLocation(p, "u_chroma");
+    d.warp_start = uniformLocation(p, "u_warp_start");
+    d.warp_end = uniformLocation(p, "u_warp_end");
+    return d;
+}
+
 Expected<std::unique_ptr<StereoRenderer>> StereoRenderer::create(const RenderConfig& config,
                                                                  const StereoParams& params) {
     auto description = loadSceneDescription(config.scene_path);
     if (!description) return description.error();
     auto scene = Scene::create(*description, config.shader_dir);
     if (!scene) return scene.error();
-    auto distortion = loadProgram(config.shader_dir, "distortion.vert", "distortion.frag");
+    auto distortion = loadDistortion(config.shader_dir, false);
     if (!distortion) return distortion.error();
+    auto distortion_warp = loadDistortion(config.shader_dir, true);
+    if (!distortion_warp) return distortion_warp.error();
 
     std::unique_ptr<StereoRenderer> r(new StereoRenderer());
     r->config_ = config;
     r->scene_ = std::move(*scene);
     r->distortion_ = std::move(*distortion);
-    const GlProgram& p = r->distortion_;
-    r->loc_ = {uniformLocation(p, "u_eye_buffer"),
-               uniformLocation(p, "u_lens_center"),
-               uniformLocation(p, "u_scale"), uniformLocation(p, "u_scale_in"), uniformLocation(p, "u_k"),
-               uniformLocation(p, "u_chroma"), uniformLocation(p, "u_viewport"), uniformLocation(p, "u_projection"),
-               uniformLocation(p, "u_timewarp"), uniformLocation(p, "u_warp_start"), uniformLocation(p, "u_warp_end")};
-
-    // The distortion mesh: a grid of (kMeshColumns + 1) x (kMeshRows + 1) vertices over an eye's viewport, u, v in
-    // 0..1. Fine enough that interpolating the distortion between vertices stays well under a pixel at 1280 x 800.
-    std::vector<float> uv;
-    for (int j = 0; j <= kMeshRows; ++j) {
-        for (int i = 0; i <= kMeshColumns; ++i) {
-            uv.push_back(static_cast<float>(i) / kMeshColumns);
-            uv.push_back(static_cast<float>(j) / kMeshRows);
-        }
-    }
-    std::vector<unsigned> indices;
-    for (int j = 0; j < kMeshRows; ++j) {
-        for (int i = 0; i < kMeshColumns; ++i) {
-            const unsigned a = static_cast<unsigned>(j * (kMeshColumns + 1) + i), b = a + 1,
-                           c = a + kMeshColumns + 1, d = c + 1;
-            indices.insert(indices.end(), {a, b, d, a, d, c});
-        }
-    }
-    r->mesh_index_count_ = static_cast<int>(indices.size());
-    r->quad_vao_ = makeVertexArray();
-    r->quad_vbo_ = makeBuffer();
-    r->quad_ibo_ = makeBuffer();
-    glBindVertexArray(r->quad_vao_.id());
-    glBindBuffer(GL_ARRAY_BUFFER, r->quad_vbo_.id());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(uv.size() * sizeof(float)), uv.data(), GL_STATIC_DRAW);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->quad_ibo_.id());
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned)),
-                 indices.data(), GL_STATIC_DRAW);
+    r->distortion_warp_ = std::move(*distortion_warp);
+    r->mesh_vao_ = makeVertexArray();
+    r->mesh_vbo_ = makeBuffer();
+    r->mesh_ibo_ = makeBuffer();
+    glBindVertexArray(r->mesh_vao_.id());
+    glBindBuffer(GL_ARRAY_BUFFER, r->mesh_vbo_.id());
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->mesh_ibo_.id());
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
@@ -71,6 +67,7 @@ Expected<void> StereoRenderer::setParams(const StereoParams& params) {
     }
     params_ = params;
     derived_ = deriveOptics(params_.optics);
+    rebuildMesh();
     return rebuildEyeBuffer();
 }
 
@@ -81,23 +78,55 @@ Expected<void> StereoRenderer::setOutputSize(int width_px, int height_px) {
     return rebuildEyeBuffer();
 }
 
+void StereoRenderer::rebuildMesh() {
+    const std::array<DistortionUniforms, 2> u = {distortionUniforms(params_, derived_, Eye::kLeft),
+                                                 distortionUniforms(params_, derived_, Eye::kRight)};
+    const auto same = [](const DistortionUniforms& a, const DistortionUniforms& b) {
+        return a.lens_center == b.lens_center && a.scale == b.scale && a.scale_in == b.scale_in && a.k == b.k &&
+               a.chroma == b.chroma;
+    };
+    if (mesh_valid_ && same(u[0], mesh_built_for_[0]) && same(u[1], mesh_built_for_[1])) return;
+    // Both eyes' cells in one vertex and one index buffer; each eye's indices point at its own vertices.
+    std::vector<glm::vec2> vertices;
+    std::vector<unsigned> indices;
+    for (int e = 0; e < 2; ++e) {
+        const EyeSetup setup = eyeSetup(params_, derived_, static_cast<Eye>(e));
+        const DistortionMesh mesh = buildDistortionMesh(u[e], setup.viewport);
+        const std::vector<unsigned> idx = mesh.indices(static_cast<unsigned>(vertices.size()));
+        const std::vector<glm::vec2> v = mesh.vertices();
+        mesh_index_offset_[e] = indices.size() * sizeof(unsigned);
+        mesh_visible_indices_[e] = mesh.visibleIndexCount();
+        mesh_all_indices_[e] = mesh.indexCount();
+        vertices.insert(vertices.end(), v.begin(), v.end());
+        indices.insert(indices.end(), idx.begin(), idx.end());
+    }
+    glBindVertexArray(mesh_vao_.id());
+    glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_.id());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(glm::vec2)), vertices.data(),
+                 GL_STATIC_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned)), indices.data(),
+                 GL_STATIC_DRAW);
+    glBindVertexArray(0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    mesh_built_for_ = u;
+    mesh_valid_ = true;
+}
+
 Expected<void> StereoRenderer::rebuildEyeBuffer() {
     const glm::ivec2 size =
         render::eyeBufferSize(params_, derived_, config_.output_width_px, config_.output_height_px);
     const int half = (size.x + 1) / 2;
-    if (half == eye_buffer_[0].width && size.y == eye_buffer_[0].height && eye_buffer_[0].framebuffer) return {};
+    if (half == content_size_.x && size.y == content_size_.y && eye_buffer_[0].framebuffer) return {};
     for (RenderTarget& buffer : eye_buffer_) {
-        auto target = makeRenderTarget(half, size.y, true);
+        // The scene goes into the inner half x size.y pixels; makeRenderTarget clamps to edge, so the 1-px black
+        // ring renderEye clears around them is what sampling past the picture gives (the lens area's edge and what
+        // timewarp uncovers), as a black GL_CLAMP_TO_BORDER would, but llvmpipe's fast bilinear paths do not handle
+        // a border colour (docs/render.md).
+        auto target = makeRenderTarget(half + 2, size.y + 2, true);
         if (!target) return target.error();
         buffer = std::move(*target);
-        // Sampling past the buffer gives black: the lens area's edge and what timewarp uncovers.
-        const float black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-        glBindTexture(GL_TEXTURE_2D, buffer.color.id());
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
-        glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, black);
-        glBindTexture(GL_TEXTURE_2D, 0);
     }
+    content_size_ = {half, size.y};
     return {};
 }
 
@@ -105,7 +134,7 @@ void StereoRenderer::renderEye(Eye eye, const HeadPose& pose) {
     const EyeSetup setup = eyeSetup(params_, derived_, eye);
     const RenderTarget& buffer = eye_buffer_[static_cast<int>(eye)];
     glBindFramebuffer(GL_FRAMEBUFFER, buffer.framebuffer.id());
-    glViewport(0, 0, buffer.width, buffer.height);
+    glViewport(1, 1, content_size_.x, content_size_.y);
     glDisable(GL_SCISSOR_TEST);
     const glm::vec3 c = scene_->description().clear_color;
     glClearColor(c.r, c.g, c.b, 1.0f);
@@ -117,6 +146,16 @@ void StereoRenderer::renderEye(Eye eye, const HeadPose& pose) {
     glDisable(GL_BLEND);
     scene_->draw(setup.clip_from_view * viewFromWorld(pose, setup.head_from_eye));
     glDisable(GL_DEPTH_TEST);
+    // The 1-px black ring around the picture, which clamp-to-edge repeats beyond it.
+    glEnable(GL_SCISSOR_TEST);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    const int w = buffer.width, h = buffer.height;
+    const int frame[4][4] = {{0, 0, w, 1}, {0, h - 1, w, 1}, {0, 0, 1, h}, {w - 1, 0, 1, h}};
+    for (const auto& rect : frame) {
+        glScissor(rect[0], rect[1], rect[2], rect[3]);
+        glClear(GL_COLOR_BUFFER_BIT);
+    }
+    glDisable(GL_SCISSOR_TEST);
 }
 
 void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPose, 2>& rendered,
@@ -128,37 +167,56 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
     glDisable(GL_BLEND);
     glDisable(GL_CULL_FACE);
     glDisable(GL_SCISSOR_TEST);
-    // No clear: the two eye meshes cover the whole output.
-
-    glUseProgram(distortion_.id());
-    glActiveTexture(GL_TEXTURE0);
-    glUniform1i(loc_.eye_buffer, 0);
-    glBindVertexArray(quad_vao_.id());
     const bool warp = warp_start != nullptr && warp_end != nullptr;
+    // Without timewarp the cells that sample only outside the buffers are left out: black under them first (a
+    // whole-tile clear is cheap in llvmpipe). For the DK1 at the default grid every cell reaches into the lens area.
+    if (!warp && (mesh_visible_indices_[0] < mesh_all_indices_[0] || mesh_visible_indices_[1] < mesh_all_indices_[1])) {
+        glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+    }
+
+    const DistortionProgram& d = warp ? distortion_warp_ : distortion_;
+    glUseProgram(d.program.id());
+    glActiveTexture(GL_TEXTURE0);
+    glUniform1i(d.eye_buffer, 0);
+    glBindVertexArray(mesh_vao_.id());
     for (int e = 0; e < 2; ++e) {
         const Eye eye = static_cast<Eye>(e);
         const EyeSetup setup = eyeSetup(params_, derived_, eye);
         const DistortionUniforms u = distortionUniforms(params_, derived_, eye);
-        glUniform2fv(loc_.lens_center, 1, glm::value_ptr(u.lens_center));
+        const glm::vec2 vp_origin(setup.viewport.x, setup.viewport.y), vp_size(setup.viewport.z, setup.viewport.w);
+        // distortionPassSample's coordinates are 0..1 over the picture; the texture has the 1-px ring around it.
+        const glm::vec2 total(static_cast<float>(eye_buffer_[e].width), static_cast<float>(eye_buffer_[e].height));
+        const glm::vec2 inset_scale = (total - 2.0f) / total, inset_offset = 1.0f / total;
+        const glm::mat3 inset(glm::vec3(inset_scale.x, 0.0f, 0.0f), glm::vec3(0.0f, inset_scale.y, 0.0f),
+                              glm::vec3(inset_offset, 1.0f));
+        const glm::vec2 lens_buf = (u.lens_center - vp_origin) / vp_size;  // 0..1 over the picture
+        const glm::vec2 lens_tex = lens_buf * inset_scale + inset_offset;
+        const glm::vec2 scale_tex = u.scale / vp_size * inset_scale;
         glBindTexture(GL_TEXTURE_2D, eye_buffer_[e].color.id());
-        glUniform2fv(loc_.scale, 1, glm::value_ptr(u.scale));
-        glUniform2fv(loc_.scale_in, 1, glm::value_ptr(u.scale_in));
-        glUniform4fv(loc_.k, 1, glm::value_ptr(u.k));
-        glUniform4fv(loc_.chroma, 1, glm::value_ptr(u.chroma));
-        glUniform4fv(loc_.viewport, 1, glm::value_ptr(setup.viewport));
-        glUniform3f(loc_.projection, setup.clip_from_view[0][0], setup.clip_from_view[1][1],
-                    setup.projection_center_offset);
-        glUniform1i(loc_.timewarp, warp ? 1 : 0);
-        glm::mat3 m0(1.0f), m1(1.0f);
+        glUniform4fv(d.viewport, 1, glm::value_ptr(setup.viewport));
+        glUniform2fv(d.lens_center, 1, glm::value_ptr(u.lens_center));
+        glUniform2fv(d.scale_in, 1, glm::value_ptr(u.scale_in));
+        // Without timewarp the inset folds into lens centre and scale; with it, into G (G' = inset G), and the
+        // vertex shader's G (lens, 1) needs the lens centre on the picture.
+        glUniform2fv(d.lens_center_buf, 1, glm::value_ptr(warp ? lens_buf : lens_tex));
+        glUniform2fv(d.scale_buf, 1, glm::value_ptr(warp ? u.scale / vp_size : scale_tex));
+        glUniform4fv(d.k, 1, glm::value_ptr(u.k));
+        glUniform4fv(d.chroma, 1, glm::value_ptr(u.chroma));
+        int count = mesh_visible_indices_[e];
         if (warp) {
-            m0 = timewarpRotation(rendered[e].world_from_head, (*warp_start)[e].world_from_head);
-            m1 = timewarpRotation(rendered[e].world_from_head, (*warp_end)[e].world_from_head);
+            const glm::mat3 g0 = inset * timewarpBufferMatrix(setup, timewarpRotation(rendered[e].world_from_head,
+                                                                                     (*warp_start)[e].world_from_head));
+            const glm::mat3 g1 = inset * timewarpBufferMatrix(setup, timewarpRotation(rendered[e].world_from_head,
+                                                                                     (*warp_end)[e].world_from_head));
+            glUniformMatrix3fv(d.warp_start, 1, GL_FALSE, glm::value_ptr(g0));
+            glUniformMatrix3fv(d.warp_end, 1, GL_FALSE, glm::value_ptr(g1));
+            count = mesh_all_indices_[e];  // a rotation can bring content into any cell
         }
-        glUniformMatrix3fv(loc_.warp_start, 1, GL_FALSE, glm::value_ptr(m0));
-        glUniformMatrix3fv(loc_.warp_end, 1, GL_FALSE, glm::value_ptr(m1));
         const int half = out_w / 2;
         glViewport(e == 0 ? 0 : half, 0, e == 0 ? half : out_w - half, out_h);
-        glDrawElements(GL_TRIANGLES, mesh_index_count_, GL_UNSIGNED_INT, nullptr);
+        glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(mesh_index_offset_[e]));
     }
     glBindVertexArray(0);
     glBindTexture(GL_TEXTURE_2D, 0);

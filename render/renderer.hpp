@@ -1,15 +1,19 @@
-// The DK1 stereo renderer: per-eye scene into an eye buffer enlarged by the distortion scale, then the barrel
-// distortion pass with chromatic aberration correction and optional rotational timewarp into the framebuffer it is
-// handed (1280 x 800 side by side on the DK1). It does not know who made the GL context (GLFW or OSMesa).
+// The DK1 stereo renderer: per eye, the scene into an eye buffer enlarged by the distortion scale (inside a 1-px
+// black ring, clamped to edge); then the distortion pass over a coarse grid (render/distortion_mesh.hpp) that
+// computes the barrel distortion, chromatic aberration correction and optional rotational timewarp per fragment
+// (exact; C++ twin distortionPassSample in stereo_math.hpp) into the framebuffer it is handed (1280 x 800 side by
+// side on the DK1). It does not know who made the GL context (GLFW or OSMesa).
 // Times in s in the pose provider's time base; frames as in stereo_math.hpp.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
 
 #include "render/frame_timing.hpp"
+#include "render/distortion_mesh.hpp"
 #include "render/gl_objects.hpp"
 #include "render/head_pose.hpp"
 #include "render/scene.hpp"
@@ -48,7 +52,8 @@ public:
     const RenderConfig& config() const { return config_; }
     const Scene& scene() const { return *scene_; }
     // Both eye buffers side by side (each eye has its own buffer of half this width).
-    glm::ivec2 eyeBufferSize() const { return {eye_buffer_[0].width + eye_buffer_[1].width, eye_buffer_[0].height}; }
+    // (The picture; each texture has a 1-px black ring around it on top.)
+    glm::ivec2 eyeBufferSize() const { return {2 * content_size_.x, content_size_.y}; }
 
     // A whole frame: for each eye asks `poses` for eye_mid_s and draws the scene; then, with timewarp on, asks again
     // for the first and last scan line (or eye_mid_s when not per scan line) and distorts into target_framebuffer,
@@ -59,6 +64,9 @@ public:
 
     // The stages, for benchmarks and tests.
     void renderEye(Eye eye, const HeadPose& pose);
+    // Distortion cells drawn per eye without timewarp (the rest sample only outside the buffer) and in all.
+    int visibleMeshCells() const { return mesh_visible_indices_[0] / 6; }
+    int meshCells() const { return mesh_all_indices_[0] / 6; }
     // warp_start / warp_end: nullptr (both) for no timewarp; otherwise the poses at the first and last scan line.
     void distort(GLuint target_framebuffer, const std::array<HeadPose, 2>& rendered,
                  const std::array<HeadPose, 2>* warp_start, const std::array<HeadPose, 2>* warp_end);
@@ -66,23 +74,32 @@ public:
 private:
     StereoRenderer() = default;
     Expected<void> rebuildEyeBuffer();
+    void rebuildMesh();
+
+    struct DistortionProgram {
+        GlProgram program;
+        GLint eye_buffer = -1, viewport = -1, lens_center = -1, scale_in = -1, lens_center_buf = -1, scale_buf = -1,
+              k = -1, chroma = -1, warp_start = -1, warp_end = -1;
+    };
+    static Expected<DistortionProgram> loadDistortion(const std::string& shader_dir, bool timewarp);
 
     RenderConfig config_;
     StereoParams params_;
     DerivedOptics derived_;
     std::unique_ptr<Scene> scene_;
-    std::array<RenderTarget, 2> eye_buffer_;  // [left, right], black border
-    GlProgram distortion_;
-    GlVertexArray quad_vao_;
-    GlBuffer quad_vbo_;
-    GlBuffer quad_ibo_;
-    int mesh_index_count_ = 0;
-    static constexpr int kMeshColumns = 40;  // distortion mesh cells per eye
-    static constexpr int kMeshRows = 50;
-    struct DistortionLocations {
-        GLint eye_buffer = -1, lens_center = -1, scale = -1, scale_in = -1,
-              k = -1, chroma = -1, viewport = -1, projection = -1, timewarp = -1, warp_start = -1, warp_end = -1;
-    } loc_;
+    std::array<RenderTarget, 2> eye_buffer_;  // [left, right], the picture inside a 1-px black ring, clamped to edge
+    glm::ivec2 content_size_{0};              // px, one eye's picture (the texture is 2 px larger each way)
+    DistortionProgram distortion_;            // without timewarp
+    DistortionProgram distortion_warp_;       // the same files with TIMEWARP defined
+    GlVertexArray mesh_vao_;
+    GlBuffer mesh_vbo_;
+    GlBuffer mesh_ibo_;
+    // Per eye: where its indices start in mesh_ibo_ (bytes), how many cover the visible cells, and all cells.
+    std::array<std::size_t, 2> mesh_index_offset_{};
+    std::array<int, 2> mesh_visible_indices_{};
+    std::array<int, 2> mesh_all_indices_{};
+    std::array<DistortionUniforms, 2> mesh_built_for_{};  // the uniforms the mesh was culled with
+    bool mesh_valid_ = false;
 };
 
 }  // namespace riftlab::render

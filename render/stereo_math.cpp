@@ -72,13 +72,17 @@ glm::ivec2 eyeBufferSize(const StereoParams& params, const DerivedOptics& derive
     return glm::ivec2(static_cast<int>(std::ceil(out_w * f)), static_cast<int>(std::ceil(out_h * f)));
 }
 
-std::optional<glm::vec2> distortedSample(const DistortionUniforms& u, const glm::vec2& tc, int channel) {
+glm::vec2 distortedSampleUnclamped(const DistortionUniforms& u, const glm::vec2& tc, int channel) {
     const glm::vec2 theta = (tc - u.lens_center) * u.scale_in;
     const float r2 = glm::dot(theta, theta);
     glm::vec2 theta1 = theta * (u.k.x + r2 * (u.k.y + r2 * (u.k.z + r2 * u.k.w)));
     if (channel == 0) theta1 *= u.chroma.x + u.chroma.y * r2;
     if (channel == 2) theta1 *= u.chroma.z + u.chroma.w * r2;
-    const glm::vec2 sample = u.lens_center + u.scale * theta1;
+    return u.lens_center + u.scale * theta1;
+}
+
+std::optional<glm::vec2> distortedSample(const DistortionUniforms& u, const glm::vec2& tc, int channel) {
+    const glm::vec2 sample = distortedSampleUnclamped(u, tc, channel);
     const glm::vec2 off = glm::abs(sample - u.screen_center);
     if (off.x > kHalfEyeWidth || off.y > kHalfEyeHeight) return std::nullopt;
     return sample;
@@ -130,6 +134,37 @@ std::optional<glm::vec2> timewarpSample(const EyeSetup& eye, const glm::mat3& re
     if (dir_render.z > -1e-6f) return std::nullopt;
     const glm::vec2 ndc_render(p00 * dir_render.x / -dir_render.z + off, p11 * dir_render.y / -dir_render.z);
     return origin + (ndc_render * 0.5f + 0.5f) * size;
+}
+
+glm::mat3 timewarpBufferMatrix(const EyeSetup& eye, const glm::mat3& render_from_display) {
+    const float p00 = eye.clip_from_view[0][0], p11 = eye.clip_from_view[1][1];
+    const float off = eye.projection_center_offset;
+    // b (0..1) -> display direction ((2 b.x - 1 - off) / P00, (2 b.y - 1) / P11, -1).
+    const glm::mat3 direction_from_buffer(glm::vec3(2.0f / p00, 0.0f, 0.0f), glm::vec3(0.0f, 2.0f / p11, 0.0f),
+                                          glm::vec3((-1.0f - off) / p00, -1.0f / p11, -1.0f));
+    // rendered direction d -> homogeneous buffer point (0.5 (P00 d.x - off d.z) + 0.5 (-d.z), 0.5 P11 d.y + 0.5 (-d.z),
+    // -d.z).
+    const glm::mat3 buffer_from_direction(glm::vec3(0.5f * p00, 0.0f, 0.0f), glm::vec3(0.0f, 0.5f * p11, 0.0f),
+                                          glm::vec3(-0.5f * (off + 1.0f), -0.5f, -1.0f));
+    return buffer_from_direction * render_from_display * direction_from_buffer;
+}
+
+std::optional<glm::vec2> distortionPassSample(const DistortionUniforms& u, const glm::vec4& viewport,
+                                              const glm::mat3* warp_start, const glm::mat3* warp_end,
+                                              const glm::vec2& tc, int channel) {
+    const glm::vec2 vp_origin(viewport.x, viewport.y), vp_size(viewport.z, viewport.w);
+    const glm::vec2 lens_buf = (u.lens_center - vp_origin) / vp_size;
+    const glm::vec2 scale_buf = u.scale / vp_size;
+    const glm::vec2 theta = (tc - u.lens_center) * u.scale_in;  // affine in tc: interpolated exactly
+    const float r2 = glm::dot(theta, theta);
+    const glm::vec2 t = theta * (u.k.x + r2 * (u.k.y + r2 * (u.k.z + r2 * u.k.w))) * scale_buf;
+    const float kc = channel == 0 ? u.chroma.x + u.chroma.y * r2 : channel == 2 ? u.chroma.z + u.chroma.w * r2 : 1.0f;
+    if (warp_start == nullptr || warp_end == nullptr) return lens_buf + kc * t;
+    const float f = 1.0f - tc.y;  // scan fraction: the top row first
+    const glm::mat3 g = *warp_start + (*warp_end - *warp_start) * f;
+    const glm::vec3 q = g * glm::vec3(lens_buf, 1.0f) + kc * (g[0] * t.x + g[1] * t.y);
+    if (q.z <= 1e-6f) return std::nullopt;
+    return glm::vec2(q) / q.z;
 }
 
 }  // namespace riftlab::render

@@ -64,6 +64,8 @@ glm::ivec2 eyeBufferSize(const StereoParams& params, const DerivedOptics& derive
 // C++ twin of the distortion shader: the eye-buffer texture coordinate sampled for output coordinate tc, for one
 // colour channel (0 red, 1 green, 2 blue). nullopt where the shader writes black (outside the eye's buffer).
 std::optional<glm::vec2> distortedSample(const DistortionUniforms& u, const glm::vec2& tc, int channel);
+// The same point before the lens-area test (what the distortion mesh's vertices carry): also defined outside.
+glm::vec2 distortedSampleUnclamped(const DistortionUniforms& u, const glm::vec2& tc, int channel);
 
 // Where a world point appears in the output (normalized, green channel), through the projection and the inverse of
 // the distortion. nullopt when it is behind the eye or outside the eye's visible area.
@@ -78,5 +80,18 @@ glm::mat3 timewarpRotation(const glm::quat& world_from_render_head, const glm::q
 // the eye's projection, rotate by render_from_display, project again. nullopt when the direction leaves the front.
 std::optional<glm::vec2> timewarpSample(const EyeSetup& eye, const glm::mat3& render_from_display,
                                         const glm::vec2& tex_coord);
+
+// The same timewarp as one 3x3 matrix G on the eye's own buffer coordinates b (0..1 over that eye's buffer),
+// homogeneous: q = G (b, 1), the warped point q.xy / q.z, in front where q.z > 1e-6 (q.z = -z of the rendered
+// direction). Linear in render_from_display, so the per-scan-line blend of two rotations is the blend of two G.
+glm::mat3 timewarpBufferMatrix(const EyeSetup& eye, const glm::mat3& render_from_display);
+
+// C++ twin of the distortion shaders' per-fragment math (distortion.vert / .frag): the point sampled in the eye's
+// own buffer (0..1, unclamped; outside it the pixel is black) for output coordinate tc and one channel, from the
+// exactly interpolated theta and, with timewarp (warp_start and warp_end non-null: the G matrices at the first and
+// last scan line), the scan-line blend of G. nullopt where the warped direction leaves the front.
+std::optional<glm::vec2> distortionPassSample(const DistortionUniforms& u, const glm::vec4& viewport,
+                                              const glm::mat3* warp_start, const glm::mat3* warp_end,
+                                              const glm::vec2& tc, int channel);
 
 }  // namespace riftlab::render
