@@ -80,9 +80,11 @@ tracker::TrackerParams trackerParams(const AppConfig& c) {
     return p;
 }
 
-render::StereoParams stereoParams(const AppConfig& c) {
+// optics: the display the source reports (displayOpticsFor: a DK1's report 9, else the DK1 defaults).
+render::StereoParams stereoParams(const AppConfig& c, const render::DisplayOptics& optics) {
     render::StereoParams p = c.stereo;
     p.ipd_m = c.neck.ipd_m;  // one IPD for the eye positions and the renderer
+    p.optics = optics;
     return p;
 }
 
@@ -225,6 +227,8 @@ int runDemo(const DemoOptions& o) {
     }
     SampleSource& source = *opened->source;
     std::cout << opened->first_line << "\n";
+    const DisplayOpticsChoice display = displayOpticsFor(source);
+    std::cout << display.line << "\n";
 
     // --- GL context: a window when possible, OSMesa otherwise ---
     std::unique_ptr<platform::GlContext> gl;
@@ -272,7 +276,7 @@ int runDemo(const DemoOptions& o) {
     render::RenderConfig render_config;
     render_config.output_width_px = width;
     render_config.output_height_px = height;
-    auto renderer = render::StereoRenderer::create(render_config, stereoParams(config));
+    auto renderer = render::StereoRenderer::create(render_config, stereoParams(config, display.optics));
     if (!renderer) {
         std::cerr << "riftlab demo: " << renderer.error().message << "\n";
         return kExitFailure;
@@ -502,7 +506,7 @@ int runDemo(const DemoOptions& o) {
             if (auto ok = tracker.setParams(trackerParams(config)); !ok) {
                 tuning.status().message = ok.error().message;
             }
-            if (auto ok = (*renderer)->setParams(stereoParams(config)); !ok) {
+            if (auto ok = (*renderer)->setParams(stereoParams(config, display.optics)); !ok) {
                 tuning.status().message = ok.error().message;
             }
         }

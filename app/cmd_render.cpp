@@ -20,6 +20,7 @@
 #include "app/platform/imgui_gl_backend.hpp"
 #include "app/platform/overlay_demo.hpp"
 #include "app/pose_bridge.hpp"
+#include "app/sources/device_source.hpp"
 #include "app/sources/source_factory.hpp"
 #include "render/frame_timing.hpp"
 #include "render/image.hpp"
@@ -183,6 +184,17 @@ int renderSequence(const RenderOptions& o, render::StereoRenderer& renderer, GLu
     }
     SampleSource& source = *opened->source;
     if (!o.quiet && !opened->first_line.empty()) std::cout << opened->first_line << "\n";
+    // The display optics: from the display report when the source is a DK1 (or the emulator), else the defaults.
+    const DisplayOpticsChoice display = displayOpticsFor(source);
+    if (!o.quiet) std::cout << display.line << "\n";
+    if (display.from_report) {
+        render::StereoParams p = renderer.params();
+        p.optics = display.optics;
+        if (auto ok = renderer.setParams(p); !ok) {
+            std::cerr << "riftlab render: display optics from the device: " << ok.error().message << "\n";
+            return kExitFailure;
+        }
+    }
     if (!o.out.empty()) {
         std::error_code ec;
         std::filesystem::create_directories(o.out, ec);

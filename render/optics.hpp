@@ -5,6 +5,8 @@
 
 #include <array>
 
+#include "tracker/expected.hpp"
+
 namespace riftlab::render {
 
 // What the device's display report (DK1 feature report 9) tells; the app fills it when a Rift is attached,
@@ -35,5 +37,12 @@ double distortionFactor(const std::array<double, 4>& k, double r_squared);
 
 // The SDK's derivation (fit point at the left edge of the eye viewport, OculusWorldDemo's choice).
 DerivedOptics deriveOptics(const DisplayOptics& optics);
+
+// Whether optics (e.g. from a device's display report) can be rendered with: every value finite and in a range an
+// HMD panel and lens can have (resolution 16..16384 px, panel 2..50 cm wide and 1..50 cm high, lens axis height
+// inside the panel, eye-to-screen 1..20 cm, lens separation inside the panel, K finite with k0 in [0.5, 2],
+// chroma factors in [0.8, 1.2] at r = 0), and the derived distortion scale in [1, 3] with a FOV below 180 deg.
+// Errors: kInvalidArgument naming the first bad field and its value.
+Expected<void> checkDisplayOptics(const DisplayOptics& optics);
 
 }  // namespace riftlab::render

@@ -1,6 +1,7 @@
 #include "app/sources/device_source.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "tracker/hid/hid_api_real.hpp"
 #include "tracker/hid/raw_log.hpp"
@@ -122,6 +123,47 @@ void RawReplaySource::read(double now_s, std::vector<tracker::ImuSample>& out) {
         ++next_;
         ++stats_.samples;
     }
+}
+
+DisplayOpticsChoice displayOpticsFromReport(const tracker::hid::DeviceInfo& info) {
+    DisplayOpticsChoice c;
+    const render::DisplayOptics defaults;
+    const int type = info.display.distortion_type & 0x0F;
+    if (type == 0) {
+        c.line = "display: DK1 defaults (the display report says type 0: no display information)";
+        return c;
+    }
+    render::DisplayOptics o = defaults;
+    o.h_resolution_px = info.display.h_resolution;
+    o.v_resolution_px = info.display.v_resolution;
+    o.h_screen_size_m = info.optics.h_screen_size_m;
+    o.v_screen_size_m = info.optics.v_screen_size_m;
+    o.v_screen_center_m = info.optics.v_center_m;
+    o.lens_separation_m = info.optics.lens_separation_m;
+    o.eye_to_screen_m = info.optics.eye_to_screen_m;
+    o.distortion_k = info.optics.distortion_k;
+    if (auto ok = render::checkDisplayOptics(o); !ok) {
+        c.line = "display: DK1 defaults (the device's display report is unusable: " + ok.error().message + ")";
+        return c;
+    }
+    c.optics = o;
+    c.from_report = true;
+    char buf[256];
+    std::snprintf(buf, sizeof(buf),
+                  "display: from the device's display report (type %d): %dx%d px, %.2f x %.2f mm panel, lens "
+                  "separation %.2f mm, eye to screen %.1f mm, K %s; chroma: SDK defaults (not in the report)",
+                  type, o.h_resolution_px, o.v_resolution_px, o.h_screen_size_m * 1e3, o.v_screen_size_m * 1e3,
+                  o.lens_separation_m * 1e3, o.eye_to_screen_m * 1e3,
+                  info.optics.uses_report_distortion ? "from the report" : "SDK DK1 constants (type 1)");
+    c.line = buf;
+    return c;
+}
+
+DisplayOpticsChoice displayOpticsFor(const SampleSource& source) {
+    if (const auto* device = dynamic_cast<const DeviceSource*>(&source)) return displayOpticsFromReport(device->deviceInfo());
+    DisplayOpticsChoice c;
+    c.line = "display: DK1 defaults (the source is not a device: no display report)";
+    return c;
 }
 
 std::string RawReplaySource::description() const {

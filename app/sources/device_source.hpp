@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/sources/sample_source.hpp"
+#include "render/optics.hpp"
 #include "tracker/dk1/dk1_stream.hpp"
 #include "tracker/expected.hpp"
 #include "tracker/hid/dk1_device.hpp"
@@ -42,6 +43,7 @@ public:
     // The device's clock, s on the same timeline as t_s (for a live source: compare with the samples' times).
     double nowS() const { return device_->nowS(); }
     tracker::hid::Dk1Device& device() { return *device_; }
+    const tracker::hid::DeviceInfo& deviceInfo() const { return device_->info(); }
     // Decoded samples with their kind and arrival time (read() gives only the ImuSamples).
     void readDetailed(double now_s, std::vector<tracker::dk1::Dk1Sample>& out);
     tracker::hid::EmulatedBus* bus() { return bus_.get(); }  // nullptr for a real DK1
@@ -53,6 +55,21 @@ private:
     bool live_ = true;
     std::vector<tracker::dk1::Dk1Sample> scratch_;
 };
+
+// The renderer's display optics for a source: a DK1's (real or emulated) display report (feature report 9, read by
+// Dk1Device's open sequence into DeviceInfo::display and ::optics) or, for any other source and for a report that is
+// unusable, the DK1 defaults. From the report: resolution, screen size, lens-axis height and lens separation; with
+// distortion type 2 also the eye-to-screen distance and K (type 1 keeps the SDK's DK1 constants for those, as SDK
+// 0.2.x does). Report 9 carries no chromatic aberration coefficients: chroma keeps the SDK defaults. A report of type 0
+// (no display information) or with values render::checkDisplayOptics rejects (non-finite, out of range) gives the
+// defaults, never NaN optics. `line` says which was used and why, for the user.
+struct DisplayOpticsChoice {
+    render::DisplayOptics optics;  // what to put into StereoParams::optics
+    bool from_report = false;      // false: the DK1 defaults
+    std::string line;              // "display: ..." (one line)
+};
+DisplayOpticsChoice displayOpticsFromReport(const tracker::hid::DeviceInfo& info);
+DisplayOpticsChoice displayOpticsFor(const SampleSource& source);
 
 // Raw reports from `riftlab record --raw` through Dk1StreamDecoder; samples whose report arrived by now_s (the
 // recording's host clock). The session column restarts the timestamp unwrapping (reconnects).
