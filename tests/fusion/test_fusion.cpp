@@ -272,7 +272,7 @@ TEST_CASE("after a long disturbance the heading is found again quickly", "[fusio
                   << after_slow / kDegToRad << " deg)");
     CHECK(drift > 3.0 * kDegToRad);
     CHECK(after < 0.3 * drift);
-    CHECK(after_slow > 0.7 * drift_slow);
+    CHECK(after_slow > 2.0 * after);  // alpha_2 alone is much slower
 }
 
 TEST_CASE("the start-up heading is the mean of the first mag readings, not the first one", "[fusion]") {

@@ -1,1 +1,1 @@
-target_sources(riftlab_tracker PRIVATE gyro_calibration.cpp mag_calibration.cpp)
+target_sources(riftlab_tracker PRIVATE gyro_calibration.cpp mag_calibration.cpp online_hard_iron.cpp)

@@ -21,6 +21,8 @@ double wrapPi(double a) {
 // 1 - exp(-dt / tau): the step of a first-order low-pass; 1 when tau <= 0.
 double lowpassGain(double dt, double tau) { return tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0; }
 
+constexpr double kOnlineFitInterval = 0.2;  // s between readings given to the on-line hard-iron fit (300 per window)
+
 // Rotation of angle `a` about world up (+Y).
 Eigen::Quaterniond yawRotation(double a) {
     const double h = 0.5 * a;
@@ -328,9 +330,50 @@ void Fusion::magStep(const ImuSample& s, double sample_dt) {
         st.mag_references.clear();
     }
     // Identity soft iron (the default): m - hard_iron, which is what the matrix product gives exactly.
-    const Eigen::Vector3d m = st.mag_auto_calibrated ? st.mag_auto_calibration.apply(s.mag_imu)
-                              : mag_soft_identity_   ? Eigen::Vector3d(s.mag_imu - p.mag_calibration.hard_iron)
-                                                     : p.mag_calibration.apply(s.mag_imu);
+    Eigen::Vector3d m = st.mag_auto_calibrated ? st.mag_auto_calibration.apply(s.mag_imu)
+                        : mag_soft_identity_   ? Eigen::Vector3d(s.mag_imu - p.mag_calibration.hard_iron)
+                                               : p.mag_calibration.apply(s.mag_imu);
+    if (p.mag_online_hard_iron && m.allFinite()) {
+        // The fit's orientation leaves out the yaw corrections (the gyro's heading): corrections made with a badly
+        // calibrated field must not make the earth field look orientation-dependent. One reading per
+        // kOnlineFitInterval is plenty for a 60 s window and keeps the cost per sample down.
+        st.mag_online_pending_dt_s += dt;
+        if (st.mag_online_pending_dt_s >= kOnlineFitInterval) {
+            calibration::addOnlineHardIron(st.mag_online, p.mag_online, st.mag_fit_from_world * st.world_from_imu, m,
+                                           st.mag_online_pending_dt_s);
+            st.mag_online_pending_dt_s = 0.0;
+        }
+        st.mag_online_solve_dt_s += dt;
+        if (st.mag_online_solve_dt_s >= p.mag_online_solve_interval_s) {
+            st.mag_online_solve_dt_s = 0.0;
+            const calibration::OnlineHardIronEstimate e =
+                calibration::solveOnlineHardIron(st.mag_online, p.mag_online, st.mag_online_hard_iron);
+            diag_.mag_online_spread = e.spread;
+            diag_.mag_online_residual_rel = e.residual_rel;
+            diag_.mag_online_usable = e.usable;
+            const bool significant = st.mag_online_applied ||
+                                     e.hard_iron_imu.norm() > p.mag_online_min_offset_rel * e.field_world.norm();
+            if (e.usable && significant) {
+                const double change = (e.hard_iron_imu - st.mag_online_hard_iron).norm();
+                st.mag_online_hard_iron = e.hard_iron_imu;
+                st.mag_online_applied = true;
+                if (change > p.mag_online_reset_rel * e.field_world.norm()) {
+                    // The calibrated field changes: learn its norm and dip again, take north from it again and find
+                    // the heading with the 1/n gains (the headings measured with the old offset were wrong).
+                    st.mag_ref_norm = 0.0;
+                    st.mag_norm_lp = 0.0;
+                    st.mag_candidate_time_s = 0.0;
+                    st.mag_references.clear();
+                    st.mag_north_defined = false;
+                    if (p.mag_reconverge_samples > 0.0) {
+                        st.mag_init_k = std::max(st.mag_init_k, 1.0 / p.mag_reconverge_samples);
+                    }
+                    ++diag_.mag_online_resets;
+                }
+            }
+        }
+        if (st.mag_online_applied) m -= st.mag_online_hard_iron;
+    }
     const double norm = m.norm();
     if (!(norm > 0.0) || !std::isfinite(norm)) {
         ++diag_.mag_rejected;
@@ -453,6 +496,15 @@ void Fusion::magStep(const ImuSample& s, double sample_dt) {
     const double hy = (-m_world.z()) * ref->heading_cos + m_world.x() * ref->heading_sin;  // cos(err) * |h|
     const double err = smallAtan2(hx, hy);
     diag_.yaw_error_rad = err;
+    // The start-up heading is taken from readings while the head is slow (< mag_new_min_gyro_rad_s), unless the
+    // on-line offset is in use: with an uncalibrated offset the heading a reading gives changes with orientation,
+    // and the large 1/n gains would follow it around while the head turns.
+    // (For its first mag_startup_slow_readings readings; then the 1/n mean goes on with every reading.)
+    if (st.mag_init_k > 0.0 && ref->score < p.mag_startup_slow_readings && !st.mag_online_applied &&
+        !st.mag_startup_done && omega_imu_.norm() >= p.mag_new_min_gyro_rad_s) {
+        ++diag_.mag_rejected;
+        return;
+    }
     ++ref->score;
     ++diag_.mag_used;
     // Eq. (12): alpha_2 = dt / mag_tau_s, faster (1/n) while the initial heading is being found.
@@ -462,10 +514,15 @@ void Fusion::magStep(const ImuSample& s, double sample_dt) {
         const double k_base = k;
         k = std::max(k, st.mag_init_k);
         st.mag_init_k = st.mag_init_k / (st.mag_init_k + 1.0);
-        if (st.mag_init_k < k_base) st.mag_init_k = 0.0;
+        if (st.mag_init_k < k_base) {
+            st.mag_init_k = 0.0;
+            st.mag_startup_done = true;
+        }
     }
     diag_.yaw_correction_rad = k * err;
-    applyWorldRotation(yawRotation(k * err), Eigen::Vector3d(0.0, k * err, 0.0), true);
+    const Eigen::Quaterniond corr = yawRotation(k * err);
+    st.mag_fit_from_world = st.mag_fit_from_world * corr.conjugate();  // both about up: they commute
+    applyWorldRotation(corr, Eigen::Vector3d(0.0, k * err, 0.0), true);
 }
 
 void Fusion::recenterYaw() {
@@ -474,6 +531,7 @@ void Fusion::recenterYaw() {
     if (!std::isfinite(yaw)) return;
     const Eigen::Quaterniond corr = yawRotation(-yaw);
     rotateWorld(corr);
+    state_.mag_fit_from_world = (state_.mag_fit_from_world * corr.conjugate()).normalized();
     // Headings measured from -Z decrease by the rotation angle: rotating by -yaw adds yaw.
     state_.heading_offset_rad = wrapPi(state_.heading_offset_rad + yaw);
     for (MagReference& ref : state_.mag_references) {

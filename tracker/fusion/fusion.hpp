@@ -21,6 +21,7 @@
 
 #include "tracker/calibration/gyro_calibration.hpp"
 #include "tracker/calibration/mag_calibration.hpp"
+#include "tracker/calibration/online_hard_iron.hpp"
 #include "tracker/imu_sample.hpp"
 #include "tracker/units.hpp"
 
@@ -38,6 +39,24 @@ struct FusionParams {
     calibration::MagCalibration mag_calibration;          // hard/soft iron (default none)
     bool mag_auto_calibration = false;  // collect the SDK's 4-point hard-iron fit while in use (default off)
     calibration::FourPointParams mag_four_point;           // its separation rules
+    // On-line hard-iron estimate from the tracked orientation (calibration/online_hard_iron.hpp), applied on top of
+    // mag_calibration once the head has turned about two axes and the readings fit it: an uncalibrated or badly
+    // calibrated DK1 magnetometer (offsets of the order of the earth field) then gives consistent headings.
+    // Default on.
+    bool mag_online_hard_iron = true;
+    calibration::OnlineHardIronParams mag_online;          // its window and acceptance tests
+    double mag_online_solve_interval_s = 1.0;  // s between solves, default 1
+    // The on-line offset is applied only when it exceeds this fraction of the field, default 0.1: on a calibrated
+    // sensor the fit's own error is a few percent (BROAD, fitted with the optical ground truth: 3-4 %), so smaller
+    // offsets would only add that error.
+    double mag_online_min_offset_rel = 0.1;
+    // A change of the applied offset larger than this fraction of the field restarts the yaw references: north is
+    // taken again from the newly calibrated field, with the 1/n gains from n = mag_reconverge_samples, default 0.05
+    double mag_online_reset_rel = 0.05;
+    // The start-up heading's first readings are taken only while the head turns slower than
+    // mag_new_min_gyro_rad_s (an uncalibrated offset makes the heading a reading gives change with orientation),
+    // this many of them, default 300 (3 s at 100 Hz); 0 = off.
+    int mag_startup_slow_readings = 300;
 
     // --- tilt correction ---
     double accel_lowpass_tau_s = 3.0;  // s, time constant of the eq. (9) average (2nd-order Butterworth), default 3
@@ -141,6 +160,14 @@ struct FusionState {
     std::vector<MagReference> mag_references;
     calibration::MagCalibration mag_auto_calibration;  // from the 4-point collector, when enabled
     bool mag_auto_calibrated = false;
+    calibration::OnlineHardIronState mag_online;        // sums of the on-line hard-iron fit
+    Eigen::Vector3d mag_online_hard_iron = Eigen::Vector3d::Zero();  // mag unit, the applied on-line offset
+    bool mag_online_applied = false;
+    bool mag_startup_done = false;   // the start-up 1/n heading is complete
+    double mag_online_solve_dt_s = 0.0;  // s since the last solve
+    double mag_online_pending_dt_s = 0.0;  // s since the last reading given to the fit
+    // The inverse of all yaw corrections applied (a rotation about up): the on-line fit's frame leaves them out.
+    Eigen::Quaterniond mag_fit_from_world = Eigen::Quaterniond::Identity();
 };
 
 struct FusionDiagnostics {
@@ -153,6 +180,10 @@ struct FusionDiagnostics {
     long mag_used = 0;          // mag samples that corrected yaw
     long mag_fields_accepted = 0;  // reference fields accepted (first one included)
     long mag_auto_fits = 0;     // 4-point hard-iron fits applied
+    long mag_online_resets = 0; // yaw reference restarts after a change of the on-line offset
+    double mag_online_spread = 0.0;        // rotation spread of the on-line fit's window (0..1)
+    double mag_online_residual_rel = 0.0;  // its RMS residual / field norm
+    bool mag_online_usable = false;        // the last solve passed its tests
     bool at_rest = false;       // rest detector output of the last sample
     bool mag_disturbed = false;  // last sample's field judged disturbed
     int reference_count = 0;    // magnetometer reference points stored
