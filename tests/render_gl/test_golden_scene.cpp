@@ -234,9 +234,13 @@ TEST_CASE("Golden thresholds detect a 1 deg yaw error", "[render_gl][golden]") {
 
 namespace {
 
-// A black room with one small white cube at marker_world (no grid, cross or walls to see).
+// A black room with one small white cube at marker_world (no grid, cross or walls to see). One file per marker:
+// ctest -j runs the test cases as separate processes, which must not share (and rewrite) one file.
 std::string writeMarkerScene(const glm::vec3& marker_world) {
-    const std::string path = std::string(RIFTLAB_GOLDEN_OUT_DIR) + "/marker_scene.txt";
+    char name[96];
+    std::snprintf(name, sizeof(name), "/marker_scene_%.3f_%.3f_%.3f.txt", marker_world.x, marker_world.y,
+                  marker_world.z);
+    const std::string path = std::string(RIFTLAB_GOLDEN_OUT_DIR) + name;
     std::filesystem::create_directories(RIFTLAB_GOLDEN_OUT_DIR);
     std::FILE* f = std::fopen(path.c_str(), "w");
     REQUIRE(f != nullptr);
