@@ -319,6 +319,12 @@ void Fusion::magStep(const ImuSample& s, double sample_dt) {
         st.mag_pending_dt_s = 0.0;
     }
     const bool per_sample = dt == coef_.dt;
+    // The accumulated interval is nearly always the same (to rounding): its gains are cached, as updateCoefficients does.
+    if (!per_sample && !(std::abs(dt - coef_.corr_dt) <= 1e-9 * coef_.corr_dt)) {
+        coef_.corr_dt = dt;
+        coef_.corr_k_mag_current = lowpassGain(dt, p.mag_current_tau_s);
+        coef_.corr_k_mag_ref = lowpassGain(dt, p.mag_ref_tau_s);
+    }
     if (p.mag_auto_calibration && four_point_.add(st.world_from_imu, s.mag_imu)) {
         st.mag_auto_calibration = calibration::MagCalibration{*four_point_.result(), Eigen::Matrix3d::Identity()};
         st.mag_auto_calibrated = true;
@@ -390,7 +396,7 @@ void Fusion::magStep(const ImuSample& s, double sample_dt) {
         st.mag_candidate_dip_rad = dip;
         st.mag_candidate_time_s = 0.0;
     } else {
-        const double kc = per_sample ? coef_.k_mag_current : lowpassGain(dt, p.mag_current_tau_s);
+        const double kc = per_sample ? coef_.k_mag_current : coef_.corr_k_mag_current;
         st.mag_norm_lp += kc * (norm - st.mag_norm_lp);
         st.mag_dip_lp_rad += kc * (dip - st.mag_dip_lp_rad);
     }
@@ -398,7 +404,7 @@ void Fusion::magStep(const ImuSample& s, double sample_dt) {
     bool disturbed = !have_ref || std::abs(st.mag_norm_lp - st.mag_ref_norm) > p.mag_norm_threshold_rel * st.mag_ref_norm ||
                      std::abs(st.mag_dip_lp_rad - st.mag_ref_dip_rad) > p.mag_dip_threshold_rad;
 
-    const double kr = per_sample ? coef_.k_mag_ref : lowpassGain(dt, p.mag_ref_tau_s);
+    const double kr = per_sample ? coef_.k_mag_ref : coef_.corr_k_mag_ref;
     if (std::abs(st.mag_norm_lp - st.mag_candidate_norm) < p.mag_norm_threshold_rel * st.mag_candidate_norm &&
         std::abs(st.mag_dip_lp_rad - st.mag_candidate_dip_rad) < p.mag_dip_threshold_rad) {
         st.mag_candidate_norm += kr * (st.mag_norm_lp - st.mag_candidate_norm);

@@ -247,6 +247,9 @@ private:
         double k_mag_current = 1.0;
         double k_mag_ref = 1.0;
         double k_mag = 1.0;        // alpha_2 of eq. (12)
+        double corr_dt = -1.0;     // s, the last accumulated yaw-step interval, and its gains
+        double corr_k_mag_current = 1.0;
+        double corr_k_mag_ref = 1.0;
         double alpha_tilt = 1.0;   // alpha of eq. (10)
         // From the params alone (no square roots or divisions per sample).
         double rest_gyro_threshold_sq = 0.0;   // (rad/s)^2
