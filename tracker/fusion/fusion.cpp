@@ -308,6 +308,60 @@ void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
     applyWorldRotation(corr, axis * (angle / s), false);
 }
 
+void Fusion::restartMagField() {
+    // Learn the field's norm and dip again and store fresh references (the current heading is kept unless north is
+    // also taken again).
+    state_.mag_ref_norm = 0.0;
+    state_.mag_norm_lp = 0.0;
+    state_.mag_candidate_time_s = 0.0;
+    state_.mag_references.clear();
+}
+
+void Fusion::refindHeading() {
+    if (params_.mag_reconverge_samples > 0.0) {
+        state_.mag_init_k = std::max(state_.mag_init_k, 1.0 / params_.mag_reconverge_samples);
+    }
+}
+
+Eigen::Vector3d Fusion::onlineHardIronStep(const Eigen::Vector3d& m, double dt) {
+    FusionState& st = state_;
+    const FusionParams& p = params_;
+    // The fit's orientation leaves out the yaw corrections (the gyro's heading): corrections made with a badly
+    // calibrated field must not make the earth field look orientation-dependent. One reading per kOnlineFitInterval
+    // is plenty for a 60 s window and keeps the cost per sample down.
+    st.mag_online_pending_dt_s += dt;
+    if (st.mag_online_pending_dt_s >= kOnlineFitInterval) {
+        calibration::addOnlineHardIron(st.mag_online, p.mag_online, st.mag_fit_from_world * st.world_from_imu, m,
+                                       st.mag_online_pending_dt_s);
+        st.mag_online_pending_dt_s = 0.0;
+    }
+    st.mag_online_solve_dt_s += dt;
+    if (st.mag_online_solve_dt_s >= p.mag_online_solve_interval_s) {
+        st.mag_online_solve_dt_s = 0.0;
+        const calibration::OnlineHardIronEstimate e =
+            calibration::solveOnlineHardIron(st.mag_online, p.mag_online, st.mag_online_hard_iron);
+        diag_.mag_online_spread = e.spread;
+        diag_.mag_online_residual_rel = e.residual_rel;
+        diag_.mag_online_usable = e.usable;
+        const bool significant =
+            st.mag_online_applied || e.hard_iron_imu.norm() > p.mag_online_min_offset_rel * e.field_world.norm();
+        if (e.usable && significant) {
+            const double change = (e.hard_iron_imu - st.mag_online_hard_iron).norm();
+            st.mag_online_hard_iron = e.hard_iron_imu;
+            st.mag_online_applied = true;
+            if (change > p.mag_online_reset_rel * e.field_world.norm()) {
+                // The calibrated field changes, and the headings measured with the old offset were wrong: take north
+                // from the new field and find the heading with the 1/n gains.
+                restartMagField();
+                st.mag_north_defined = false;
+                refindHeading();
+                ++diag_.mag_online_resets;
+            }
+        }
+    }
+    return st.mag_online_applied ? Eigen::Vector3d(m - st.mag_online_hard_iron) : m;
+}
+
 void Fusion::magStep(const ImuSample& s, double sample_dt) {
     FusionState& st = state_;
     const FusionParams& p = params_;
@@ -329,57 +383,13 @@ void Fusion::magStep(const ImuSample& s, double sample_dt) {
         st.mag_auto_calibration = calibration::MagCalibration{*four_point_.result(), Eigen::Matrix3d::Identity()};
         st.mag_auto_calibrated = true;
         ++diag_.mag_auto_fits;
-        // The calibrated field changes: learn its norm and dip again, and store fresh references.
-        st.mag_ref_norm = 0.0;
-        st.mag_norm_lp = 0.0;
-        st.mag_candidate_time_s = 0.0;
-        st.mag_references.clear();
+        restartMagField();  // the calibrated field changes
     }
     // Identity soft iron (the default): m - hard_iron, which is what the matrix product gives exactly.
     Eigen::Vector3d m = st.mag_auto_calibrated ? st.mag_auto_calibration.apply(s.mag_imu)
                         : mag_soft_identity_   ? Eigen::Vector3d(s.mag_imu - p.mag_calibration.hard_iron)
                                                : p.mag_calibration.apply(s.mag_imu);
-    if (p.mag_online_hard_iron && m.allFinite()) {
-        // The fit's orientation leaves out the yaw corrections (the gyro's heading): corrections made with a badly
-        // calibrated field must not make the earth field look orientation-dependent. One reading per
-        // kOnlineFitInterval is plenty for a 60 s window and keeps the cost per sample down.
-        st.mag_online_pending_dt_s += dt;
-        if (st.mag_online_pending_dt_s >= kOnlineFitInterval) {
-            calibration::addOnlineHardIron(st.mag_online, p.mag_online, st.mag_fit_from_world * st.world_from_imu, m,
-                                           st.mag_online_pending_dt_s);
-            st.mag_online_pending_dt_s = 0.0;
-        }
-        st.mag_online_solve_dt_s += dt;
-        if (st.mag_online_solve_dt_s >= p.mag_online_solve_interval_s) {
-            st.mag_online_solve_dt_s = 0.0;
-            const calibration::OnlineHardIronEstimate e =
-                calibration::solveOnlineHardIron(st.mag_online, p.mag_online, st.mag_online_hard_iron);
-            diag_.mag_online_spread = e.spread;
-            diag_.mag_online_residual_rel = e.residual_rel;
-            diag_.mag_online_usable = e.usable;
-            const bool significant = st.mag_online_applied ||
-                                     e.hard_iron_imu.norm() > p.mag_online_min_offset_rel * e.field_world.norm();
-            if (e.usable && significant) {
-                const double change = (e.hard_iron_imu - st.mag_online_hard_iron).norm();
-                st.mag_online_hard_iron = e.hard_iron_imu;
-                st.mag_online_applied = true;
-                if (change > p.mag_online_reset_rel * e.field_world.norm()) {
-                    // The calibrated field changes: learn its norm and dip again, take north from it again and find
-                    // the heading with the 1/n gains (the headings measured with the old offset were wrong).
-                    st.mag_ref_norm = 0.0;
-                    st.mag_norm_lp = 0.0;
-                    st.mag_candidate_time_s = 0.0;
-                    st.mag_references.clear();
-                    st.mag_north_defined = false;
-                    if (p.mag_reconverge_samples > 0.0) {
-                        st.mag_init_k = std::max(st.mag_init_k, 1.0 / p.mag_reconverge_samples);
-                    }
-                    ++diag_.mag_online_resets;
-                }
-            }
-        }
-        if (st.mag_online_applied) m -= st.mag_online_hard_iron;
-    }
+    if (p.mag_online_hard_iron && m.allFinite()) m = onlineHardIronStep(m, dt);
     const double norm = m.norm();
     if (!(norm > 0.0) || !std::isfinite(norm)) {
         ++diag_.mag_rejected;
@@ -449,10 +459,8 @@ void Fusion::magStep(const ImuSample& s, double sample_dt) {
         st.mag_clear_time_s += dt;
         st.mag_episode_s += dt;
         ++diag_.mag_rejected;
-        if (st.mag_clear_time_s >= p.mag_recover_time_s && st.mag_episode_s >= p.mag_reconverge_after_s &&
-            p.mag_reconverge_samples > 0.0) {
-            // After a long disturbance the gyro alone has carried the heading: find it again like at start-up.
-            st.mag_init_k = std::max(st.mag_init_k, 1.0 / p.mag_reconverge_samples);
+        if (st.mag_clear_time_s >= p.mag_recover_time_s && st.mag_episode_s >= p.mag_reconverge_after_s) {
+            refindHeading();  // after a long disturbance the gyro alone has carried the heading
         }
         return;
     }

@@ -224,6 +224,10 @@ private:
     void tiltStep(const Eigen::Vector3d& accel_imu, double dt);
     void restStep(const Eigen::Vector3d& gyro_cal_imu, const Eigen::Vector3d& accel_imu, double dt);
     void magStep(const ImuSample& s, double dt);  // uses this sample's bias-corrected rate omega_imu_
+    void restartMagField();   // learn the field's norm and dip again, fresh references
+    void refindHeading();     // the 1/n gains again, from n = mag_reconverge_samples
+    // Feeds the on-line hard-iron fit and returns the reading with its offset removed once applied.
+    Eigen::Vector3d onlineHardIronStep(const Eigen::Vector3d& m, double dt);
     // Correction (and its rotation vector, rad) + bias integral.
     // yaw_only: corr_world turns about world up only (w, 0, y, 0).
     void applyWorldRotation(const Eigen::Quaterniond& corr_world, const Eigen::Vector3d& rotvec_world, bool yaw_only);
