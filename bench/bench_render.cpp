@@ -102,8 +102,16 @@ int benchRender(const std::vector<std::string>& args) {
     std::printf("output %dx%d, eye buffer %dx%d (distortion scale %.4f), scene %d triangles, LP_NUM_THREADS=%s\n",
                 width, height, r.eyeBufferSize().x, r.eyeBufferSize().y, r.derived().distortion_scale,
                 r.scene().triangleCount(), lp ? lp : "(default: CPU count)");
-    std::printf("distortion: per fragment over a grid of %d cells per eye (%d drawn without timewarp), render scale "
-                "%.2f\n", r.meshCells(), r.visibleMeshCells(), render_scale);
+    {
+        const render::LensArea& area = r.lensArea(render::Eye::kLeft);
+        const auto& bands = r.lensBands(render::Eye::kLeft);
+        long covered = 0;
+        for (const render::PixelRect& b : bands) covered += static_cast<long>(b.width) * b.height;
+        std::printf("distortion: per fragment, one triangle per eye under %zu scissor bands covering %.1f %% of the "
+                    "eye's pixels, render scale %.2f\n", bands.size(),
+                    100.0 * static_cast<double>(covered) / (static_cast<double>(area.viewport.width) * area.viewport.height),
+                    render_scale);
+    }
 
     // A head turning at 100 deg/s, so every frame is different.
     const float eye_height = r.scene().description().eye_height_m;

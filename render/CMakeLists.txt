@@ -26,6 +26,7 @@ add_library(riftlab_render_math STATIC
     optics.cpp
     stereo_math.cpp
     distortion_mesh.cpp
+    lens_area.cpp
     frame_timing.cpp
     scene_description.cpp
 )

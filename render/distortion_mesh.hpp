@@ -1,10 +1,9 @@
-// The distortion pass's mesh, built on the CPU: a grid of rectangles over one eye's viewport, two triangles each.
-// The lens mapping itself is computed per fragment (exact; see distortionPassSample in stereo_math.hpp): the grid
-// only carries the affine theta and the timewarp matrix blend, both interpolated exactly, and lets the pass skip the
-// rectangles that sample outside the eye buffer in all three channels everywhere (the black corners and top/bottom
-// edges beyond the lens area), drawn over an output cleared black. Also the interpolation-error measure that showed
-// a mesh carrying the distorted points per vertex needs ~2000 cells per eye for half a pixel (docs/render.md).
-// Pure GLM, no GL. Coordinates: uv 0..1 over the eye viewport (y up); sample points 0..1 over the eye's buffer.
+// A grid of rectangles over one eye's viewport, two triangles each, and the interpolation-error measure that showed
+// a mesh carrying the distorted points per vertex needs ~2000 cells per eye for half a pixel (docs/render.md). The
+// distortion pass no longer draws this grid (it draws one triangle per eye under the lens-area bands,
+// render/lens_area.hpp: the grid's diagonals made llvmpipe shade ~6 % of the blocks twice); the grid stays as the
+// tool the tests and docs/render.md measure meshes with. Pure GLM, no GL. Coordinates: uv 0..1 over the eye viewport
+// (y up); sample points 0..1 over the eye's buffer.
 #pragma once
 
 #include <array>

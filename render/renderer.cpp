@@ -1,10 +1,23 @@
 #include "render/renderer.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <iterator>
 #include <vector>
 
 #include <glm/gtc/type_ptr.hpp>
 
 namespace riftlab::render {
+
+namespace {
+
+// Angle of a rotation matrix, rad.
+double rotationAngle(const glm::mat3& r) {
+    const double c = 0.5 * (static_cast<double>(r[0][0]) + r[1][1] + r[2][2] - 1.0);
+    return std::acos(std::clamp(c, -1.0, 1.0));
+}
+
+}  // namespace
 
 Expected<StereoRenderer::DistortionProgram> StereoRenderer::loadDistortion(const std::string& shader_dir,
                                                                           bool timewarp) {
@@ -43,12 +56,14 @@ Expected<std::unique_ptr<StereoRenderer>> StereoRenderer::create(const RenderCon
     r->scene_ = std::move(*scene);
     r->distortion_ = std::move(*distortion);
     r->distortion_warp_ = std::move(*distortion_warp);
-    r->mesh_vao_ = makeVertexArray();
-    r->mesh_vbo_ = makeBuffer();
-    r->mesh_ibo_ = makeBuffer();
-    glBindVertexArray(r->mesh_vao_.id());
-    glBindBuffer(GL_ARRAY_BUFFER, r->mesh_vbo_.id());
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->mesh_ibo_.id());
+    // One triangle whose inner part covers the eye viewport (uv 0..1): no edge crosses the eye, so no 4x4 block is
+    // shaded twice; the scissor bands select the pixels.
+    r->cover_vao_ = makeVertexArray();
+    r->cover_vbo_ = makeBuffer();
+    glBindVertexArray(r->cover_vao_.id());
+    glBindBuffer(GL_ARRAY_BUFFER, r->cover_vbo_.id());
+    const float cover[6] = {0.0f, 0.0f, 2.0f, 0.0f, 0.0f, 2.0f};
+    glBufferData(GL_ARRAY_BUFFER, sizeof(cover), cover, GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
@@ -67,49 +82,48 @@ Expected<void> StereoRenderer::setParams(const StereoParams& params) {
     }
     params_ = params;
     derived_ = deriveOptics(params_.optics);
-    rebuildMesh();
-    return rebuildEyeBuffer();
+    auto ok = rebuildEyeBuffer();
+    rebuildLensArea();
+    return ok;
 }
 
 Expected<void> StereoRenderer::setOutputSize(int width_px, int height_px) {
     if (width_px < 2 || height_px < 1) return makeError(ErrorCode::kInvalidArgument, "output size too small");
     config_.output_width_px = width_px;
     config_.output_height_px = height_px;
-    return rebuildEyeBuffer();
+    auto ok = rebuildEyeBuffer();
+    rebuildLensArea();
+    return ok;
 }
 
-void StereoRenderer::rebuildMesh() {
+void StereoRenderer::rebuildLensArea() {
     const std::array<DistortionUniforms, 2> u = {distortionUniforms(params_, derived_, Eye::kLeft),
                                                  distortionUniforms(params_, derived_, Eye::kRight)};
     const auto same = [](const DistortionUniforms& a, const DistortionUniforms& b) {
         return a.lens_center == b.lens_center && a.scale == b.scale && a.scale_in == b.scale_in && a.k == b.k &&
                a.chroma == b.chroma;
     };
-    if (mesh_valid_ && same(u[0], mesh_built_for_[0]) && same(u[1], mesh_built_for_[1])) return;
-    // Both eyes' cells in one vertex and one index buffer; each eye's indices point at its own vertices.
-    std::vector<glm::vec2> vertices;
-    std::vector<unsigned> indices;
-    for (int e = 0; e < 2; ++e) {
-        const EyeSetup setup = eyeSetup(params_, derived_, static_cast<Eye>(e));
-        const DistortionMesh mesh = buildDistortionMesh(u[e], setup.viewport);
-        const std::vector<unsigned> idx = mesh.indices(static_cast<unsigned>(vertices.size()));
-        const std::vector<glm::vec2> v = mesh.vertices();
-        mesh_index_offset_[e] = indices.size() * sizeof(unsigned);
-        mesh_visible_indices_[e] = mesh.visibleIndexCount();
-        mesh_all_indices_[e] = mesh.indexCount();
-        vertices.insert(vertices.end(), v.begin(), v.end());
-        indices.insert(indices.end(), idx.begin(), idx.end());
+    const glm::ivec2 output(config_.output_width_px, config_.output_height_px);
+    if (same(u[0], lens_area_for_[0]) && same(u[1], lens_area_for_[1]) && output == lens_area_output_ &&
+        content_size_ == lens_area_picture_ && !lens_bands_[0].empty()) {
+        return;
     }
-    glBindVertexArray(mesh_vao_.id());
-    glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_.id());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(glm::vec2)), vertices.data(),
-                 GL_STATIC_DRAW);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned)), indices.data(),
-                 GL_STATIC_DRAW);
-    glBindVertexArray(0);
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
-    mesh_built_for_ = u;
-    mesh_valid_ = true;
+    for (int e = 0; e < 2; ++e) {
+        lens_area_[e] = measureLensArea(u[e], eyeSetup(params_, derived_, static_cast<Eye>(e)), output, content_size_);
+        lens_bands_[e].clear();
+        lens_bands_[e][0] = lensAreaBands(lens_area_[e], 0);
+    }
+    lens_area_for_ = u;
+    lens_area_output_ = output;
+    lens_area_picture_ = content_size_;
+}
+
+const std::vector<PixelRect>& StereoRenderer::lensBands(Eye eye, int margin_px) {
+    auto& cache = lens_bands_[static_cast<int>(eye)];
+    margin_px = margin_px <= 0 ? 0 : (margin_px + 3) / 4 * 4;
+    if (auto it = cache.find(margin_px); it != cache.end()) return it->second;
+    if (cache.size() > 64) cache.erase(std::prev(cache.end()));  // margins come and go with head speed
+    return cache[margin_px] = lensAreaBands(lens_area_[static_cast<int>(eye)], margin_px);
 }
 
 Expected<void> StereoRenderer::rebuildEyeBuffer() {
@@ -168,18 +182,16 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
     glDisable(GL_CULL_FACE);
     glDisable(GL_SCISSOR_TEST);
     const bool warp = warp_start != nullptr && warp_end != nullptr;
-    // Without timewarp the cells that sample only outside the buffers are left out: black under them first (a
-    // whole-tile clear is cheap in llvmpipe). For the DK1 at the default grid every cell reaches into the lens area.
-    if (!warp && (mesh_visible_indices_[0] < mesh_all_indices_[0] || mesh_visible_indices_[1] < mesh_all_indices_[1])) {
-        glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-        glClear(GL_COLOR_BUFFER_BIT);
-    }
+    // Outside the bands the output stays black.
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
 
     const DistortionProgram& d = warp ? distortion_warp_ : distortion_;
     glUseProgram(d.program.id());
     glActiveTexture(GL_TEXTURE0);
     glUniform1i(d.eye_buffer, 0);
-    glBindVertexArray(mesh_vao_.id());
+    glBindVertexArray(cover_vao_.id());
+    glEnable(GL_SCISSOR_TEST);
     for (int e = 0; e < 2; ++e) {
         const Eye eye = static_cast<Eye>(e);
         const EyeSetup setup = eyeSetup(params_, derived_, eye);
@@ -203,21 +215,23 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
         glUniform2fv(d.scale_buf, 1, glm::value_ptr(warp ? u.scale / vp_size : scale_tex));
         glUniform4fv(d.k, 1, glm::value_ptr(u.k));
         glUniform4fv(d.chroma, 1, glm::value_ptr(u.chroma));
-        int count = mesh_visible_indices_[e];
+        int margin_px = 0;
         if (warp) {
-            const glm::mat3 g0 = inset * timewarpBufferMatrix(setup, timewarpRotation(rendered[e].world_from_head,
-                                                                                     (*warp_start)[e].world_from_head));
-            const glm::mat3 g1 = inset * timewarpBufferMatrix(setup, timewarpRotation(rendered[e].world_from_head,
-                                                                                     (*warp_end)[e].world_from_head));
-            glUniformMatrix3fv(d.warp_start, 1, GL_FALSE, glm::value_ptr(g0));
-            glUniformMatrix3fv(d.warp_end, 1, GL_FALSE, glm::value_ptr(g1));
-            count = mesh_all_indices_[e];  // a rotation can bring content into any cell
+            const glm::mat3 w0 = timewarpRotation(rendered[e].world_from_head, (*warp_start)[e].world_from_head);
+            const glm::mat3 w1 = timewarpRotation(rendered[e].world_from_head, (*warp_end)[e].world_from_head);
+            glUniformMatrix3fv(d.warp_start, 1, GL_FALSE, glm::value_ptr(inset * timewarpBufferMatrix(setup, w0)));
+            glUniformMatrix3fv(d.warp_end, 1, GL_FALSE, glm::value_ptr(inset * timewarpBufferMatrix(setup, w1)));
+            // The scan-line blend of the two rotations turns a direction by at most the larger angle.
+            margin_px = timewarpMarginPx(lens_area_[e], std::max(rotationAngle(w0), rotationAngle(w1)));
         }
         const int half = out_w / 2;
         glViewport(e == 0 ? 0 : half, 0, e == 0 ? half : out_w - half, out_h);
-        glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT,
-                       reinterpret_cast<const void*>(mesh_index_offset_[e]));
+        for (const PixelRect& band : lensBands(eye, margin_px)) {
+            glScissor(band.x, band.y, band.width, band.height);
+            glDrawArrays(GL_TRIANGLES, 0, 3);
+        }
     }
+    glDisable(GL_SCISSOR_TEST);
     glBindVertexArray(0);
     glBindTexture(GL_TEXTURE_2D, 0);
     glViewport(0, 0, out_w, out_h);

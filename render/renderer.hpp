@@ -1,21 +1,24 @@
 // The DK1 stereo renderer: per eye, the scene into an eye buffer enlarged by the distortion scale (inside a 1-px
-// black ring, clamped to edge); then the distortion pass over a coarse grid (render/distortion_mesh.hpp) that
-// computes the barrel distortion, chromatic aberration correction and optional rotational timewarp per fragment
-// (exact; C++ twin distortionPassSample in stereo_math.hpp) into the framebuffer it is handed (1280 x 800 side by
-// side on the DK1). It does not know who made the GL context (GLFW or OSMesa).
+// black ring, clamped to edge); then the distortion pass, one triangle per eye drawn under the scissor bands that
+// cover its lens area (render/lens_area.hpp), which computes the barrel distortion, chromatic aberration correction
+// and optional rotational timewarp per fragment (exact; C++ twin distortionPassSample in stereo_math.hpp) into the
+// framebuffer it is handed (1280 x 800 side by side on the DK1). It does not know who made the GL context (GLFW or
+// OSMesa).
 // Times in s in the pose provider's time base; frames as in stereo_math.hpp.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "render/frame_timing.hpp"
-#include "render/distortion_mesh.hpp"
 #include "render/gl_objects.hpp"
 #include "render/head_pose.hpp"
+#include "render/lens_area.hpp"
 #include "render/scene.hpp"
 #include "render/stereo_math.hpp"
 #include "tracker/expected.hpp"
@@ -64,9 +67,9 @@ public:
 
     // The stages, for benchmarks and tests.
     void renderEye(Eye eye, const HeadPose& pose);
-    // Distortion cells drawn per eye without timewarp (the rest sample only outside the buffer) and in all.
-    int visibleMeshCells() const { return mesh_visible_indices_[0] / 6; }
-    int meshCells() const { return mesh_all_indices_[0] / 6; }
+    // An eye's lens area and the scissor bands the distortion pass draws without timewarp.
+    const LensArea& lensArea(Eye eye) const { return lens_area_[static_cast<int>(eye)]; }
+    const std::vector<PixelRect>& lensBands(Eye eye, int margin_px = 0);
     // warp_start / warp_end: nullptr (both) for no timewarp; otherwise the poses at the first and last scan line.
     void distort(GLuint target_framebuffer, const std::array<HeadPose, 2>& rendered,
                  const std::array<HeadPose, 2>* warp_start, const std::array<HeadPose, 2>* warp_end);
@@ -74,7 +77,7 @@ public:
 private:
     StereoRenderer() = default;
     Expected<void> rebuildEyeBuffer();
-    void rebuildMesh();
+    void rebuildLensArea();
 
     struct DistortionProgram {
         GlProgram program;
@@ -91,15 +94,13 @@ private:
     glm::ivec2 content_size_{0};              // px, one eye's picture (the texture is 2 px larger each way)
     DistortionProgram distortion_;            // without timewarp
     DistortionProgram distortion_warp_;       // the same files with TIMEWARP defined
-    GlVertexArray mesh_vao_;
-    GlBuffer mesh_vbo_;
-    GlBuffer mesh_ibo_;
-    // Per eye: where its indices start in mesh_ibo_ (bytes), how many cover the visible cells, and all cells.
-    std::array<std::size_t, 2> mesh_index_offset_{};
-    std::array<int, 2> mesh_visible_indices_{};
-    std::array<int, 2> mesh_all_indices_{};
-    std::array<DistortionUniforms, 2> mesh_built_for_{};  // the uniforms the mesh was culled with
-    bool mesh_valid_ = false;
+    GlVertexArray cover_vao_;   // one triangle over an eye's viewport: uv (0, 0), (2, 0), (0, 2)
+    GlBuffer cover_vbo_;
+    std::array<LensArea, 2> lens_area_;
+    // Per eye: the bands by margin (0 without timewarp; timewarp margins are rounded up to 4 px).
+    std::array<std::map<int, std::vector<PixelRect>>, 2> lens_bands_;
+    std::array<DistortionUniforms, 2> lens_area_for_{};  // what lens_area_ was measured for
+    glm::ivec2 lens_area_output_{0}, lens_area_picture_{0};
 };
 
 }  // namespace riftlab::render

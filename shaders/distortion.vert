@@ -1,12 +1,12 @@
 #version 330 core
-// Distortion pass, per vertex of a coarse grid over each eye's viewport (render/distortion_mesh.hpp). The lens
-// mapping is not interpolated (a per-vertex barrel mapping needs ~2000 cells per eye to stay within half a pixel):
-// the vertices carry only quantities that are affine over the output, so the rasterizer interpolates them
-// exactly, and distortion.frag does the rest per fragment. Formula: SDK 0.2.x FinishScene1 (dk1-reference.md
+// Distortion pass, per vertex of one triangle over each eye's viewport (uv 0..2; the scissor bands of
+// render/lens_area.hpp pick the pixels). The lens mapping is not interpolated (a per-vertex barrel mapping needs
+// ~2000 cells per eye to stay within half a pixel): the vertices carry only quantities that are affine over the
+// output, so the rasterizer interpolates them exactly, and distortion.frag does the rest per fragment. Formula: SDK 0.2.x FinishScene1 (dk1-reference.md
 // section 4). Coordinates: tc normalized over the whole side-by-side output, y up. Must match render/stereo_math.cpp
 // (distortionPassSample), which the tests use. With TIMEWARP defined (a second program from the same files) the
 // vertices also carry the scan-line blend of the timewarp matrices.
-layout(location = 0) in vec2 a_uv;   // 0..1 over the eye viewport
+layout(location = 0) in vec2 a_uv;   // 0..1 over the eye viewport (the triangle reaches 2)
 uniform vec4 u_viewport;        // the eye's (x, y, w, h) in the output
 uniform vec2 u_lens_center;     // lens axis, normalized output coordinates
 uniform vec2 u_scale_in;        // output units -> the polynomial's normalized radius

@@ -2,7 +2,7 @@
 # math, frame timing, scene description. No context needed.
 riftlab_add_tests(render_math_tests
     LABELS "unit"
-    SOURCES test_stereo_math.cpp test_distortion_pass.cpp test_frame_timing.cpp test_scene_description.cpp
+    SOURCES test_stereo_math.cpp test_distortion_pass.cpp test_lens_area.cpp test_frame_timing.cpp test_scene_description.cpp
     LIBS riftlab_render_math)
 # The renderer's optics from a DK1's display report (through the DK1 emulator and the device code) and the fallback
 # to the DK1 defaults (label unit; needs the app's sources, so a target of its own).
