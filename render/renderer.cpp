@@ -152,13 +152,20 @@ void StereoRenderer::renderEye(Eye eye, const HeadPose& pose) {
     glDisable(GL_SCISSOR_TEST);
     const glm::vec3 c = scene_->description().clear_color;
     glClearColor(c.r, c.g, c.b, 1.0f);
-    glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);
     glDisable(GL_BLEND);
-    scene_->draw(setup.clip_from_view * viewFromWorld(pose, setup.head_from_eye));
+    const glm::mat4 view_from_world = viewFromWorld(pose, setup.head_from_eye);
+    const glm::mat4 clip_from_world = setup.clip_from_view * view_from_world;
+    // Back to front without a depth buffer where that is exact (llvmpipe: ~14 % of the pass is the depth test).
+    const glm::vec3 eye_world(glm::inverse(view_from_world)[3]);
+    glClear(GL_COLOR_BUFFER_BIT);
+    if (!scene_->drawBackToFront(clip_from_world, eye_world, static_cast<float>(params_.z_near_m))) {
+        glClearDepth(1.0);
+        glClear(GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        scene_->draw(clip_from_world);
+    }
     glDisable(GL_DEPTH_TEST);
     // The 1-px black ring around the picture, which clamp-to-edge repeats beyond it.
     glEnable(GL_SCISSOR_TEST);

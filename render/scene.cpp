@@ -25,6 +25,7 @@ Expected<std::unique_ptr<Scene>> Scene::create(const SceneDescription& descripti
     scene->u_clip_from_world_ = uniformLocation(scene->program_, "u_clip_from_world");
 
     const std::vector<SceneVertex> vertices = buildSceneTriangles(description);
+    scene->layout_ = sceneLayout(description);
     scene->vertex_count_ = static_cast<int>(vertices.size());
     scene->vao_ = makeVertexArray();
     scene->vbo_ = makeBuffer();
@@ -49,6 +50,27 @@ void Scene::draw(const glm::mat4& clip_from_world) const {
     glBindVertexArray(vao_.id());
     glDrawArrays(GL_TRIANGLES, 0, vertex_count_);
     glBindVertexArray(0);
+}
+
+bool Scene::drawBackToFront(const glm::mat4& clip_from_world, const glm::vec3& eye_world, float near_m) const {
+    const auto order = painterOrder(description_, layout_, eye_world, near_m);
+    if (!order) return false;
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(program_.id());
+    glUniformMatrix4fv(u_clip_from_world_, 1, GL_FALSE, glm::value_ptr(clip_from_world));
+    glBindVertexArray(vao_.id());
+    glDrawArrays(GL_TRIANGLES, 0, layout_.background_vertices);
+    glFrontFace(GL_CCW);
+    glCullFace(GL_BACK);
+    for (int i : *order) {
+        const SceneObject& o = layout_.objects[static_cast<size_t>(i)];
+        if (o.closed) glEnable(GL_CULL_FACE);
+        else glDisable(GL_CULL_FACE);
+        glDrawArrays(GL_TRIANGLES, o.first_vertex, o.vertex_count);
+    }
+    glDisable(GL_CULL_FACE);
+    glBindVertexArray(0);
+    return true;
 }
 
 }  // namespace riftlab::render

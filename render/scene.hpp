@@ -6,6 +6,7 @@
 #include <string>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
 
 #include "render/gl_objects.hpp"
 #include "render/scene_description.hpp"
@@ -21,8 +22,13 @@ public:
     // Builds the mesh and compiles shader_dir/scene.vert + scene.frag.
     static Expected<std::unique_ptr<Scene>> create(const SceneDescription& description, const std::string& shader_dir);
 
-    // Draws into the bound framebuffer and viewport (depth test on; the caller clears).
+    // Draws into the bound framebuffer and viewport with the depth test (the caller clears colour and depth).
     void draw(const glm::mat4& clip_from_world) const;
+    // Without a depth buffer, back to front (see SceneLayout): true when it drew; false when the painter's order is
+    // not exact from eye_world (outside the room, within near_m of an object): then the caller uses draw().
+    // Leaves the depth test off and back-face culling off; the caller clears colour.
+    bool drawBackToFront(const glm::mat4& clip_from_world, const glm::vec3& eye_world, float near_m) const;
+    const SceneLayout& layout() const { return layout_; }
 
     const SceneDescription& description() const { return description_; }
     int triangleCount() const { return vertex_count_ / 3; }
@@ -30,6 +36,7 @@ public:
 private:
     Scene() = default;
     SceneDescription description_;
+    SceneLayout layout_;
     GlProgram program_;
     GlVertexArray vao_;
     GlBuffer vbo_;

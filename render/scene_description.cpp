@@ -1,9 +1,12 @@
 #include "render/scene_description.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
+#include <glm/common.hpp>
 
 namespace riftlab::render {
 
@@ -164,33 +167,48 @@ Expected<SceneDescription> parseSceneDescription(std::string_view text, const st
     return scene;
 }
 
-std::vector<SceneVertex> buildSceneTriangles(const SceneDescription& s) {
+namespace {
+
+constexpr float kGridLift = 0.005f;     // m, the floor grid above the floor
+constexpr float kDecorationInset = 0.01f;  // m, horizon lines and letters in front of the walls
+
+// The triangles and, when layout is given, where the objects are.
+std::vector<SceneVertex> buildScene(const SceneDescription& s, SceneLayout* layout) {
     std::vector<SceneVertex> v;
     const float r = s.room_half_size_m, hgt = s.room_height_m;
     const glm::vec3 up(0.0f, 1.0f, 0.0f);
 
-    // Floor and ceiling.
+    // The room's inside: floor, ceiling, walls (darker at the floor so up and down read at a glance).
     addQuad(v, {-r, 0, r}, {r, 0, r}, {r, 0, -r}, {-r, 0, -r}, s.floor_color);
     addQuad(v, {-r, hgt, -r}, {r, hgt, -r}, {r, hgt, r}, {-r, hgt, r}, s.ceiling_color);
+    const auto wallFrame = [&](const WallDescription& wall, glm::vec3& a, glm::vec3& b, glm::vec3& out) {
+        out = wallOutward(wall.side);
+        const glm::vec3 right = glm::cross(out, up);  // to the viewer's right when facing the wall
+        a = out * r - right * r;
+        b = out * r + right * r;
+    };
+    for (const WallDescription& wall : s.walls) {
+        glm::vec3 a, b, out;
+        wallFrame(wall, a, b, out);
+        addQuad(v, a, b, b + up * hgt, a + up * hgt, wall.color * 0.6f, wall.color);
+    }
 
-    // Floor grid: thin quads just above the floor, one per line in each direction.
-    const float lift = 0.005f, hw = 0.5f * s.grid_line_width_m;
+    // On it: the floor grid (thin quads just above the floor, one per line in each direction), then per wall the
+    // horizon line and the letter.
+    const float hw = 0.5f * s.grid_line_width_m;
     const int n = static_cast<int>(std::floor((r - hw) / s.grid_spacing_m));  // lines stay inside the walls
     for (int i = -n; i <= n; ++i) {
         const float c = static_cast<float>(i) * s.grid_spacing_m;
-        addQuad(v, {c - hw, lift, r}, {c + hw, lift, r}, {c + hw, lift, -r}, {c - hw, lift, -r}, s.grid_color);
-        addQuad(v, {-r, lift, c + hw}, {r, lift, c + hw}, {r, lift, c - hw}, {-r, lift, c - hw}, s.grid_color);
+        addQuad(v, {c - hw, kGridLift, r}, {c + hw, kGridLift, r}, {c + hw, kGridLift, -r}, {c - hw, kGridLift, -r},
+                s.grid_color);
+        addQuad(v, {-r, kGridLift, c + hw}, {r, kGridLift, c + hw}, {r, kGridLift, c - hw}, {-r, kGridLift, c - hw},
+                s.grid_color);
     }
-
     for (const WallDescription& wall : s.walls) {
-        const glm::vec3 out = wallOutward(wall.side);
-        const glm::vec3 right = glm::cross(out, up);  // to the viewer's right when facing the wall
-        const glm::vec3 centre = out * r;
-        const glm::vec3 a = centre - right * r, b = centre + right * r;
-        // Darker at the floor so up and down read at a glance.
-        addQuad(v, a, b, b + up * hgt, a + up * hgt, wall.color * 0.6f, wall.color);
-
-        const glm::vec3 inward = -out * 0.01f;  // decorations sit 1 cm in front of the wall
+        glm::vec3 a, b, out;
+        wallFrame(wall, a, b, out);
+        const glm::vec3 right = glm::cross(out, up), centre = out * r;
+        const glm::vec3 inward = -out * kDecorationInset;
         const float y = s.eye_height_m;
         const glm::vec3 hw_up = up * (0.5f * s.horizon_width_m);
         addQuad(v, a + inward + up * y - hw_up, b + inward + up * y - hw_up, b + inward + up * y + hw_up,
@@ -204,17 +222,131 @@ std::vector<SceneVertex> buildSceneTriangles(const SceneDescription& s) {
             addStroke(v, p, q, -out, stroke, glm::vec3(1.0f) - 0.85f * wall.color);
         }
     }
+    if (layout) layout->background_vertices = static_cast<int>(v.size());
 
-    for (const CubeDescription& cube : s.cubes) addCube(v, cube);
+    const auto addObject = [&](size_t first, bool closed) {
+        if (!layout) return;
+        SceneObject o;
+        o.first_vertex = static_cast<int>(first);
+        o.vertex_count = static_cast<int>(v.size() - first);
+        o.min_world = o.max_world = v[first].position_world;
+        for (size_t i = first; i < v.size(); ++i) {
+            o.min_world = glm::min(o.min_world, v[i].position_world);
+            o.max_world = glm::max(o.max_world, v[i].position_world);
+        }
+        o.closed = closed;
+        layout->objects.push_back(o);
+    };
+    for (const CubeDescription& cube : s.cubes) {
+        const size_t first = v.size();
+        addCube(v, cube);
+        addObject(first, true);
+    }
 
     // Fixation cross facing the start position.
+    const size_t first = v.size();
     const glm::vec3 cc(0.0f, s.eye_height_m, -s.cross_distance_m);
     const float cs = s.cross_half_size_m, cw = 0.1f * s.cross_half_size_m;
     addQuad(v, cc + glm::vec3(-cs, -cw, 0), cc + glm::vec3(cs, -cw, 0), cc + glm::vec3(cs, cw, 0),
             cc + glm::vec3(-cs, cw, 0), s.cross_color);
     addQuad(v, cc + glm::vec3(-cw, -cs, 0.001f), cc + glm::vec3(cw, -cs, 0.001f), cc + glm::vec3(cw, cs, 0.001f),
             cc + glm::vec3(-cw, cs, 0.001f), s.cross_color);
+    addObject(first, false);
     return v;
+}
+
+// Whether boxes a and b are apart along some axis, and on which side of the gap the eye is.
+struct Separation {
+    bool apart = false;
+    bool eye_on_a_side = false;  // along some axis the eye is on a's side of a gap (so b cannot hide a)
+    bool eye_on_b_side = false;
+};
+Separation separation(const SceneObject& a, const SceneObject& b, const glm::vec3& eye) {
+    Separation s;
+    for (int k = 0; k < 3; ++k) {
+        if (a.max_world[k] < b.min_world[k]) {
+            s.apart = true;
+            if (eye[k] <= a.max_world[k]) s.eye_on_a_side = true;
+            if (eye[k] >= b.min_world[k]) s.eye_on_b_side = true;
+        } else if (b.max_world[k] < a.min_world[k]) {
+            s.apart = true;
+            if (eye[k] >= a.min_world[k]) s.eye_on_a_side = true;
+            if (eye[k] <= b.max_world[k]) s.eye_on_b_side = true;
+        }
+    }
+    return s;
+}
+
+}  // namespace
+
+std::vector<SceneVertex> buildSceneTriangles(const SceneDescription& s) { return buildScene(s, nullptr); }
+
+SceneLayout sceneLayout(const SceneDescription& s) {
+    SceneLayout layout;
+    (void)buildScene(s, &layout);
+    const float r = s.room_half_size_m - kDecorationInset, hgt = s.room_height_m;
+    for (size_t i = 0; i < layout.objects.size(); ++i) {
+        const SceneObject& o = layout.objects[i];
+        const bool inside = o.min_world.x > -r && o.max_world.x < r && o.min_world.z > -r && o.max_world.z < r &&
+                            o.min_world.y >= 0.0f && o.max_world.y < hgt;
+        if (!inside) {
+            layout.painter_off_reason = "object " + std::to_string(i) + " is not inside the room clear of the decorations";
+            return layout;
+        }
+        for (size_t j = 0; j < i; ++j) {
+            if (!separation(o, layout.objects[j], glm::vec3(0.0f)).apart) {
+                layout.painter_off_reason = "objects " + std::to_string(j) + " and " + std::to_string(i) + " overlap";
+                return layout;
+            }
+        }
+    }
+    layout.painter_ok = true;
+    return layout;
+}
+
+std::optional<std::vector<int>> painterOrder(const SceneDescription& s, const SceneLayout& layout,
+                                             const glm::vec3& eye, float near_m) {
+    if (!layout.painter_ok || !(std::isfinite(eye.x) && std::isfinite(eye.y) && std::isfinite(eye.z))) {
+        return std::nullopt;
+    }
+    // Inside the room, clear of its decorations by the near plane: from there no room face hides another.
+    const float r = s.room_half_size_m - kDecorationInset - near_m;
+    if (!(std::abs(eye.x) < r && std::abs(eye.z) < r && eye.y > kGridLift + near_m && eye.y < s.room_height_m - near_m)) {
+        return std::nullopt;
+    }
+    const int n = static_cast<int>(layout.objects.size());
+    for (const SceneObject& o : layout.objects) {
+        if (glm::all(glm::greaterThan(eye, o.min_world - near_m)) && glm::all(glm::lessThan(eye, o.max_world + near_m))) {
+            return std::nullopt;
+        }
+    }
+    // b must be drawn before a when b cannot hide a but a may hide b.
+    const auto mustPrecede = [&](int b, int a) {
+        const Separation sep = separation(layout.objects[a], layout.objects[b], eye);
+        return sep.eye_on_a_side && !sep.eye_on_b_side;
+    };
+    const auto distance2 = [&](int i) {
+        const glm::vec3 c = 0.5f * (layout.objects[i].min_world + layout.objects[i].max_world) - eye;
+        return glm::dot(c, c);
+    };
+    std::vector<int> order, left;
+    for (int i = 0; i < n; ++i) left.push_back(i);
+    while (!left.empty()) {
+        // The first object no other remaining one must precede; the farthest of them (or of all, in a cycle).
+        int pick = -1;
+        for (int candidate : left) {
+            bool free = true;
+            for (int other : left) free = free && (other == candidate || !mustPrecede(other, candidate));
+            if (free && (pick < 0 || distance2(candidate) > distance2(pick))) pick = candidate;
+        }
+        if (pick < 0) {
+            pick = left.front();
+            for (int candidate : left) pick = distance2(candidate) > distance2(pick) ? candidate : pick;
+        }
+        order.push_back(pick);
+        left.erase(std::find(left.begin(), left.end(), pick));
+    }
+    return order;
 }
 
 }  // namespace riftlab::render

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,7 +57,36 @@ struct SceneVertex {
     glm::vec3 color;
 };
 
-// Triangles (3 vertices each) for the whole scene, colours with fixed per-face shading baked in.
+// Triangles (3 vertices each) for the whole scene, colours with fixed per-face shading baked in, in drawing order
+// for the painter's algorithm: the room's inside (floor, ceiling, walls), then what lies on it (floor grid, horizon
+// lines, letters), then the objects (cubes, then the fixation cross).
 std::vector<SceneVertex> buildSceneTriangles(const SceneDescription& scene);
+
+// What the painter's algorithm needs besides the triangles: llvmpipe spends ~14 % of the scene pass on the depth
+// test, and for this scene a back-to-front order is exact wherever the eye is inside the room and outside the objects.
+// From inside the box-shaped room none of its faces hides another; what lies on them is drawn after them; every
+// object is inside the room, off the wall decorations, so it hides them and not the other way round; and two
+// disjoint boxes are ordered by a separating plane (the one on the eye's side hides the other, never the reverse).
+// An object may stand on the floor: then the one difference from the depth test is the floor grid's 5 mm lift at
+// its foot, where the depth test lets a grid line in front cover the object's lowest 5 mm (under a pixel beyond
+// ~0.5 m; the GL test compares the two).
+struct SceneObject {
+    int first_vertex = 0, vertex_count = 0;  // in buildSceneTriangles' order
+    glm::vec3 min_world{0.0f}, max_world{0.0f};  // m, the object's box
+    bool closed = false;                     // a cube: its faces wind counter-clockwise seen from outside (cull back faces)
+};
+struct SceneLayout {
+    int background_vertices = 0;        // room and decorations: vertices [0, this)
+    std::vector<SceneObject> objects;   // then these, in file order
+    bool painter_ok = false;            // objects inside the room (on or above the floor), boxes pairwise disjoint
+    std::string painter_off_reason;     // why not, when not
+};
+SceneLayout sceneLayout(const SceneDescription& scene);
+
+// The objects back to front as seen from eye_world, or nullopt when the eye is where the painter's order is not
+// exact (outside the room's inside or within near_m of an object's box; also whenever !layout.painter_ok): then
+// draw everything with the depth test.
+std::optional<std::vector<int>> painterOrder(const SceneDescription& scene, const SceneLayout& layout,
+                                             const glm::vec3& eye_world, float near_m);
 
 }  // namespace riftlab::render

@@ -1,11 +1,14 @@
-// SceneDescriptionTest: the scene file parses, errors name the line, the mesh stays cheap and inside the room.
+// SceneDescriptionTest: the scene file parses, errors name the line, the mesh stays cheap and inside the room, and
+// the painter's order (layout, winding, back-to-front order, fallbacks).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include "render/scene_description.hpp"
 
@@ -72,4 +75,56 @@ TEST_CASE("A cube adds 12 triangles around its centre", "[render][scene]") {
     }
     CHECK(lo == glm::vec3(0.5f, 0.5f, -2.5f));
     CHECK(hi == glm::vec3(1.5f, 1.5f, -1.5f));
+}
+
+TEST_CASE("Painter's layout: the DK1 scene qualifies, cubes wind outwards, bad scenes fall back to the depth test",
+          "[render][scene][painter]") {
+    auto scene = parseSceneDescription(readAsset(), "assets/scene.txt");
+    REQUIRE(scene.ok());
+    const SceneLayout layout = sceneLayout(*scene);
+    INFO(layout.painter_off_reason);
+    CHECK(layout.painter_ok);
+    REQUIRE(layout.objects.size() == scene->cubes.size() + 1);  // the cubes, then the cross
+    const auto tris = buildSceneTriangles(*scene);
+    CHECK(layout.objects.back().first_vertex + layout.objects.back().vertex_count == static_cast<int>(tris.size()));
+    for (const SceneObject& o : layout.objects) {
+        if (!o.closed) continue;
+        const glm::vec3 centre = 0.5f * (o.min_world + o.max_world);
+        for (int i = o.first_vertex; i < o.first_vertex + o.vertex_count; i += 3) {
+            const glm::vec3 a = tris[i].position_world, b = tris[i + 1].position_world, c = tris[i + 2].position_world;
+            // Counter-clockwise seen from outside: the right-hand normal points away from the centre.
+            CHECK(glm::dot(glm::cross(b - a, c - a), (a + b + c) / 3.0f - centre) > 0.0f);
+        }
+    }
+    auto overlapping = parseSceneDescription("room 5 3\ncube 0 1 -2 0.5 1 0 0\ncube 0.4 1 -2 0.5 0 1 0\n", "s");
+    auto through_floor = parseSceneDescription("room 5 3\ncube 0 0.2 -2 0.5 1 0 0\n", "s");
+    auto on_floor = parseSceneDescription("room 5 3\ncube 0 0.5 -2 0.5 1 0 0\n", "s");
+    auto through_wall = parseSceneDescription("room 5 3\ncube 4.6 1 -2 0.5 1 0 0\n", "s");
+    REQUIRE((on_floor.ok() && through_wall.ok()));
+    CHECK(sceneLayout(*on_floor).painter_ok);
+    CHECK_FALSE(sceneLayout(*through_wall).painter_ok);
+    REQUIRE((overlapping.ok() && through_floor.ok()));
+    CHECK_FALSE(sceneLayout(*overlapping).painter_ok);
+    CHECK_FALSE(sceneLayout(*through_floor).painter_ok);
+    CHECK_FALSE(painterOrder(*overlapping, sceneLayout(*overlapping), glm::vec3(0, 1.6f, 0), 0.01f));
+}
+
+TEST_CASE("Painter's order: far before near, from either side; no order outside the room or inside an object",
+          "[render][scene][painter]") {
+    // Two cubes on the line of sight north of the origin, and the cross (object 2) 2 m north.
+    auto scene = parseSceneDescription("room 10 3\ncube 0 1.675 -4 0.3 1 0 0\ncube 0 1.675 -8 0.3 0 1 0\n", "s");
+    REQUIRE(scene.ok());
+    const SceneLayout layout = sceneLayout(*scene);
+    REQUIRE(layout.painter_ok);
+    const auto from_south = painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, 0.0f), 0.01f);
+    REQUIRE(from_south);
+    CHECK(*from_south == std::vector<int>{1, 0, 2});  // 8 m, 4 m, then the cross at 2 m
+    const auto from_north = painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, -9.5f), 0.01f);
+    REQUIRE(from_north);
+    CHECK(*from_north == std::vector<int>{2, 0, 1});
+    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, 12.0f), 0.01f));   // outside the room
+    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, -0.5f, 0.0f), 0.01f));     // under the floor
+    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, -4.1f), 0.01f));   // inside a cube
+    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, -4.305f), 0.01f)); // within the near plane
+    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(std::nanf(""), 1.0f, 0.0f), 0.01f));
 }

@@ -10,6 +10,8 @@
 #include <optional>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <glm/vec2.hpp>
 #include <imgui.h>
 
@@ -20,6 +22,7 @@
 #include "render/gl_loader.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
+#include "render/scene.hpp"
 #include "render/scene_description.hpp"
 
 using namespace riftlab;
@@ -334,4 +337,80 @@ TEST_CASE("A shader compile error names the file and carries the driver log", "[
     auto missing = StereoRenderer::create(config, StereoParams{});
     REQUIRE_FALSE(missing.ok());
     CHECK(missing.error().code == ErrorCode::kNotFound);
+}
+
+TEST_CASE("Back to front without a depth buffer draws what the depth test draws", "[render_gl][scene][painter]") {
+    constexpr int w = 400, h = 400;
+    auto ctx = app::platform::createOsmesaContext(w, h);
+    if (!ctx) FAIL("OSMesa: " << ctx.error().message);
+    auto description = loadSceneDescription(std::string(RIFTLAB_ASSET_DIR) + "/scene.txt");
+    REQUIRE(description.ok());
+    auto scene = Scene::create(*description, RIFTLAB_SHADER_DIR);
+    REQUIRE(scene.ok());
+    REQUIRE((*scene)->layout().painter_ok);
+    auto target = makeRenderTarget(w, h, true);
+    REQUIRE(target.ok());
+    const float near_m = 0.01f;
+    const glm::mat4 clip_from_view = glm::perspective(glm::radians(100.0f), 1.0f, near_m, 2000.0f);
+    const auto draw = [&](const glm::vec3& eye, double yaw, double pitch, bool back_to_front) {
+        const glm::mat4 world_from_view = glm::translate(glm::mat4(1.0f), eye) *
+                                          glm::mat4_cast(orientationFromYawPitchRollDeg(yaw, pitch, 0.0));
+        const glm::mat4 clip_from_world = clip_from_view * glm::inverse(world_from_view);
+        glBindFramebuffer(GL_FRAMEBUFFER, target->framebuffer.id());
+        glViewport(0, 0, w, h);
+        glClearColor(0.05f, 0.05f, 0.08f, 1.0f);
+        glClearDepth(1.0);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        bool drew = false;
+        if (back_to_front) {
+            drew = (*scene)->drawBackToFront(clip_from_world, eye, near_m);
+        } else {
+            glEnable(GL_DEPTH_TEST);
+            glDepthFunc(GL_LESS);
+            (*scene)->draw(clip_from_world);
+            glDisable(GL_DEPTH_TEST);
+            drew = true;
+        }
+        return drew ? std::optional<Image>(readPixels(target->framebuffer.id(), w, h)) : std::nullopt;
+    };
+    struct View {
+        glm::vec3 eye;
+        double yaw, pitch;
+    };
+    std::vector<View> views;
+    const float eye_h = (*scene)->description().eye_height_m;
+    for (double yaw = 0.0; yaw < 360.0; yaw += 45.0) views.push_back({{0.0f, eye_h, 0.0f}, yaw, -15.0});
+    // Close to each cube, looking at it from four sides (other cubes and the cross behind and beside it).
+    for (const CubeDescription& cube : (*scene)->description().cubes) {
+        for (double around = 0.0; around < 360.0; around += 90.0) {
+            const double a = glm::radians(around);
+            const float d = 3.0f * cube.half_size_m + 0.2f;
+            const glm::vec3 eye = cube.center_world + glm::vec3(d * std::sin(a), 0.15f, d * std::cos(a));
+            views.push_back({eye, around, -10.0});  // yaw `around` faces -z rotated: towards the cube
+        }
+    }
+    views.push_back({{0.3f, 1.2f, -1.2f}, 20.0, 0.0});   // between the near cubes, the cross behind
+    views.push_back({{4.0f, 0.4f, -6.0f}, 150.0, 5.0});  // low, at the height of the floor cubes
+    long worst_pixels = 0;
+    double worst_mean = 0.0;
+    for (const View& v : views) {
+        const auto depth = draw(v.eye, v.yaw, v.pitch, false);
+        const auto painter = draw(v.eye, v.yaw, v.pitch, true);
+        INFO("eye (" << v.eye.x << ", " << v.eye.y << ", " << v.eye.z << ") yaw " << v.yaw << " pitch " << v.pitch);
+        REQUIRE(painter);  // every view is inside the room and outside the cubes
+        const test::ImageDelta d = test::compareImages(*painter, *depth);
+        long differing = 0;
+        for (size_t i = 0; i + 2 < depth->rgb.size(); i += 3) {
+            differing += depth->rgb[i] != painter->rgb[i] || depth->rgb[i + 1] != painter->rgb[i + 1] ||
+                         depth->rgb[i + 2] != painter->rgb[i + 2];
+        }
+        worst_pixels = std::max(worst_pixels, differing);
+        worst_mean = std::max(worst_mean, d.mean_delta);
+        // Allowed: the grid's 5 mm lift at the foot of the cubes on the floor (a few pixels of one row).
+        CHECK(differing <= 40);
+        CHECK(d.mean_delta < 0.02);
+    }
+    WARN(views.size() << " views: at most " << worst_pixels << " of " << w * h << " pixels differ, mean delta "
+                      << worst_mean);
+    CHECK_FALSE(draw({0.0f, eye_h, 13.0f}, 0.0, 0.0, true));  // outside the room: the caller uses the depth test
 }
