@@ -111,6 +111,9 @@ int benchRender(const std::vector<std::string>& args) {
                     "eye's pixels, render scale %.2f\n", bands.size(),
                     100.0 * static_cast<double>(covered) / (static_cast<double>(area.viewport.width) * area.viewport.height),
                     render_scale);
+        std::printf("scene: %s\n", r.scene().layout().painter_ok
+                                        ? "back to front without a depth buffer (painter's order; depth test as fallback)"
+                                        : ("depth test (" + r.scene().layout().painter_off_reason + ")").c_str());
     }
 
     // A head turning at 100 deg/s, so every frame is different.
