@@ -290,7 +290,8 @@ SceneLayout sceneLayout(const SceneDescription& s) {
         const bool inside = o.min_world.x > -r && o.max_world.x < r && o.min_world.z > -r && o.max_world.z < r &&
                             o.min_world.y >= 0.0f && o.max_world.y < hgt;
         if (!inside) {
-            layout.painter_off_reason = "object " + std::to_string(i) + " is not inside the room clear of the decorations";
+            layout.painter_off_reason =
+                "object " + std::to_string(i) + " is not inside the room clear of the decorations";
             return layout;
         }
         for (size_t j = 0; j < i; ++j) {
@@ -311,12 +312,16 @@ std::optional<std::vector<int>> painterOrder(const SceneDescription& s, const Sc
     }
     // Inside the room, clear of its decorations by the near plane: from there no room face hides another.
     const float r = s.room_half_size_m - kDecorationInset - near_m;
-    if (!(std::abs(eye.x) < r && std::abs(eye.z) < r && eye.y > kGridLift + near_m && eye.y < s.room_height_m - near_m)) {
+    const bool inside_room = std::abs(eye.x) < r && std::abs(eye.z) < r && eye.y > kGridLift + near_m &&
+                             eye.y < s.room_height_m - near_m;
+    if (!inside_room) {
         return std::nullopt;
     }
     const int n = static_cast<int>(layout.objects.size());
     for (const SceneObject& o : layout.objects) {
-        if (glm::all(glm::greaterThan(eye, o.min_world - near_m)) && glm::all(glm::lessThan(eye, o.max_world + near_m))) {
+        const bool inside_box = glm::all(glm::greaterThan(eye, o.min_world - near_m)) &&
+                                glm::all(glm::lessThan(eye, o.max_world + near_m));
+        if (inside_box) {
             return std::nullopt;
         }
     }

@@ -71,9 +71,9 @@ std::vector<SceneVertex> buildSceneTriangles(const SceneDescription& scene);
 // its foot, where the depth test lets a grid line in front cover the object's lowest 5 mm (under a pixel beyond
 // ~0.5 m; the GL test compares the two).
 struct SceneObject {
-    int first_vertex = 0, vertex_count = 0;  // in buildSceneTriangles' order
+    int first_vertex = 0, vertex_count = 0;      // in buildSceneTriangles' order
     glm::vec3 min_world{0.0f}, max_world{0.0f};  // m, the object's box
-    bool closed = false;                     // a cube: its faces wind counter-clockwise seen from outside (cull back faces)
+    bool closed = false;  // a cube: its faces wind counter-clockwise seen from outside (back faces culled)
 };
 struct SceneLayout {
     int background_vertices = 0;        // room and decorations: vertices [0, this)

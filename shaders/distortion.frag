@@ -8,11 +8,11 @@ uniform vec2 u_lens_center_buf; // lens axis, 0..1 over the eye's buffer
 uniform vec2 u_scale_buf;       // distorted normalized radius -> 0..1 over the eye's buffer
 uniform vec4 u_k;               // barrel polynomial
 uniform vec4 u_chroma;          // red c0 + c1 r^2, blue c2 + c3 r^2
-in vec2 v_theta;
+noperspective in vec2 v_theta;
 #ifdef TIMEWARP
-in vec3 v_warp_lens;
-in vec3 v_warp_x;
-in vec3 v_warp_y;
+noperspective in vec3 v_warp_lens;
+noperspective in vec3 v_warp_x;
+noperspective in vec3 v_warp_y;
 #endif
 out vec4 o_color;
 

@@ -2,22 +2,24 @@
 // Distortion pass, per vertex of one triangle over each eye's viewport (uv 0..2; the scissor bands of
 // render/lens_area.hpp pick the pixels). The lens mapping is not interpolated (a per-vertex barrel mapping needs
 // ~2000 cells per eye to stay within half a pixel): the vertices carry only quantities that are affine over the
-// output, so the rasterizer interpolates them exactly, and distortion.frag does the rest per fragment. Formula: SDK 0.2.x FinishScene1 (dk1-reference.md
-// section 4). Coordinates: tc normalized over the whole side-by-side output, y up. Must match render/stereo_math.cpp
-// (distortionPassSample), which the tests use. With TIMEWARP defined (a second program from the same files) the
-// vertices also carry the scan-line blend of the timewarp matrices.
+// output, so the rasterizer interpolates them exactly, and distortion.frag does the rest per fragment.
+// Formula: SDK 0.2.x FinishScene1 (dk1-reference.md section 4). Coordinates: tc normalized over the whole
+// side-by-side output, y up. Must match render/stereo_math.cpp (distortionPassSample), which the tests use. With
+// TIMEWARP defined (a second program from the same files) the vertices also carry the scan-line blend of the
+// timewarp matrices. Every output is noperspective: w is 1, so the values are the same, and llvmpipe then skips
+// the per-pixel 1/w (distortion pass -5 to -12 %, with timewarp -13 %).
 layout(location = 0) in vec2 a_uv;   // 0..1 over the eye viewport (the triangle reaches 2)
 uniform vec4 u_viewport;        // the eye's (x, y, w, h) in the output
 uniform vec2 u_lens_center;     // lens axis, normalized output coordinates
 uniform vec2 u_scale_in;        // output units -> the polynomial's normalized radius
-out vec2 v_theta;               // normalized lens-space point (affine in tc)
+noperspective out vec2 v_theta;      // normalized lens-space point (affine in tc)
 #ifdef TIMEWARP
 uniform vec2 u_lens_center_buf; // lens axis, 0..1 over the eye's buffer
 uniform mat3 u_warp_start;      // timewarpBufferMatrix at the first scan line (top)
 uniform mat3 u_warp_end;        // ... at the last scan line (bottom)
-out vec3 v_warp_lens;           // G (lens centre, 1), G = the blend for this scan line (linear in tc.y)
-out vec3 v_warp_x;              // G's first column
-out vec3 v_warp_y;              // G's second column
+noperspective out vec3 v_warp_lens;  // G (lens centre, 1), G = the blend for this scan line (linear in tc.y)
+noperspective out vec3 v_warp_x;     // G's first column
+noperspective out vec3 v_warp_y;     // G's second column
 #endif
 
 void main() {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -86,8 +87,9 @@ TEST_CASE("The lens-area bands cover every pixel that shows anything, and little
         StereoParams params;
         double max_cover;  // share of the eye's pixels inside the bands
     };
-    for (const Case& k : {Case{"dk1", dk1, 0.92}, Case{"no chroma", no_chroma, 0.92}, Case{"60 mm lenses", narrow, 0.935},
-                          Case{"no distortion", no_distortion, 1.0}}) {
+    const std::vector<Case> cases = {{"dk1", dk1, 0.92}, {"no chroma", no_chroma, 0.92},
+                                     {"60 mm lenses", narrow, 0.935}, {"no distortion", no_distortion, 1.0}};
+    for (const Case& k : cases) {
         for (Eye eye : {Eye::kLeft, Eye::kRight}) {
             const LensArea area = measure(k.params, eye);
             const std::vector<PixelRect> bands = lensAreaBands(area, 0);
@@ -131,8 +133,8 @@ TEST_CASE("With timewarp the bands grown by the margin cover what the rotation b
                 const int margin = timewarpMarginPx(area, glm::radians(std::max(a0, a1)));
                 const std::vector<PixelRect> bands = lensAreaBands(area, (margin + 3) / 4 * 4);
                 const Coverage c = coverage(params, eye, bands, &g0, &g1, 2);
-                INFO("eye " << static_cast<int>(eye) << ", " << angle_deg << " deg, margin " << margin << " px: visible "
-                            << c.visible << ", missed " << c.missed);
+                INFO("eye " << static_cast<int>(eye) << ", " << angle_deg << " deg, margin " << margin
+                            << " px: visible " << c.visible << ", missed " << c.missed);
                 CHECK(c.missed == 0);
                 CHECK(c.visible > 0);
             }
