@@ -96,8 +96,8 @@ LensArea measureLensArea(const DistortionUniforms& u, const EyeSetup& eye, const
 
 int timewarpMarginPx(const LensArea& area, double angle_rad) {
     const int whole_eye = std::max(area.viewport.width, area.viewport.height);
-    if (!(angle_rad >= 0.0)) angle_rad = 0.0;  // NaN: nothing to grow by
-    if (angle_rad > kMaxMarginAngleRad || !(area.px_per_rad > 0.0)) return whole_eye;
+    // NaN (a broken pose) or a large angle: the whole eye.
+    if (!(angle_rad >= 0.0 && angle_rad <= kMaxMarginAngleRad) || !(area.px_per_rad > 0.0)) return whole_eye;
     const double m = std::ceil(angle_rad * area.px_per_rad) + 1.0;
     return static_cast<int>(std::min<double>(m, whole_eye));
 }

@@ -36,7 +36,7 @@ LensArea measureLensArea(const DistortionUniforms& u, const EyeSetup& eye, const
 
 // Output px that a timewarp of up to angle_rad (the larger of the first and last scan line's rotation angles: the
 // scan-line blend stays between them) can move a visible pixel by, rounded up, plus 1 px. Beyond
-// kMaxMarginAngleRad (or with no px_per_rad measured) the whole eye.
+// kMaxMarginAngleRad, for NaN, or with no px_per_rad measured: the whole eye.
 constexpr double kMaxMarginAngleRad = 0.0977;  // rad, 5.6 deg
 int timewarpMarginPx(const LensArea& area, double angle_rad);
 

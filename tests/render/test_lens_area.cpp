@@ -145,7 +145,7 @@ TEST_CASE("With timewarp the bands grown by the margin cover what the rotation b
     CHECK(timewarpMarginPx(area, 0.0) == 1);
     CHECK(timewarpMarginPx(area, glm::radians(2.0)) < 30);
     CHECK(timewarpMarginPx(area, glm::radians(10.0)) == 800);  // beyond kMaxMarginAngleRad: the whole eye
-    CHECK(timewarpMarginPx(area, std::nan("")) == 1);
+    CHECK(timewarpMarginPx(area, std::nan("")) == 800);  // a broken pose: draw everything
 }
 
 TEST_CASE("Lens-area bands: nothing visible gives none, a margin larger than the eye gives the whole eye",
