@@ -52,6 +52,7 @@ double percentile(std::vector<double> v, double q) {
 int benchRender(const std::vector<std::string>& args) {
     int frames = 120, width = 1280, height = 800;
     std::string shader_dir = RIFTLAB_SHADER_DIR;
+    std::string scene_path = render::RenderConfig{}.scene_path;
     double render_scale = 1.0;
     for (size_t i = 0; i < args.size(); ++i) {
         const auto next = [&](int& v) {
@@ -64,13 +65,14 @@ int benchRender(const std::vector<std::string>& args) {
         else if (args[i] == "--width") ok = next(width);
         else if (args[i] == "--height") ok = next(height);
         else if (args[i] == "--shader-dir" && i + 1 < args.size()) shader_dir = args[++i];
+        else if (args[i] == "--scene" && i + 1 < args.size()) scene_path = args[++i];
         else if (args[i] == "--render-scale" && i + 1 < args.size()) {
             render_scale = std::atof(args[++i].c_str());
             ok = render_scale > 0.1 && render_scale <= 4.0;
         } else ok = false;
         if (!ok) {
             std::cerr << "usage: riftlab-bench render [--frames N] [--width W] [--height H] [--render-scale S] "
-                         "[--shader-dir DIR]\n";
+                         "[--shader-dir DIR] [--scene FILE]\n";
             return 2;
         }
     }
@@ -83,6 +85,7 @@ int benchRender(const std::vector<std::string>& args) {
     config.output_width_px = width;
     config.output_height_px = height;
     config.shader_dir = shader_dir;
+    config.scene_path = scene_path;
     render::StereoParams params;
     params.render_target_scale = render_scale;
     auto created = render::StereoRenderer::create(config, params);
