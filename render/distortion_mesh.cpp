@@ -17,32 +17,19 @@ glm::vec2 outputCoord(const glm::vec4& viewport, const glm::vec2& uv) {
 
 bool insideUnit(const glm::vec2& p) { return p.x >= 0.0f && p.x <= 1.0f && p.y >= 0.0f && p.y <= 1.0f; }
 
-bool insideExpanded(const glm::vec2& p, float m) {
-    return p.x >= -m && p.x <= 1.0f + m && p.y >= -m && p.y <= 1.0f + m;
-}
-
-// Visibility tests the probe points against the buffer grown by this much (0..1 units, ~55-70 eye-buffer px at
-// 1280 x 800): between two probes (1/8 of a cell, ~10 output px) a sample moves by at most ~3 output-to-buffer
-// magnifications, ~30 px, so a visible sliver between the probes still marks its cell visible.
-constexpr float kVisibilityMargin = 0.05f;
-
 }  // namespace
 
-std::vector<glm::vec2> DistortionMesh::vertices() const {
-    std::vector<glm::vec2> v;
-    v.reserve(4 * cells.size());
-    for (const Cell& c : cells) v.insert(v.end(), {c.uv0, {c.uv1.x, c.uv0.y}, {c.uv0.x, c.uv1.y}, c.uv1});
-    return v;
-}
-
-std::vector<unsigned> DistortionMesh::indices(unsigned first_vertex) const {
-    std::vector<unsigned> idx;
-    idx.reserve(6 * cells.size());
-    for (unsigned k = 0; k < cells.size(); ++k) {
-        const unsigned v00 = first_vertex + 4 * k, v10 = v00 + 1, v01 = v00 + 2, v11 = v00 + 3;
-        idx.insert(idx.end(), {v00, v10, v11, v00, v11, v01});
+DistortionMesh distortionGrid(int columns, int rows) {
+    columns = std::max(1, columns);
+    rows = std::max(1, rows);
+    DistortionMesh mesh;
+    for (int j = 0; j < rows; ++j) {
+        for (int i = 0; i < columns; ++i) {
+            mesh.cells.push_back({{static_cast<float>(i) / columns, static_cast<float>(j) / rows},
+                                  {static_cast<float>(i + 1) / columns, static_cast<float>(j + 1) / rows}});
+        }
     }
-    return idx;
+    return mesh;
 }
 
 std::array<SampleMapping, 3> distortionMappings(const DistortionUniforms& u, const glm::vec4& viewport) {
@@ -58,14 +45,13 @@ std::array<SampleMapping, 3> distortionMappings(const DistortionUniforms& u, con
 
 MeshError cellInterpolationError(const SampleMapping& exact, const glm::vec4& viewport, const glm::vec2& uv0,
                                  const glm::vec2& uv1, const glm::ivec2& eye_buffer_px, const glm::ivec2& output_px,
-                                 int probes, bool* visible) {
+                                 int probes) {
     probes = std::max(2, probes);
     const glm::vec2 buf(static_cast<float>(eye_buffer_px.x), static_cast<float>(eye_buffer_px.y));
     // Output px per unit of uv over the eye viewport.
     const glm::vec2 out(viewport.z * static_cast<float>(output_px.x), viewport.w * static_cast<float>(output_px.y));
     const auto at = [&](const glm::vec2& uv) { return exact(outputCoord(viewport, uv)); };
     MeshError worst;
-    if (visible) *visible = false;
     // Corners as the vertex shader computes them; triangles (v00, v10, v11) for s >= t and (v00, v11, v01).
     const auto v00 = at(uv0), v10 = at({uv1.x, uv0.y}), v01 = at({uv0.x, uv1.y}), v11 = at(uv1);
     const bool corners = v00 && v10 && v01 && v11;  // a corner behind the eye: no mesh follows that (timewarp)
@@ -75,7 +61,6 @@ MeshError cellInterpolationError(const SampleMapping& exact, const glm::vec4& vi
             const glm::vec2 uv = uv0 + glm::vec2(s, t) * (uv1 - uv0);
             const auto e = at(uv);
             if (!e || !insideUnit(*e)) continue;
-            if (visible) *visible = true;
             if (!corners) continue;
             const glm::vec2 m = s >= t ? *v00 + s * (*v10 - *v00) + t * (*v11 - *v10)
                                        : *v00 + t * (*v01 - *v00) + s * (*v11 - *v01);
@@ -112,40 +97,6 @@ MeshError meshInterpolationError(const SampleMapping& exact, const glm::vec4& vi
         }
     }
     return worst;
-}
-
-DistortionMesh buildDistortionMesh(const DistortionUniforms& u, const glm::vec4& viewport,
-                                   const DistortionMeshParams& params) {
-    const std::array<SampleMapping, 3> mapping = distortionMappings(u, viewport);
-    const int columns = std::max(1, params.columns), rows = std::max(1, params.rows);
-    const int probes = std::max(2, params.probes);
-    DistortionMesh mesh;
-    std::vector<DistortionMesh::Cell> black;
-    for (int j = 0; j < rows; ++j) {
-        for (int i = 0; i < columns; ++i) {
-            // The same float for a shared edge in both neighbours: i / columns computed the same way.
-            const glm::vec2 uv0(static_cast<float>(i) / columns, static_cast<float>(j) / rows);
-            const glm::vec2 uv1(static_cast<float>(i + 1) / columns, static_cast<float>(j + 1) / rows);
-            bool visible = false;
-            for (int b = 0; b < probes && !visible; ++b) {
-                for (int a = 0; a < probes && !visible; ++a) {
-                    const glm::vec2 uv = uv0 + glm::vec2(static_cast<float>(a), static_cast<float>(b)) /
-                                                   static_cast<float>(probes - 1) * (uv1 - uv0);
-                    for (const SampleMapping& m : mapping) {
-                        const auto p = m(outputCoord(viewport, uv));
-                        if (p && insideExpanded(*p, kVisibilityMargin)) {
-                            visible = true;
-                            break;
-                        }
-                    }
-                }
-            }
-            (visible ? mesh.cells : black).push_back({uv0, uv1});
-        }
-    }
-    mesh.visible_cells = static_cast<int>(mesh.cells.size());
-    mesh.cells.insert(mesh.cells.end(), black.begin(), black.end());
-    return mesh;
 }
 
 }  // namespace riftlab::render

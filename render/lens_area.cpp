@@ -5,7 +5,6 @@
 #include <limits>
 
 #include <glm/geometric.hpp>
-#include <glm/mat2x2.hpp>
 #include <glm/vec3.hpp>
 
 namespace riftlab::render {

@@ -157,7 +157,7 @@ void StereoRenderer::renderEye(Eye eye, const HeadPose& pose) {
     const glm::mat4 view_from_world = viewFromWorld(pose, setup.head_from_eye);
     const glm::mat4 clip_from_world = setup.clip_from_view * view_from_world;
     // Back to front without a depth buffer where that is exact (llvmpipe: ~14 % of the pass is the depth test).
-    const glm::vec3 eye_world(glm::inverse(view_from_world)[3]);
+    const glm::vec3 eye_world = pose.head_world + pose.world_from_head * setup.head_from_eye;
     glClear(GL_COLOR_BUFFER_BIT);
     if (!scene_->drawBackToFront(clip_from_world, eye_world, static_cast<float>(params_.z_near_m))) {
         glClearDepth(1.0);

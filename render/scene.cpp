@@ -44,10 +44,14 @@ Expected<std::unique_ptr<Scene>> Scene::create(const SceneDescription& descripti
     return scene;
 }
 
-void Scene::draw(const glm::mat4& clip_from_world) const {
+void Scene::bind(const glm::mat4& clip_from_world) const {
     glUseProgram(program_.id());
     glUniformMatrix4fv(u_clip_from_world_, 1, GL_FALSE, glm::value_ptr(clip_from_world));
     glBindVertexArray(vao_.id());
+}
+
+void Scene::draw(const glm::mat4& clip_from_world) const {
+    bind(clip_from_world);
     glDrawArrays(GL_TRIANGLES, 0, vertex_count_);
     glBindVertexArray(0);
 }
@@ -56,9 +60,7 @@ bool Scene::drawBackToFront(const glm::mat4& clip_from_world, const glm::vec3& e
     const auto order = painterOrder(description_, layout_, eye_world, near_m);
     if (!order) return false;
     glDisable(GL_DEPTH_TEST);
-    glUseProgram(program_.id());
-    glUniformMatrix4fv(u_clip_from_world_, 1, GL_FALSE, glm::value_ptr(clip_from_world));
-    glBindVertexArray(vao_.id());
+    bind(clip_from_world);
     glDrawArrays(GL_TRIANGLES, 0, layout_.background_vertices);
     glFrontFace(GL_CCW);
     glCullFace(GL_BACK);

@@ -35,6 +35,7 @@ public:
 
 private:
     Scene() = default;
+    void bind(const glm::mat4& clip_from_world) const;  // program, matrix, vertex array
     SceneDescription description_;
     SceneLayout layout_;
     GlProgram program_;

@@ -1,6 +1,6 @@
 // DistortionPassTest: the distortion pass's per-fragment math (distortionPassSample, the C++ twin of
 // shaders/distortion.*) against the reference formulas of stereo_math.cpp (distortedSample, timewarpSample), and the
-// coarse grid that leaves out the all-black cells (render/distortion_mesh.hpp). GL-free.
+// interpolation error of meshes carrying the distorted points per vertex (render/distortion_mesh.hpp). GL-free.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -109,73 +109,17 @@ TEST_CASE("Timewarp as a 3x3 matrix on buffer coordinates equals timewarpSample"
     CHECK_FALSE(distortionPassSample(u, s.viewport, &away, &away, u.lens_center, 1).has_value());
 }
 
-TEST_CASE("The distortion grid leaves out only cells that show black", "[render][distortion]") {
-    StereoParams params;
-    const DerivedOptics d = deriveOptics(params.optics);
-    // The default 8 x 10 grid (every cell reaches into the lens area, so none is left out for the DK1) and a
-    // 16 x 20 one, which leaves out the black corners.
-    for (const glm::ivec2 grid : {glm::ivec2(8, 10), glm::ivec2(16, 20)}) {
-        for (Eye eye : {Eye::kLeft, Eye::kRight}) {
-            const EyeSetup s = eyeSetup(params, d, eye);
-            const DistortionUniforms u = distortionUniforms(params, d, eye);
-            DistortionMeshParams mp;
-            mp.columns = grid.x;
-            mp.rows = grid.y;
-            const DistortionMesh mesh = buildDistortionMesh(u, s.viewport, mp);
-            const size_t cells = static_cast<size_t>(grid.x * grid.y);
-            REQUIRE(mesh.cells.size() == cells);
-            INFO(grid.x << " x " << grid.y << ", eye " << static_cast<int>(eye) << ": visible cells "
-                        << mesh.visible_cells << " of " << cells);
-            CHECK(mesh.indexCount() == static_cast<int>(6 * cells));
-            CHECK(mesh.vertices().size() == 4 * cells);
-            if (grid.x == 16) CHECK(mesh.visible_cells < static_cast<int>(cells) - 8);
-            // Every pixel centre of the eye at 1280 x 800 that samples the buffer in some channel is in a visible
-            // cell.
-            int shown = 0, missed = 0;
-            for (int y = 0; y < 800; y += 2) {
-                for (int x = 0; x < 640; x += 2) {
-                    const glm::vec2 uv((x + 0.5f) / 640.0f, (y + 0.5f) / 800.0f);
-                    const glm::vec2 tc =
-                        glm::vec2(s.viewport.x, s.viewport.y) + uv * glm::vec2(s.viewport.z, s.viewport.w);
-                    bool inside = false;
-                    for (int c = 0; c < 3; ++c) inside = inside || distortedSample(u, tc, c).has_value();
-                    if (!inside) continue;
-                    ++shown;
-                    bool covered = false;
-                    for (int k = 0; k < mesh.visible_cells && !covered; ++k) {
-                        const auto& cell = mesh.cells[static_cast<size_t>(k)];
-                        covered = uv.x >= cell.uv0.x && uv.x <= cell.uv1.x && uv.y >= cell.uv0.y && uv.y <= cell.uv1.y;
-                    }
-                    if (!covered) ++missed;
-                }
-            }
-            CHECK(shown > 50000);
-            CHECK(missed == 0);
-        }
-    }
-    // Without distortion the whole buffer is shown: nothing is left out.
-    params.distortion_enabled = false;
-    const EyeSetup s = eyeSetup(params, d, Eye::kLeft);
-    DistortionMeshParams mp;
-    mp.columns = 16;
-    mp.rows = 20;
-    CHECK(buildDistortionMesh(distortionUniforms(params, d, Eye::kLeft), s.viewport, mp).visible_cells == 320);
-}
-
 TEST_CASE("A mesh carrying the distorted points per vertex would be off by pixels unless fine", "[render][distortion]") {
     // Why distortion.frag computes the polynomial per fragment: linear interpolation between mapped cell corners, at
     // 1280 x 800 with the 1098 x 1372 eye buffer. The old 40 x 50 mesh stayed within about half an output pixel; a
-    // 16 x 20 one (as cheap to draw as the grid used now) is off by several.
+    // 16 x 20 one is off by several.
     const StereoParams params;
     const DerivedOptics d = deriveOptics(params.optics);
     const EyeSetup s = eyeSetup(params, d, Eye::kLeft);
     const DistortionUniforms u = distortionUniforms(params, d, Eye::kLeft);
     const auto maps = distortionMappings(u, s.viewport);
     const auto worst = [&](int columns, int rows) {
-        DistortionMeshParams mp;
-        mp.columns = columns;
-        mp.rows = rows;
-        const DistortionMesh mesh = buildDistortionMesh(u, s.viewport, mp);
+        const DistortionMesh mesh = distortionGrid(columns, rows);
         MeshError w;
         for (const auto& m : maps) {
             const MeshError e = meshInterpolationError(m, s.viewport, mesh, {1098, 1372}, {1280, 800}, 6);
