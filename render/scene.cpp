@@ -19,10 +19,14 @@ Expected<SceneDescription> loadSceneDescription(const std::string& path) {
 Expected<std::unique_ptr<Scene>> Scene::create(const SceneDescription& description, const std::string& shader_dir) {
     auto program = loadProgram(shader_dir, "scene.vert", "scene.frag");
     if (!program) return program.error();
+    auto program_flat = loadProgram(shader_dir, "scene.vert", "scene.frag", "#define FLAT 1\n");
+    if (!program_flat) return program_flat.error();
     std::unique_ptr<Scene> scene(new Scene());
     scene->description_ = description;
     scene->program_ = std::move(*program);
+    scene->program_flat_ = std::move(*program_flat);
     scene->u_clip_from_world_ = uniformLocation(scene->program_, "u_clip_from_world");
+    scene->u_clip_from_world_flat_ = uniformLocation(scene->program_flat_, "u_clip_from_world");
 
     const std::vector<SceneVertex> vertices = buildSceneTriangles(description);
     scene->layout_ = sceneLayout(description);
@@ -44,15 +48,29 @@ Expected<std::unique_ptr<Scene>> Scene::create(const SceneDescription& descripti
     return scene;
 }
 
-void Scene::bind(const glm::mat4& clip_from_world) const {
-    glUseProgram(program_.id());
-    glUniformMatrix4fv(u_clip_from_world_, 1, GL_FALSE, glm::value_ptr(clip_from_world));
+void Scene::use(const GlProgram& program, GLint clip_location, const glm::mat4& clip_from_world) const {
+    glUseProgram(program.id());
+    glUniformMatrix4fv(clip_location, 1, GL_FALSE, glm::value_ptr(clip_from_world));
+}
+
+void Scene::drawBackground(const glm::mat4& clip_from_world) const {
     glBindVertexArray(vao_.id());
+    const int g0 = layout_.gradient_first_vertex, g1 = g0 + layout_.gradient_vertex_count;
+    use(program_flat_, u_clip_from_world_flat_, clip_from_world);
+    if (g0 > 0) glDrawArrays(GL_TRIANGLES, 0, g0);
+    if (g1 > g0) {
+        use(program_, u_clip_from_world_, clip_from_world);
+        glDrawArrays(GL_TRIANGLES, g0, g1 - g0);
+        use(program_flat_, u_clip_from_world_flat_, clip_from_world);
+    }
+    if (layout_.background_vertices > g1) glDrawArrays(GL_TRIANGLES, g1, layout_.background_vertices - g1);
 }
 
 void Scene::draw(const glm::mat4& clip_from_world) const {
-    bind(clip_from_world);
-    glDrawArrays(GL_TRIANGLES, 0, vertex_count_);
+    drawBackground(clip_from_world);
+    if (vertex_count_ > layout_.background_vertices) {
+        glDrawArrays(GL_TRIANGLES, layout_.background_vertices, vertex_count_ - layout_.background_vertices);
+    }
     glBindVertexArray(0);
 }
 
@@ -60,8 +78,7 @@ bool Scene::drawBackToFront(const glm::mat4& clip_from_world, const glm::vec3& e
     const auto order = painterOrder(description_, layout_, eye_world, near_m);
     if (!order) return false;
     glDisable(GL_DEPTH_TEST);
-    bind(clip_from_world);
-    glDrawArrays(GL_TRIANGLES, 0, layout_.background_vertices);
+    drawBackground(clip_from_world);
     glFrontFace(GL_CCW);
     glCullFace(GL_BACK);
     for (int i : *order) {

@@ -35,13 +35,17 @@ public:
 
 private:
     Scene() = default;
-    void bind(const glm::mat4& clip_from_world) const;  // program, matrix, vertex array
+    // Binds the vertex array and draws the background, vertices [0, layout_.background_vertices), in its order: the
+    // walls' gradient with the interpolating program, the rest flat. Leaves the flat program bound.
+    void drawBackground(const glm::mat4& clip_from_world) const;
+    void use(const GlProgram& program, GLint clip_location, const glm::mat4& clip_from_world) const;
     SceneDescription description_;
     SceneLayout layout_;
-    GlProgram program_;
+    GlProgram program_;       // scene.vert/frag: colour interpolated (the walls' gradient)
+    GlProgram program_flat_;  // the same with FLAT: one colour per triangle, everything else
     GlVertexArray vao_;
     GlBuffer vbo_;
-    GLint u_clip_from_world_ = -1;
+    GLint u_clip_from_world_ = -1, u_clip_from_world_flat_ = -1;
     int vertex_count_ = 0;
 };
 

@@ -187,11 +187,13 @@ std::vector<SceneVertex> buildScene(const SceneDescription& s, SceneLayout* layo
         a = out * r - right * r;
         b = out * r + right * r;
     };
+    if (layout) layout->gradient_first_vertex = static_cast<int>(v.size());
     for (const WallDescription& wall : s.walls) {
         glm::vec3 a, b, out;
         wallFrame(wall, a, b, out);
         addQuad(v, a, b, b + up * hgt, a + up * hgt, wall.color * 0.6f, wall.color);
     }
+    if (layout) layout->gradient_vertex_count = static_cast<int>(v.size()) - layout->gradient_first_vertex;
 
     // On it: the floor grid (thin quads just above the floor, one per line in each direction), then per wall the
     // horizon line and the letter.

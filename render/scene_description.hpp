@@ -77,6 +77,9 @@ struct SceneObject {
 };
 struct SceneLayout {
     int background_vertices = 0;        // room and decorations: vertices [0, this)
+    // The only triangles whose colour varies across them (the walls' gradient): vertices [first, first + count),
+    // inside the background. Everything else has one colour per triangle and is drawn without interpolation.
+    int gradient_first_vertex = 0, gradient_vertex_count = 0;
     std::vector<SceneObject> objects;   // then these, in file order
     bool painter_ok = false;            // objects inside the room (on or above the floor), boxes pairwise disjoint
     std::string painter_off_reason;     // why not, when not

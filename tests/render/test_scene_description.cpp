@@ -77,6 +77,29 @@ TEST_CASE("A cube adds 12 triangles around its centre", "[render][scene]") {
     CHECK(hi == glm::vec3(1.5f, 1.5f, -1.5f));
 }
 
+TEST_CASE("Only the walls' gradient varies in colour across a triangle: the rest can be drawn flat",
+          "[render][scene]") {
+    // Scene draws the gradient range with interpolated colour and everything else with flat (provoking-vertex)
+    // colour; a triangle outside the range with differing vertex colours would be drawn wrong.
+    auto scene = parseSceneDescription(readAsset(), "assets/scene.txt");
+    REQUIRE(scene.ok());
+    const SceneLayout layout = sceneLayout(*scene);
+    const auto tris = buildSceneTriangles(*scene);
+    const int g0 = layout.gradient_first_vertex, g1 = g0 + layout.gradient_vertex_count;
+    CHECK(g0 % 3 == 0);
+    CHECK(g1 % 3 == 0);
+    CHECK(g1 <= layout.background_vertices);
+    CHECK(layout.gradient_vertex_count == static_cast<int>(scene->walls.size()) * 6);
+    int varying = 0;
+    for (int i = 0; i < static_cast<int>(tris.size()); i += 3) {
+        const bool one_colour = tris[i].color == tris[i + 1].color && tris[i].color == tris[i + 2].color;
+        INFO("triangle " << i / 3);
+        if (i < g0 || i >= g1) CHECK(one_colour);
+        varying += one_colour ? 0 : 1;
+    }
+    CHECK(varying == layout.gradient_vertex_count / 3);  // every wall triangle has its gradient
+}
+
 TEST_CASE("Painter's layout: the DK1 scene qualifies, cubes wind outwards, bad scenes fall back to the depth test",
           "[render][scene][painter]") {
     auto scene = parseSceneDescription(readAsset(), "assets/scene.txt");
