@@ -107,12 +107,16 @@ int benchRender(const std::vector<std::string>& args) {
                 r.scene().triangleCount(), lp ? lp : "(default: CPU count)");
     {
         const render::LensArea& area = r.lensArea(render::Eye::kLeft);
-        const auto& bands = r.lensBands(render::Eye::kLeft);
-        long covered = 0;
-        for (const render::PixelRect& b : bands) covered += static_cast<long>(b.width) * b.height;
-        std::printf("distortion: per fragment, one triangle per eye under %zu scissor bands covering %.1f %% of the "
-                    "eye's pixels, render scale %.2f\n", bands.size(),
-                    100.0 * static_cast<double>(covered) / (static_cast<double>(area.viewport.width) * area.viewport.height),
+        const auto& cover = r.lensCover(render::Eye::kLeft);
+        long covered = 0, curved = 0;
+        const render::PixelRect& vp = area.viewport;
+        for (int y = vp.y; y < vp.y + vp.height; ++y) {
+            for (int x = vp.x; x < vp.x + vp.width; ++x) covered += render::coverContains(cover, x, y) ? 1 : 0;
+        }
+        for (const render::CoverBand& b : cover) curved += b.follows_curve ? 1 : 0;
+        std::printf("distortion: per fragment, %zu triangles per eye, each under a scissor band (%ld with sides on the "
+                    "lens area's curve), covering %.1f %% of the eye's pixels, render scale %.2f\n",
+                    cover.size(), curved, 100.0 * static_cast<double>(covered) / (static_cast<double>(vp.width) * vp.height),
                     render_scale);
         std::printf("scene: %s\n", r.scene().layout().painter_ok
                                         ? "back to front without a depth buffer (painter's order; depth test as fallback)"

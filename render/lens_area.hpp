@@ -1,12 +1,13 @@
 // Which output pixels of an eye show anything: those whose distortion-pass sample, in any colour channel, falls on
-// the eye's picture (elsewhere the pass writes black, ~14 % of the DK1's output). The pass draws one triangle over
-// the eye under a few scissor rectangles that cover these pixels, over an output cleared black, so llvmpipe shades
-// only ~90 % of the pixels and no block twice (every triangle edge inside the eye costs a row of 4x4 blocks shaded
+// the eye's picture (elsewhere the pass writes black, ~14 % of the DK1's output). The pass draws a few triangles,
+// each under a scissor rectangle, that cover these pixels, over an output cleared black, so llvmpipe shades only
+// ~88 % of the pixels and no block twice (every triangle edge inside the eye costs a row of 4x4 blocks shaded
 // by both triangles: the 8 x 10 grid this replaces spent ~6 % of the pass on its diagonals; docs/render.md).
 // With timewarp every visible pixel moves by at most the warp angle times the largest output px per radian, so the
 // rectangles grow by that margin. Pure GLM, no GL. Pixels: output px, origin bottom-left (glScissor's).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -44,5 +45,23 @@ int timewarpMarginPx(const LensArea& area, double angle_rad);
 // every direction (clipped to the viewport), with the least area (dynamic programming over the row groups).
 // Columns are rounded out to multiples of 4 output px. Empty when nothing is visible.
 std::vector<PixelRect> lensAreaBands(const LensArea& area, int margin_px, int max_bands = 5);
+
+// One draw of the distortion pass: a triangle under a scissor rectangle (a band of lensAreaBands). Where the band
+// crosses the lens area's curved top or bottom, the triangle's two sides follow the visible rows' left and right ends
+// (each the best line on or beyond all of them: an edge of their convex hull), so the pass also skips the wedges
+// between the rectangle's corners and the curve; elsewhere the triangle covers the whole rectangle. Either way no
+// triangle edge crosses a visible pixel (no 4x4 block is shaded twice). Vertices in output px, y up; they stay inside
+// the eye's viewport grown by kCoverViewportGrowth of its size on each side, which the pass uses as its GL viewport,
+// so no triangle is clipped (a clipped triangle becomes a fan, whose inner edges would shade blocks twice).
+struct CoverBand {
+    PixelRect scissor;
+    std::array<glm::vec2, 3> triangle_px;
+    bool follows_curve = false;  // false: the triangle covers the whole scissor rectangle
+};
+constexpr float kCoverViewportGrowth = 1.5f;
+std::vector<CoverBand> lensAreaCover(const LensArea& area, int margin_px, int max_bands = 8);
+
+// Whether output pixel (x, y)'s centre is inside one band's scissor rectangle and triangle.
+bool coverContains(const std::vector<CoverBand>& cover, int x, int y);
 
 }  // namespace riftlab::render

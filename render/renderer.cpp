@@ -28,7 +28,8 @@ Expected<StereoRenderer::DistortionProgram> StereoRenderer::loadDistortion(const
     d.program = std::move(*program);
     const GlProgram& p = d.program;
     d.eye_buffer = uniformLocation(p, "u_eye_buffer");
-    d.viewport = uniformLocation(p, "u_viewport");
+    d.output_px = uniformLocation(p, "u_output_px");
+    d.ndc_from_px = uniformLocation(p, "u_ndc_from_px");
     d.lens_center = uniformLocation(p, "u_lens_center");
     d.scale_in = uniformLocation(p, "u_scale_in");
     d.lens_center_buf = uniformLocation(p, "u_lens_center_buf");
@@ -56,14 +57,10 @@ Expected<std::unique_ptr<StereoRenderer>> StereoRenderer::create(const RenderCon
     r->scene_ = std::move(*scene);
     r->distortion_ = std::move(*distortion);
     r->distortion_warp_ = std::move(*distortion_warp);
-    // One triangle whose inner part covers the eye viewport (uv 0..1): no edge crosses the eye, so no 4x4 block is
-    // shaded twice; the scissor bands select the pixels.
     r->cover_vao_ = makeVertexArray();
     r->cover_vbo_ = makeBuffer();
     glBindVertexArray(r->cover_vao_.id());
     glBindBuffer(GL_ARRAY_BUFFER, r->cover_vbo_.id());
-    const float cover[6] = {0.0f, 0.0f, 2.0f, 0.0f, 0.0f, 2.0f};
-    glBufferData(GL_ARRAY_BUFFER, sizeof(cover), cover, GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
     glBindVertexArray(0);
@@ -105,25 +102,25 @@ void StereoRenderer::rebuildLensArea() {
     };
     const glm::ivec2 output(config_.output_width_px, config_.output_height_px);
     if (same(u[0], lens_area_for_[0]) && same(u[1], lens_area_for_[1]) && output == lens_area_output_ &&
-        content_size_ == lens_area_picture_ && !lens_bands_[0].empty()) {
+        content_size_ == lens_area_picture_ && !lens_cover_[0].empty()) {
         return;
     }
     for (int e = 0; e < 2; ++e) {
         lens_area_[e] = measureLensArea(u[e], eyeSetup(params_, derived_, static_cast<Eye>(e)), output, content_size_);
-        lens_bands_[e].clear();
-        lens_bands_[e][0] = lensAreaBands(lens_area_[e], 0);
+        lens_cover_[e].clear();
+        lens_cover_[e][0] = lensAreaCover(lens_area_[e], 0);
     }
     lens_area_for_ = u;
     lens_area_output_ = output;
     lens_area_picture_ = content_size_;
 }
 
-const std::vector<PixelRect>& StereoRenderer::lensBands(Eye eye, int margin_px) {
-    auto& cache = lens_bands_[static_cast<int>(eye)];
+const std::vector<CoverBand>& StereoRenderer::lensCover(Eye eye, int margin_px) {
+    auto& cache = lens_cover_[static_cast<int>(eye)];
     margin_px = margin_px <= 0 ? 0 : (margin_px + 3) / 4 * 4;
     if (auto it = cache.find(margin_px); it != cache.end()) return it->second;
     if (cache.size() > 64) cache.erase(std::prev(cache.end()));  // margins come and go with head speed
-    return cache[margin_px] = lensAreaBands(lens_area_[static_cast<int>(eye)], margin_px);
+    return cache[margin_px] = lensAreaCover(lens_area_[static_cast<int>(eye)], margin_px);
 }
 
 Expected<void> StereoRenderer::rebuildEyeBuffer() {
@@ -198,7 +195,10 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
     glActiveTexture(GL_TEXTURE0);
     glUniform1i(d.eye_buffer, 0);
     glBindVertexArray(cover_vao_.id());
+    glBindBuffer(GL_ARRAY_BUFFER, cover_vbo_.id());
+    glUniform2f(d.output_px, static_cast<float>(out_w), static_cast<float>(out_h));
     glEnable(GL_SCISSOR_TEST);
+    std::vector<float> vertices;
     for (int e = 0; e < 2; ++e) {
         const Eye eye = static_cast<Eye>(e);
         const EyeSetup setup = eyeSetup(params_, derived_, eye);
@@ -213,7 +213,6 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
         const glm::vec2 lens_tex = lens_buf * inset_scale + inset_offset;
         const glm::vec2 scale_tex = u.scale / vp_size * inset_scale;
         glBindTexture(GL_TEXTURE_2D, eye_buffer_[e].color.id());
-        glUniform4fv(d.viewport, 1, glm::value_ptr(setup.viewport));
         glUniform2fv(d.lens_center, 1, glm::value_ptr(u.lens_center));
         glUniform2fv(d.scale_in, 1, glm::value_ptr(u.scale_in));
         // Without timewarp the inset folds into lens centre and scale; with it, into G (G' = inset G), and the
@@ -231,15 +230,36 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
             // The scan-line blend of the two rotations turns a direction by at most the larger angle.
             margin_px = timewarpMarginPx(lens_area_[e], std::max(rotationAngle(w0), rotationAngle(w1)));
         }
-        const int half = out_w / 2;
-        glViewport(e == 0 ? 0 : half, 0, e == 0 ? half : out_w - half, out_h);
-        for (const PixelRect& band : lensBands(eye, margin_px)) {
+        // The GL viewport is the eye's grown by kCoverViewportGrowth on each side, so that no cover triangle is
+        // clipped; vertices are in output px.
+        const std::vector<CoverBand>& cover = lensCover(eye, margin_px);
+        const PixelRect& vp = lens_area_[e].viewport;
+        const float grow = kCoverViewportGrowth, span = 1.0f + 2.0f * kCoverViewportGrowth;
+        const glm::vec2 gl_origin(vp.x - grow * vp.width, vp.y - grow * vp.height);
+        const glm::vec2 gl_size(span * vp.width, span * vp.height);
+        glViewport(static_cast<GLint>(gl_origin.x), static_cast<GLint>(gl_origin.y), static_cast<GLsizei>(gl_size.x),
+                   static_cast<GLsizei>(gl_size.y));
+        const glm::vec4 ndc_from_px(2.0f / gl_size.x, 2.0f / gl_size.y, -1.0f - 2.0f * gl_origin.x / gl_size.x,
+                                    -1.0f - 2.0f * gl_origin.y / gl_size.y);
+        glUniform4fv(d.ndc_from_px, 1, glm::value_ptr(ndc_from_px));
+        vertices.clear();
+        for (const CoverBand& band : cover) {
+            for (const glm::vec2& v : band.triangle_px) {
+                vertices.push_back(v.x);
+                vertices.push_back(v.y);
+            }
+        }
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(),
+                     GL_STREAM_DRAW);
+        for (size_t i = 0; i < cover.size(); ++i) {
+            const PixelRect& band = cover[i].scissor;
             glScissor(band.x, band.y, band.width, band.height);
-            glDrawArrays(GL_TRIANGLES, 0, 3);
+            glDrawArrays(GL_TRIANGLES, static_cast<GLint>(3 * i), 3);
         }
     }
     glDisable(GL_SCISSOR_TEST);
     glBindVertexArray(0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
     glBindTexture(GL_TEXTURE_2D, 0);
     glViewport(0, 0, out_w, out_h);
 }

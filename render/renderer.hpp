@@ -1,5 +1,5 @@
 // The DK1 stereo renderer: per eye, the scene into an eye buffer enlarged by the distortion scale (inside a 1-px
-// black ring, clamped to edge); then the distortion pass, one triangle per eye drawn under the scissor bands that
+// black ring, clamped to edge); then the distortion pass, a few triangles per eye, each under a scissor band, that
 // cover its lens area (render/lens_area.hpp), which computes the barrel distortion, chromatic aberration correction
 // and optional rotational timewarp per fragment (exact; C++ twin distortionPassSample in stereo_math.hpp) into the
 // framebuffer it is handed (1280 x 800 side by side on the DK1). It does not know who made the GL context (GLFW or
@@ -66,9 +66,9 @@ public:
 
     // The stages, for benchmarks and tests.
     void renderEye(Eye eye, const HeadPose& pose);
-    // An eye's lens area and the scissor bands the distortion pass draws without timewarp.
+    // An eye's lens area and what the distortion pass draws over it (margin 0: without timewarp).
     const LensArea& lensArea(Eye eye) const { return lens_area_[static_cast<int>(eye)]; }
-    const std::vector<PixelRect>& lensBands(Eye eye, int margin_px = 0);
+    const std::vector<CoverBand>& lensCover(Eye eye, int margin_px = 0);
     // warp_start / warp_end: nullptr (both) for no timewarp; otherwise the poses at the first and last scan line.
     void distort(GLuint target_framebuffer, const std::array<HeadPose, 2>& rendered,
                  const std::array<HeadPose, 2>* warp_start, const std::array<HeadPose, 2>* warp_end);
@@ -80,8 +80,8 @@ private:
 
     struct DistortionProgram {
         GlProgram program;
-        GLint eye_buffer = -1, viewport = -1, lens_center = -1, scale_in = -1, lens_center_buf = -1, scale_buf = -1,
-              k = -1, chroma = -1, warp_start = -1, warp_end = -1;
+        GLint eye_buffer = -1, output_px = -1, ndc_from_px = -1, lens_center = -1, scale_in = -1,
+              lens_center_buf = -1, scale_buf = -1, k = -1, chroma = -1, warp_start = -1, warp_end = -1;
     };
     static Expected<DistortionProgram> loadDistortion(const std::string& shader_dir, bool timewarp);
 
@@ -93,11 +93,11 @@ private:
     glm::ivec2 content_size_{0};              // px, one eye's picture (the texture is 2 px larger each way)
     DistortionProgram distortion_;            // without timewarp
     DistortionProgram distortion_warp_;       // the same files with TIMEWARP defined
-    GlVertexArray cover_vao_;   // one triangle over an eye's viewport: uv (0, 0), (2, 0), (0, 2)
+    GlVertexArray cover_vao_;   // the cover bands' triangles, output px (refilled per eye and frame)
     GlBuffer cover_vbo_;
     std::array<LensArea, 2> lens_area_;
-    // Per eye: the bands by margin (0 without timewarp; timewarp margins are rounded up to 4 px).
-    std::array<std::map<int, std::vector<PixelRect>>, 2> lens_bands_;
+    // Per eye: the cover by margin (0 without timewarp; timewarp margins are rounded up to 4 px).
+    std::array<std::map<int, std::vector<CoverBand>>, 2> lens_cover_;
     std::array<DistortionUniforms, 2> lens_area_for_{};  // what lens_area_ was measured for
     glm::ivec2 lens_area_output_{0}, lens_area_picture_{0};
 };
