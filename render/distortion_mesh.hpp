@@ -1,6 +1,6 @@
 // A grid of rectangles over one eye's viewport, two triangles each, and the interpolation-error measure that showed
 // a mesh carrying the distorted points per vertex needs ~2000 cells per eye for half a pixel (docs/render.md). The
-// distortion pass draws no mesh (one triangle per eye under the lens-area bands, render/lens_area.hpp: a grid's
+// distortion pass draws no mesh (one triangle per lens-area band, render/lens_area.hpp: a grid's
 // diagonals made llvmpipe shade ~6 % of the blocks twice); the grid is the tool the tests and docs/render.md
 // measure meshes with. Pure GLM, no GL. Coordinates: uv 0..1 over the eye viewport
 // (y up); sample points 0..1 over the eye's buffer.
