@@ -116,8 +116,8 @@ int benchRender(const std::vector<std::string>& args) {
         for (const render::CoverBand& b : cover) curved += b.follows_curve ? 1 : 0;
         std::printf("distortion: per fragment, %zu triangles per eye, each under a scissor band (%ld with sides on the "
                     "lens area's curve), covering %.1f %% of the eye's pixels, render scale %.2f\n",
-                    cover.size(), curved, 100.0 * static_cast<double>(covered) / (static_cast<double>(vp.width) * vp.height),
-                    render_scale);
+                    cover.size(), curved,
+                    100.0 * static_cast<double>(covered) / (static_cast<double>(vp.width) * vp.height), render_scale);
         std::printf("scene: %s\n", r.scene().layout().painter_ok
                                         ? "back to front without a depth buffer (painter's order; depth test as fallback)"
                                         : ("depth test (" + r.scene().layout().painter_off_reason + ")").c_str());

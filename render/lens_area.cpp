@@ -268,8 +268,10 @@ std::vector<CoverBand> lensAreaCover(const LensArea& area, int margin_px, int ma
     const auto inBox = [&](const glm::dvec2& p) {
         return p.x >= box_x0 && p.x <= box_x1 && p.y >= box_y0 && p.y <= box_y1;
     };
-    // A triangle over the whole viewport (in viewport units (-1.5, -1), (2.5, -1), (0.5, 2.5)), inside the box.
-    const auto at = [&](double u, double v) { return glm::vec2(static_cast<float>(vx + u * vw), static_cast<float>(vy + v * vh)); };
+    // A triangle over the whole viewport, inside the box: in viewport units (-1, -0.8), (2, -0.8), (0.5, 2.2).
+    const auto at = [&](double u, double v) {
+        return glm::vec2(static_cast<float>(vx + u * vw), static_cast<float>(vy + v * vh));
+    };
     const std::array<glm::vec2, 3> whole = {at(-1.0, -0.8), at(2.0, -0.8), at(0.5, 2.2)};
     // A line moved outwards by this, px: the snapped vertices (1/256 px) and float rounding stay far inside it.
     constexpr double kSlackPx = 0.05;
@@ -303,8 +305,7 @@ std::vector<CoverBand> lensAreaCover(const LensArea& area, int margin_px, int ma
             const double db = hi.b - lo.b;  // d(width)/dy
             if (w_lo > 0.0 && w_hi > 0.0 && db != 0.0) {
                 // The sides meet beyond the band on its narrow side; the third side runs just past the other.
-                const double y_apex = lo.a - hi.a;
-                const double ya = y_apex / db;
+                const double ya = (lo.a - hi.a) / db;  // where lo and hi meet
                 const double yb = db < 0.0 ? y_lo - 1.0 : y_hi + 1.0;
                 const glm::dvec2 apex(lo.at(ya), ya), b0(lo.at(yb), yb), b1(hi.at(yb), yb);
                 const bool beyond = db < 0.0 ? ya > y_hi : ya < y_lo;
