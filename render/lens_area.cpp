@@ -23,6 +23,89 @@ constexpr float kWarpReach = 0.1f;
 int roundDownTo4(int v) { return v >= 0 ? v / 4 * 4 : -((-v + 3) / 4 * 4); }
 int roundUpTo4(int v) { return -roundDownTo4(-v); }
 
+// Each row group's visible columns [left, right) grown by margin_px (and by the groups within margin_px above and
+// below), relative to viewport.x, clipped to the viewport; left >= right where nothing is. round4: columns rounded
+// out to multiples of 4 output px.
+struct GrownSpans {
+    std::vector<int> left, right;
+    int first = -1, last = -1;  // first and last group with anything
+};
+GrownSpans grownSpans(const LensArea& area, int margin_px, bool round4) {
+    const int n = static_cast<int>(area.left.size()), step = area.row_step_px, w = area.viewport.width;
+    margin_px = std::max(0, margin_px);
+    const int reach = (margin_px + step - 1) / step;
+    GrownSpans g;
+    g.left.assign(static_cast<size_t>(n), 0);
+    g.right.assign(static_cast<size_t>(n), 0);
+    for (int i = 0; i < n; ++i) {
+        int l = w, r = 0;
+        for (int j = std::max(0, i - reach); j <= std::min(n - 1, i + reach); ++j) {
+            if (area.left[j] >= area.right[j]) continue;
+            l = std::min(l, area.left[j]);
+            r = std::max(r, area.right[j]);
+        }
+        if (l >= r) continue;
+        const int ax = area.viewport.x;
+        const int gl = ax + l - margin_px, gr = ax + r + margin_px;
+        g.left[i] = std::max(ax, round4 ? roundDownTo4(gl) : gl) - ax;
+        g.right[i] = std::min(ax + w, round4 ? roundUpTo4(gr) : gr) - ax;
+        if (g.first < 0) g.first = i;
+        g.last = i;
+    }
+    return g;
+}
+
+// x = a + b y, output px.
+struct Line {
+    double a = 0.0, b = 0.0;
+    double at(double y) const { return a + b * y; }
+};
+
+// Of the lines on or left of every point (y, x) (right_end: on or right of), the one farthest right at y_mid
+// (right_end: farthest left): through an edge of the points' convex hull, the one whose ends span y_mid. That line
+// leaves the least area between itself and the points' polyline over a range centred on y_mid.
+std::optional<Line> supportLine(std::vector<glm::dvec2> pts, double y_mid, bool right_end) {
+    if (right_end) {
+        for (glm::dvec2& p : pts) p.y = -p.y;  // mirror x: the right end's upper hull is the mirrored lower hull
+    }
+    std::sort(pts.begin(), pts.end(), [](const glm::dvec2& p, const glm::dvec2& q) {
+        return p.x < q.x || (p.x == q.x && p.y < q.y);
+    });
+    // Lower hull in x over y (monotone chain); of equal y only the smallest x matters.
+    std::vector<glm::dvec2> hull;
+    for (const glm::dvec2& p : pts) {
+        if (!hull.empty() && hull.back().x == p.x) continue;
+        while (hull.size() >= 2) {
+            const glm::dvec2 o = hull[hull.size() - 2], q = hull.back();
+            if ((q.x - o.x) * (p.y - o.y) - (q.y - o.y) * (p.x - o.x) <= 0.0) hull.pop_back();
+            else break;
+        }
+        hull.push_back(p);
+    }
+    if (hull.size() < 2) return std::nullopt;
+    size_t e = 0;
+    while (e + 2 < hull.size() && hull[e + 1].x < y_mid) ++e;
+    const glm::dvec2 p = hull[e], q = hull[e + 1];
+    Line l;
+    l.b = (q.y - p.y) / (q.x - p.x);
+    l.a = p.y - l.b * p.x;
+    if (right_end) {
+        l.a = -l.a;
+        l.b = -l.b;
+    }
+    return l;
+}
+
+double edge(const glm::vec2& a, const glm::vec2& b, const glm::vec2& p) {
+    return (static_cast<double>(b.x) - a.x) * (static_cast<double>(p.y) - a.y) -
+           (static_cast<double>(b.y) - a.y) * (static_cast<double>(p.x) - a.x);
+}
+
+bool triangleContains(const std::array<glm::vec2, 3>& t, const glm::vec2& p) {
+    const double e0 = edge(t[0], t[1], p), e1 = edge(t[1], t[2], p), e2 = edge(t[2], t[0], p);
+    return (e0 >= 0.0 && e1 >= 0.0 && e2 >= 0.0) || (e0 <= 0.0 && e1 <= 0.0 && e2 <= 0.0);
+}
+
 }  // namespace
 
 LensArea measureLensArea(const DistortionUniforms& u, const EyeSetup& eye, const glm::ivec2& output_px,
@@ -103,42 +186,6 @@ int timewarpMarginPx(const LensArea& area, double angle_rad) {
     return static_cast<int>(std::min<double>(m, whole_eye));
 }
 
-namespace {
-
-// Each row group's visible columns [left, right) grown by margin_px (and by the groups within margin_px above and
-// below), relative to viewport.x, clipped to the viewport; left >= right where nothing is. round4: columns rounded
-// out to multiples of 4 output px.
-struct GrownSpans {
-    std::vector<int> left, right;
-    int first = -1, last = -1;  // first and last group with anything
-};
-GrownSpans grownSpans(const LensArea& area, int margin_px, bool round4) {
-    const int n = static_cast<int>(area.left.size()), step = area.row_step_px, w = area.viewport.width;
-    margin_px = std::max(0, margin_px);
-    const int reach = (margin_px + step - 1) / step;
-    GrownSpans g;
-    g.left.assign(static_cast<size_t>(n), 0);
-    g.right.assign(static_cast<size_t>(n), 0);
-    for (int i = 0; i < n; ++i) {
-        int l = w, r = 0;
-        for (int j = std::max(0, i - reach); j <= std::min(n - 1, i + reach); ++j) {
-            if (area.left[j] >= area.right[j]) continue;
-            l = std::min(l, area.left[j]);
-            r = std::max(r, area.right[j]);
-        }
-        if (l >= r) continue;
-        const int ax = area.viewport.x;
-        const int gl = ax + l - margin_px, gr = ax + r + margin_px;
-        g.left[i] = std::max(ax, round4 ? roundDownTo4(gl) : gl) - ax;
-        g.right[i] = std::min(ax + w, round4 ? roundUpTo4(gr) : gr) - ax;
-        if (g.first < 0) g.first = i;
-        g.last = i;
-    }
-    return g;
-}
-
-}  // namespace
-
 std::vector<PixelRect> lensAreaBands(const LensArea& area, int margin_px, int max_bands) {
     const int step = area.row_step_px, w = area.viewport.width;
     const int h = area.viewport.height;
@@ -200,61 +247,6 @@ std::vector<PixelRect> lensAreaBands(const LensArea& area, int margin_px, int ma
     std::reverse(bands.begin(), bands.end());
     return bands;
 }
-
-namespace {
-
-// x = a + b y, output px.
-struct Line {
-    double a = 0.0, b = 0.0;
-    double at(double y) const { return a + b * y; }
-};
-
-// Of the lines on or left of every point (y, x) (right_end: on or right of), the one farthest right at y_mid
-// (right_end: farthest left): through an edge of the points' convex hull, the one whose ends span y_mid. That line
-// leaves the least area between itself and the points' polyline over a range centred on y_mid.
-std::optional<Line> supportLine(std::vector<glm::dvec2> pts, double y_mid, bool right_end) {
-    if (right_end) {
-        for (glm::dvec2& p : pts) p.y = -p.y;  // mirror x: the right end's upper hull is the mirrored lower hull
-    }
-    std::sort(pts.begin(), pts.end(), [](const glm::dvec2& p, const glm::dvec2& q) {
-        return p.x < q.x || (p.x == q.x && p.y < q.y);
-    });
-    // Lower hull in x over y (monotone chain); of equal y only the smallest x matters.
-    std::vector<glm::dvec2> hull;
-    for (const glm::dvec2& p : pts) {
-        if (!hull.empty() && hull.back().x == p.x) continue;
-        while (hull.size() >= 2) {
-            const glm::dvec2 o = hull[hull.size() - 2], q = hull.back();
-            if ((q.x - o.x) * (p.y - o.y) - (q.y - o.y) * (p.x - o.x) <= 0.0) hull.pop_back();
-            else break;
-        }
-        hull.push_back(p);
-    }
-    if (hull.size() < 2) return std::nullopt;
-    size_t e = 0;
-    while (e + 2 < hull.size() && hull[e + 1].x < y_mid) ++e;
-    const glm::dvec2 p = hull[e], q = hull[e + 1];
-    Line l;
-    l.b = (q.y - p.y) / (q.x - p.x);
-    l.a = p.y - l.b * p.x;
-    if (right_end) {
-        l.a = -l.a;
-        l.b = -l.b;
-    }
-    return l;
-}
-
-double edge(const glm::vec2& a, const glm::vec2& b, const glm::vec2& p) {
-    return (static_cast<double>(b.x) - a.x) * (static_cast<double>(p.y) - a.y) -
-           (static_cast<double>(b.y) - a.y) * (static_cast<double>(p.x) - a.x);
-}
-
-bool triangleContains(const std::array<glm::vec2, 3>& t, const glm::vec2& p) {
-    const double e0 = edge(t[0], t[1], p), e1 = edge(t[1], t[2], p), e2 = edge(t[2], t[0], p);
-    return (e0 >= 0.0 && e1 >= 0.0 && e2 >= 0.0) || (e0 <= 0.0 && e1 <= 0.0 && e2 <= 0.0);
-}
-
-}  // namespace
 
 std::vector<CoverBand> lensAreaCover(const LensArea& area, int margin_px, int max_bands) {
     const std::vector<PixelRect> bands = lensAreaBands(area, margin_px, max_bands);
