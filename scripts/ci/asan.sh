@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # CI stage: AddressSanitizer + UndefinedBehaviorSanitizer over the whole default test suite (ctest label `unit`).
-# Build: the `asan` preset (build-asan, RelWithDebInfo at -O1 -g with assertions on, GCC, no GLFW, no bench).
+# Build: the `asan` preset (build-asan, RelWithDebInfo at -O1 -g1 with assertions on, GCC, no GLFW, no bench);
+# -g1 (line tables) is enough for file:line in every report and compiles in about half the time of -g.
 # Any ASan/UBSan/LSan report aborts the test that triggered it, so a clean pass means no report at all.
 # Usage: bash scripts/ci/asan.sh [extra ctest args...]     (e.g. -R fusion)
 set -euo pipefail

@@ -2,7 +2,7 @@
 # CI stage: ThreadSanitizer over the threaded code only: the device reader thread and its queue (tracker/hid,
 # driven by the DK1 emulator through the emulated hidapi) and the reliability tests that start threads. The render
 # loop gets its line here once a threaded render-loop test exists (none did when this was written). Build: the `tsan`
-# preset (build-tsan, -O1 -g, assertions on); only the test executables listed below are built, and each is run
+# preset (build-tsan, -O1 -g1, assertions on); only the test executables listed below are built, and each is run
 # whole (its test cases are emulator-driven), so the stage stays a few minutes.
 # Usage: bash scripts/ci/tsan.sh
 set -euo pipefail
