@@ -147,18 +147,18 @@ void StereoRenderer::renderEye(Eye eye, const HeadPose& pose) {
     glBindFramebuffer(GL_FRAMEBUFFER, buffer.framebuffer.id());
     glViewport(1, 1, content_size_.x, content_size_.y);
     glDisable(GL_SCISSOR_TEST);
-    const glm::vec3 c = scene_->description().clear_color;
-    glClearColor(c.r, c.g, c.b, 1.0f);
     glDisable(GL_CULL_FACE);
     glDisable(GL_BLEND);
     const glm::mat4 view_from_world = viewFromWorld(pose, setup.head_from_eye);
     const glm::mat4 clip_from_world = setup.clip_from_view * view_from_world;
     // Back to front without a depth buffer where that is exact (llvmpipe: ~14 % of the pass is the depth test).
     const glm::vec3 eye_world = pose.head_world + pose.world_from_head * setup.head_from_eye;
-    glClear(GL_COLOR_BUFFER_BIT);
+    // (It clears colour itself, with the colour of the room face it leaves out.)
     if (!scene_->drawBackToFront(clip_from_world, eye_world, static_cast<float>(params_.z_near_m))) {
+        const glm::vec3 c = scene_->description().clear_color;
+        glClearColor(c.r, c.g, c.b, 1.0f);
         glClearDepth(1.0);
-        glClear(GL_DEPTH_BUFFER_BIT);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
         scene_->draw(clip_from_world);

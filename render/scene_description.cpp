@@ -179,7 +179,9 @@ std::vector<SceneVertex> buildScene(const SceneDescription& s, SceneLayout* layo
     const glm::vec3 up(0.0f, 1.0f, 0.0f);
 
     // The room's inside: floor, ceiling, walls (darker at the floor so up and down read at a glance).
+    if (layout) layout->floor_first_vertex = static_cast<int>(v.size());
     addQuad(v, {-r, 0, r}, {r, 0, r}, {r, 0, -r}, {-r, 0, -r}, s.floor_color);
+    if (layout) layout->ceiling_first_vertex = static_cast<int>(v.size());
     addQuad(v, {-r, hgt, -r}, {r, hgt, -r}, {r, hgt, r}, {-r, hgt, r}, s.ceiling_color);
     const auto wallFrame = [&](const WallDescription& wall, glm::vec3& a, glm::vec3& b, glm::vec3& out) {
         out = wallOutward(wall.side);

@@ -77,6 +77,8 @@ struct SceneObject {
 };
 struct SceneLayout {
     int background_vertices = 0;        // room and decorations: vertices [0, this)
+    // The floor and the ceiling: 6 vertices each (one flat-coloured quad) from these, before the walls' gradient.
+    int floor_first_vertex = 0, ceiling_first_vertex = 0;
     // The only triangles whose colour varies across them (the walls' gradient): vertices [first, first + count),
     // inside the background. Everything else has one colour per triangle and is drawn without interpolation.
     int gradient_first_vertex = 0, gradient_vertex_count = 0;

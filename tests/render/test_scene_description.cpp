@@ -6,8 +6,10 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include <glm/common.hpp>
+#include <glm/vec2.hpp>
 #include <glm/geometric.hpp>
 
 #include "render/scene_description.hpp"
@@ -98,6 +100,30 @@ TEST_CASE("Only the walls' gradient varies in colour across a triangle: the rest
         varying += one_colour ? 0 : 1;
     }
     CHECK(varying == layout.gradient_vertex_count / 3);  // every wall triangle has its gradient
+}
+
+TEST_CASE("The floor and the ceiling are one flat quad each, before the walls", "[render][scene]") {
+    // Scene::drawBackToFront may leave one of them out and clear with its colour instead.
+    auto scene = parseSceneDescription(readAsset(), "assets/scene.txt");
+    REQUIRE(scene.ok());
+    const SceneLayout layout = sceneLayout(*scene);
+    const auto tris = buildSceneTriangles(*scene);
+    const float r = scene->room_half_size_m;
+    for (const auto& [first, y, colour] :
+         {std::tuple{layout.floor_first_vertex, 0.0f, scene->floor_color},
+          std::tuple{layout.ceiling_first_vertex, scene->room_height_m, scene->ceiling_color}}) {
+        REQUIRE(first + 6 <= layout.gradient_first_vertex);
+        glm::vec2 lo(1e9f), hi(-1e9f);
+        for (int i = first; i < first + 6; ++i) {
+            CHECK(tris[i].position_world.y == y);
+            CHECK(tris[i].color == colour);
+            lo = glm::min(lo, glm::vec2(tris[i].position_world.x, tris[i].position_world.z));
+            hi = glm::max(hi, glm::vec2(tris[i].position_world.x, tris[i].position_world.z));
+        }
+        CHECK(lo == glm::vec2(-r));  // the whole face
+        CHECK(hi == glm::vec2(r));
+    }
+    CHECK(layout.floor_first_vertex != layout.ceiling_first_vertex);
 }
 
 TEST_CASE("Painter's layout: the DK1 scene qualifies, cubes wind outwards, bad scenes fall back to the depth test",

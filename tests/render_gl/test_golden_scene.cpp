@@ -380,6 +380,10 @@ TEST_CASE("Back to front without a depth buffer draws what the depth test draws"
     std::vector<View> views;
     const float eye_h = (*scene)->description().eye_height_m;
     for (double yaw = 0.0; yaw < 360.0; yaw += 45.0) views.push_back({{0.0f, eye_h, 0.0f}, yaw, -15.0});
+    // Looking up (the ceiling is the face left out), and 3 cm from a wall (none left out).
+    for (double yaw = 0.0; yaw < 360.0; yaw += 90.0) views.push_back({{1.0f, eye_h, 2.0f}, yaw, 40.0});
+    const float wall_x = (*description).room_half_size_m - 0.03f;
+    views.push_back({{wall_x, eye_h, 0.0f}, -90.0, 0.0});
     // Close to each cube, looking at it from four sides (other cubes and the cross behind and beside it).
     for (const CubeDescription& cube : (*scene)->description().cubes) {
         for (double around = 0.0; around < 360.0; around += 90.0) {
@@ -393,7 +397,15 @@ TEST_CASE("Back to front without a depth buffer draws what the depth test draws"
     views.push_back({{4.0f, 0.4f, -6.0f}, 150.0, 5.0});  // low, at the height of the floor cubes
     long worst_pixels = 0;
     double worst_mean = 0.0;
+    int left_out[3] = {0, 0, 0};  // none, floor, ceiling
     for (const View& v : views) {
+        const glm::mat4 world_from_view = glm::translate(glm::mat4(1.0f), v.eye) *
+                                          glm::mat4_cast(orientationFromYawPitchRollDeg(v.yaw, v.pitch, 0.0));
+        const int face = (*scene)->faceLeftOut(clip_from_view * glm::inverse(world_from_view), v.eye, near_m);
+        ++left_out[face + 1];
+        if (v.pitch >= 40.0) CHECK(face == 1);
+        if (v.pitch <= -10.0) CHECK(face == 0);
+        if (v.eye.x == wall_x) CHECK(face == -1);
         const auto depth = draw(v.eye, v.yaw, v.pitch, false);
         const auto painter = draw(v.eye, v.yaw, v.pitch, true);
         INFO("eye (" << v.eye.x << ", " << v.eye.y << ", " << v.eye.z << ") yaw " << v.yaw << " pitch " << v.pitch);
@@ -410,7 +422,8 @@ TEST_CASE("Back to front without a depth buffer draws what the depth test draws"
         CHECK(differing <= 40);
         CHECK(d.mean_delta < 0.02);
     }
-    WARN(views.size() << " views: at most " << worst_pixels << " of " << w * h << " pixels differ, mean delta "
-                      << worst_mean);
+    WARN(views.size() << " views (room face left out: none " << left_out[0] << ", floor " << left_out[1]
+                      << ", ceiling " << left_out[2] << "): at most " << worst_pixels << " of " << w * h
+                      << " pixels differ, mean delta " << worst_mean);
     CHECK_FALSE(draw({0.0f, eye_h, 13.0f}, 0.0, 0.0, true));  // outside the room: the caller uses the depth test
 }
