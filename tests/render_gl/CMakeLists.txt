@@ -12,3 +12,13 @@ riftlab_add_tests(render_gl_tests
 target_compile_definitions(render_gl_tests PRIVATE
     RIFTLAB_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     RIFTLAB_GOLDEN_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden_out")
+
+# The render benchmark runs (3 frames), exits 0 and prints the lines scripts read; its figures are not checked here
+# (timings belong to Release benchmark runs, not to tests).
+if(TARGET riftlab-bench)
+    add_test(NAME bench_render_prints_its_figures
+        COMMAND sh -c [=[out="$("$0" render --frames 3)" && printf '%s\n' "$out" &&
+            printf '%s\n' "$out" | grep -Eq '^render_distortion_ms_median=[0-9.]+$' &&
+            printf '%s\n' "$out" | grep -Eq '^render_frame_ms_median=[0-9.]+$']=] $<TARGET_FILE:riftlab-bench>)
+    set_tests_properties(bench_render_prints_its_figures PROPERTIES LABELS "gl" TIMEOUT 120)
+endif()
