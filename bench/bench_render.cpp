@@ -1,14 +1,19 @@
-// riftlab-bench render [--frames N] [--width W --height H]: the DK1 stereo frame headless on OSMesa (llvmpipe, CPU).
+// riftlab-bench render [--frames N] [--width W --height H] [--csv FILE]: the DK1 stereo frame headless on OSMesa
+// (llvmpipe, CPU).
 // Times, as medians over N frames, with glFinish between stages so each stage's work is counted where it happens:
 // the scene per eye, the distortion pass, the whole frame (scene x2 + distortion, one glFinish at the end, as a
 // swap would), and the whole frame with per-scan-line timewarp. llvmpipe's thread count follows LP_NUM_THREADS
-// (default: the number of CPUs).
+// (default: the number of CPUs). --csv FILE also writes every measured frame's stage times, one row per frame with
+// the seconds since the first, so that a long run's medians can be pooled or followed over time.
 #include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -54,6 +59,7 @@ int benchRender(const std::vector<std::string>& args) {
     std::string shader_dir = RIFTLAB_SHADER_DIR;
     std::string scene_path = render::RenderConfig{}.scene_path;
     double render_scale = 1.0;
+    std::string csv_path;
     for (size_t i = 0; i < args.size(); ++i) {
         const auto next = [&](int& v) {
             if (i + 1 >= args.size()) return false;
@@ -66,16 +72,28 @@ int benchRender(const std::vector<std::string>& args) {
         else if (args[i] == "--height") ok = next(height);
         else if (args[i] == "--shader-dir" && i + 1 < args.size()) shader_dir = args[++i];
         else if (args[i] == "--scene" && i + 1 < args.size()) scene_path = args[++i];
+        else if (args[i] == "--csv" && i + 1 < args.size()) csv_path = args[++i];
         else if (args[i] == "--render-scale" && i + 1 < args.size()) {
             render_scale = std::atof(args[++i].c_str());
             ok = render_scale > 0.1 && render_scale <= 4.0;
         } else ok = false;
         if (!ok) {
             std::cerr << "usage: riftlab-bench render [--frames N] [--width W] [--height H] [--render-scale S] "
-                         "[--shader-dir DIR] [--scene FILE]\n";
+                         "[--shader-dir DIR] [--scene FILE] [--csv FILE]\n";
             return 2;
         }
     }
+    std::FILE* csv = nullptr;
+    if (!csv_path.empty()) {
+        csv = std::fopen(csv_path.c_str(), "w");
+        if (!csv) {
+            std::cerr << "riftlab-bench render: cannot write " << csv_path << ": " << std::strerror(errno) << "\n";
+            return 1;
+        }
+        std::fprintf(csv, "frame,t_s,scene_left_ms,scene_right_ms,distortion_ms,distortion_timewarp_ms,frame_ms,"
+                          "frame_timewarp_ms,frame_cpu_ms\n");
+    }
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_file(csv, [](std::FILE* f) { return f ? std::fclose(f) : 0; });
     auto ctx = app::platform::createOsmesaContext(width, height);
     if (!ctx) {
         std::cerr << "riftlab-bench render: " << ctx.error().message << "\n";
@@ -136,6 +154,7 @@ int benchRender(const std::vector<std::string>& args) {
 
     std::vector<double> eye_l, eye_r, dist, dist_tw, frame, frame_tw, frame_cpu;
     const int warmup = 5;
+    Clock::time_point first_frame{};
     for (int k = -warmup; k < frames; ++k) {
         const double vsync = (k + warmup) * timing_params.vsync_period_s;
         const render::FrameTiming timing = render::frameTiming(timing_params, vsync);
@@ -145,7 +164,8 @@ int benchRender(const std::vector<std::string>& args) {
 
         // Stages, each finished on its own.
         glFinish();
-        auto t0 = Clock::now();
+        const Clock::time_point t_frame = Clock::now();
+        auto t0 = t_frame;
         r.renderEye(render::Eye::kLeft, pose[0]);
         glFinish();
         const double l = msSince(t0);
@@ -180,6 +200,11 @@ int benchRender(const std::vector<std::string>& args) {
         glFinish();
         const double ftw = msSince(t0);
         if (k < 0) continue;
+        if (k == 0) first_frame = t_frame;
+        if (csv) {
+            std::fprintf(csv, "%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", k,
+                         std::chrono::duration<double>(t_frame - first_frame).count(), l, rr, d, dtw, f, ftw, fc);
+        }
         eye_l.push_back(l);
         eye_r.push_back(rr);
         dist.push_back(d);
@@ -212,6 +237,14 @@ int benchRender(const std::vector<std::string>& args) {
     std::printf("render_frame_timewarp_ms_median=%.3f\n", m_frame_tw);
     std::printf("render_frame_cpu_ms_median=%.3f\n", median(frame_cpu));
     std::printf("render_frame_ms_median=%.3f\n", m_frame);
+    if (csv) {
+        const bool write_failed = std::ferror(csv) != 0;
+        if (std::fclose(csv_file.release()) != 0 || write_failed) {
+            std::cerr << "riftlab-bench render: writing " << csv_path << " failed\n";
+            return 1;
+        }
+        std::printf("per-frame times: %s (%zu frames)\n", csv_path.c_str(), frame.size());
+    }
     return 0;
 }
 
