@@ -6,15 +6,15 @@
 // (default: the number of CPUs). --csv FILE also writes every measured frame's stage times, one row per frame with
 // the seconds since the first, so that a long run's medians can be pooled or followed over time.
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
-#include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <memory>
+#include <ctime>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -93,6 +93,7 @@ int benchRender(const std::vector<std::string>& args) {
         std::fprintf(csv, "frame,t_s,scene_left_ms,scene_right_ms,distortion_ms,distortion_timewarp_ms,frame_ms,"
                           "frame_timewarp_ms,frame_cpu_ms\n");
     }
+    // Closed on every early return; on success it is closed below, with the write checked.
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_file(csv, [](std::FILE* f) { return f ? std::fclose(f) : 0; });
     auto ctx = app::platform::createOsmesaContext(width, height);
     if (!ctx) {
