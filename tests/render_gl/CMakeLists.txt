@@ -21,12 +21,14 @@ if(TARGET riftlab-bench)
             printf '%s\n' "$out" | grep -Eq '^render_distortion_ms_median=[0-9.]+$' &&
             printf '%s\n' "$out" | grep -Eq '^render_frame_ms_median=[0-9.]+$']=] $<TARGET_FILE:riftlab-bench>)
     set_tests_properties(bench_render_prints_its_figures PROPERTIES LABELS "gl" TIMEOUT 120)
-    # --csv writes one row per measured frame (header + 3 rows of 9 numbers); an unwritable path is an error (exit 1).
+    # --csv writes one row per measured frame (header + 3 rows of 9 numbers); an unwritable path is an error (exit 1,
+    # naming the path).
     add_test(NAME bench_render_writes_per_frame_csv
         COMMAND sh -c [=[f="$1/bench_render_frames.csv" && rm -f "$f" && "$0" render --frames 3 --csv "$f" >/dev/null &&
             head -n 1 "$f" | grep -q '^frame,t_s,scene_left_ms,' &&
             test "$(grep -Ec '^[0-9]+(,[0-9]+[.][0-9]+){8}$' "$f")" = 3 && test "$(wc -l < "$f")" = 4 &&
-            { "$0" render --frames 3 --csv "$1/no/such/dir/x.csv" >/dev/null 2>&1; test $? = 1; }]=]
+            { err="$("$0" render --frames 3 --csv "$1/no/such/dir/x.csv" 2>&1 >/dev/null)"; test $? = 1; } &&
+            printf '%s\n' "$err" | grep -q 'cannot write .*no/such/dir/x.csv']=]
             $<TARGET_FILE:riftlab-bench> ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(bench_render_writes_per_frame_csv PROPERTIES LABELS "gl" TIMEOUT 120)
 endif()
