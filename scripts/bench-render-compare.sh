@@ -5,7 +5,8 @@
 # ("." is the working tree's build/)
 # Builds each commit's riftlab-bench (Release) in a worktree under ${TMPDIR:-/tmp}/riftlab-compare-<sha>, then runs
 # `riftlab-bench render --frames FRAMES [ARGS]` for each in turn, ROUNDS times (or rounds until SECONDS have passed),
-# and prints the medians per run. ARGS (after @, comma-separated) compare settings of one build: `. .@--full-resolution`.
+# and prints the medians per run. ARGS (after @, comma-separated) compare settings of one build:
+# `. .@--full-resolution`.
 # -c DIR: each build whose riftlab-bench has `--csv` writes every run's per-frame times to DIR/<k>-<round>.csv (k: the
 # build's place on the command line, from 1), and at the end the frames of all its runs are pooled: median, p10, p90,
 # the share under the 60 Hz period, the median with timewarp. How docs/render.md measured half hours of frames.
@@ -26,7 +27,10 @@ while getopts "n:t:f:c:" opt; do
 done
 shift $((OPTIND - 1))
 [ "$#" -ge 1 ] || { echo "$usage" >&2; exit 2; }
-if [ -n "$seconds" ] && ! [[ "$seconds" =~ ^[0-9]+$ ]]; then echo "$0: -t needs whole seconds, not '$seconds'" >&2; exit 2; fi
+if [ -n "$seconds" ] && ! [[ "$seconds" =~ ^[0-9]+$ ]]; then
+    echo "$0: -t needs whole seconds, not '$seconds'" >&2
+    exit 2
+fi
 if [ -n "$csv_dir" ]; then
     mkdir -p "$csv_dir" || { echo "$0: cannot create $csv_dir" >&2; exit 2; }
     if compgen -G "$csv_dir/[0-9]*-[0-9]*.csv" >/dev/null; then
@@ -59,7 +63,9 @@ has_csv=()
 for k in "${!benches[@]}"; do
     help="$("${benches[$k]}" render --help 2>&1 || true)"
     has_csv+=("$([ -n "$csv_dir" ] && [[ "$help" == *--csv* ]] && echo 1 || echo 0)")
-    [ -n "$csv_dir" ] && [ "${has_csv[$k]}" = 0 ] && echo "note: $(eval echo "\${$((k + 1))}")'s riftlab-bench has no --csv; its runs are not pooled"
+    if [ -n "$csv_dir" ] && [ "${has_csv[$k]}" = 0 ]; then
+        echo "note: $(eval echo "\${$((k + 1))}")'s riftlab-bench has no --csv; its runs are not pooled"
+    fi
 done
 end_s=$(( $(date +%s) + ${seconds:-0} ))
 for ((i = 0; ; ++i)); do
