@@ -83,18 +83,18 @@ int benchRender(const std::vector<std::string>& args) {
             return 2;
         }
     }
-    std::FILE* csv = nullptr;
+    // Closed on every early return; on success it is closed below, with the write checked.
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_file(nullptr, [](std::FILE* f) { return std::fclose(f); });
     if (!csv_path.empty()) {
-        csv = std::fopen(csv_path.c_str(), "w");
-        if (!csv) {
+        csv_file.reset(std::fopen(csv_path.c_str(), "w"));
+        if (!csv_file) {
             std::cerr << "riftlab-bench render: cannot write " << csv_path << ": " << std::strerror(errno) << "\n";
             return 1;
         }
-        std::fprintf(csv, "frame,t_s,scene_left_ms,scene_right_ms,distortion_ms,distortion_timewarp_ms,frame_ms,"
-                          "frame_timewarp_ms,frame_cpu_ms\n");
+        std::fprintf(csv_file.get(), "frame,t_s,scene_left_ms,scene_right_ms,distortion_ms,distortion_timewarp_ms,"
+                                     "frame_ms,frame_timewarp_ms,frame_cpu_ms\n");
     }
-    // Closed on every early return; on success it is closed below, with the write checked.
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_file(csv, [](std::FILE* f) { return f ? std::fclose(f) : 0; });
+    std::FILE* const csv = csv_file.get();
     auto ctx = app::platform::createOsmesaContext(width, height);
     if (!ctx) {
         std::cerr << "riftlab-bench render: " << ctx.error().message << "\n";

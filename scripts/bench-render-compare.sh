@@ -61,9 +61,11 @@ for item in "$@"; do
 done
 has_csv=()
 for k in "${!benches[@]}"; do
+    has_csv+=(0)
+    [ -n "$csv_dir" ] || continue
     help="$("${benches[$k]}" render --help 2>&1 || true)"
-    has_csv+=("$([ -n "$csv_dir" ] && [[ "$help" == *--csv* ]] && echo 1 || echo 0)")
-    if [ -n "$csv_dir" ] && [ "${has_csv[$k]}" = 0 ]; then
+    [[ "$help" == *--csv* ]] && has_csv[k]=1
+    if [ "${has_csv[$k]}" = 0 ]; then
         echo "note: $(eval echo "\${$((k + 1))}")'s riftlab-bench has no --csv; its runs are not pooled"
     fi
 done
