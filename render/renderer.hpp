@@ -56,6 +56,8 @@ public:
     // Both eye buffers side by side (each eye has its own buffer of half this width).
     // (The picture; each texture has a 1-px black ring around it on top.)
     glm::ivec2 eyeBufferSize() const { return {2 * content_size_.x, content_size_.y}; }
+    // An eye's buffer texture (RGBA, its picture inside the 1-px ring): for a mirror in a context sharing this one's.
+    GLuint eyeTexture(Eye eye) const { return eye_buffer_[static_cast<int>(eye)].color.id(); }
 
     // A whole frame: for each eye asks `poses` for eye_mid_s and draws the scene; then, with timewarp on, asks again
     // for the first and last scan line (or eye_mid_s when not per scan line) and distorts into target_framebuffer,
