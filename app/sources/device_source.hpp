@@ -40,6 +40,7 @@ public:
     bool finished() const override { return false; }
     std::string description() const override;
     SourceStats stats() const override;
+    double ownClockS() const override { return live_ ? device_->nowS() : -1.0; }
 
     // The device's clock, s on the same timeline as t_s (for a live source: compare with the samples' times).
     double nowS() const { return device_->nowS(); }

@@ -30,6 +30,9 @@ public:
     virtual bool finished() const = 0;     // true when a log or simulation has no more samples
     virtual std::string description() const = 0;  // one line for the user: what is being read
     virtual SourceStats stats() const = 0;
+    // The clock the source stamps its samples with, s on their timeline, when that is not the caller's: a live DK1
+    // (or the real-time emulator) counts device time. Then the caller's loop should run on it. Others: -1.
+    virtual double ownClockS() const { return -1.0; }
 };
 
 }  // namespace riftlab::app
