@@ -1,10 +1,12 @@
 // riftlab info: what the DK1 reports (USB strings, serial, ranges, config, keep-alive, display info, factory
-// calibration) and the optics derived from it, after riftlab's open sequence. --source emulator shows the emulator.
+// calibration) and the optics derived from it, after riftlab's open sequence, then the monitors and which one the
+// demo takes for the Rift's panel. --source emulator shows the emulator.
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/platform/window.hpp"
 #include "app/sources/device_source.hpp"
 
 namespace riftlab::app {
@@ -72,6 +74,25 @@ void printInfo(const tracker::hid::DeviceInfo& i, const tracker::hid::DevicePara
     }
 }
 
+// The monitors (GLFW's list) and the one `riftlab demo` would take for the Rift (the same choice as the demo's).
+void printMonitors(const tracker::hid::DeviceInfo& info, const std::string& wanted) {
+    const std::vector<platform::MonitorInfo> monitors = platform::listMonitors();
+    if (monitors.empty()) {
+        std::printf("monitors:           none (%s)\n",
+                    platform::displayAvailable() ? "GLFW lists none" : "no display: DISPLAY is not set");
+        return;
+    }
+    for (std::size_t k = 0; k < monitors.size(); ++k) {
+        const platform::MonitorInfo& m = monitors[k];
+        std::printf("monitor #%zu:         %s, %dx%d at %d,%d, %d Hz, %d x %d mm%s\n", k, m.name.c_str(), m.width_px,
+                    m.height_px, m.x, m.y, m.refresh_hz, m.width_mm, m.height_mm, m.primary ? ", primary" : "");
+    }
+    const DisplayOpticsChoice d = displayOpticsFromReport(info);
+    auto choice = platform::chooseHmdMonitor(monitors, d.optics.h_resolution_px, d.optics.v_resolution_px,
+                                             d.optics.h_screen_size_m * 1e3, d.optics.v_screen_size_m * 1e3, wanted);
+    std::printf("%s\n", choice ? choice->line.c_str() : choice.error().message.c_str());
+}
+
 }  // namespace
 
 void addInfoCommand(CLI::App& app, CommandContext& ctx) {
@@ -82,7 +103,9 @@ void addInfoCommand(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--source", *source, "device (a DK1 over hidapi) or emulator")->check(CLI::IsMember({"device", "emulator"}));
     sub->add_option("--rate", *rate, "report rate asked for in the open sequence, Hz (1000 or 500)")
         ->check(CLI::IsMember({1000, 500}));
-    sub->callback([&ctx, source, rate] {
+    auto hmd_monitor = std::make_shared<std::string>();
+    sub->add_option("--hmd-monitor", *hmd_monitor, "Say which monitor this name or index is (as riftlab demo does)");
+    sub->callback([&ctx, source, rate, hmd_monitor] {
         if (ctx.parse_only) return;
         tracker::hid::DeviceParams p;
         p.report_rate_hz = *rate;
@@ -95,6 +118,7 @@ void addInfoCommand(CLI::App& app, CommandContext& ctx) {
             return;
         }
         printInfo((*s)->device().info(), p);
+        printMonitors((*s)->device().info(), *hmd_monitor);
     });
 }
 

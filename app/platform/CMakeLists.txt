@@ -3,7 +3,7 @@
 pkg_check_modules(RIFTLAB_PLATFORM_OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(RIFTLAB_PLATFORM_IMGUI REQUIRED IMPORTED_TARGET imgui)
 
-add_library(riftlab_platform STATIC osmesa_context.cpp glfw_window.cpp imgui_gl_backend.cpp overlay_demo.cpp)
+add_library(riftlab_platform STATIC osmesa_context.cpp window.cpp imgui_gl_backend.cpp overlay_demo.cpp)
 target_include_directories(riftlab_platform PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riftlab_platform PUBLIC riftlab_render PkgConfig::RIFTLAB_PLATFORM_IMGUI
                       PRIVATE PkgConfig::RIFTLAB_PLATFORM_OSMESA riftlab_warnings)

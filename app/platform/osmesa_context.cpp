@@ -18,9 +18,7 @@ public:
     OsmesaContext(const OsmesaContext&) = delete;
     OsmesaContext& operator=(const OsmesaContext&) = delete;
 
-    bool makeCurrent() {
-        return OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_) == GL_TRUE;
-    }
+    bool bind() { return OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_) == GL_TRUE; }
     void setInfo(const render::GlInfo& info) { gl_info_ = info; }
     bool headless() const override { return true; }
     int width() const override { return width_; }
@@ -53,7 +51,7 @@ Expected<std::unique_ptr<GlContext>> createOsmesaContext(int width, int height) 
                          "installed? see scripts/setup.sh)");
     }
     auto context = std::make_unique<OsmesaContext>(ctx, width, height);
-    if (!context->makeCurrent()) return makeError(ErrorCode::kUnsupported, "OSMesaMakeCurrent failed");
+    if (!context->bind()) return makeError(ErrorCode::kUnsupported, "OSMesaMakeCurrent failed");
     auto info = render::loadGl(reinterpret_cast<render::GlGetProcAddress>(&OSMesaGetProcAddress));
     if (!info) return info.error();
     context->setInfo(*info);

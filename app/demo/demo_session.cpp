@@ -1,0 +1,503 @@
+#include "app/demo/demo_session.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <thread>
+
+#include "app/commands.hpp"
+#include "app/config.hpp"
+#include "app/demo/demo_display.hpp"
+#include "app/demo/frame_log.hpp"
+#include "app/demo/replay_setup.hpp"
+#include "app/demo_output.hpp"
+#include "app/interrupt.hpp"
+#include "app/plot/png_plot.hpp"
+#include "app/pose_bridge.hpp"
+#include "app/progress.hpp"
+#include "app/sources/device_source.hpp"
+#include "app/sources/source_factory.hpp"
+#include "app/ui/replay_panel.hpp"
+#include "app/ui/tuning_ui.hpp"
+#include "render/frame_timing.hpp"
+#include "render/gl.hpp"
+#include "render/image.hpp"
+#include "render/renderer.hpp"
+#include "tracker/tracker.hpp"
+#include "tracker/units.hpp"
+
+namespace riftlab::app::demo {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kWarmupS = 0.1;  // the filter sees this much data before the first frame
+
+// optics: the display the source reports (displayOpticsFor: a DK1's report 9, else the DK1 defaults).
+render::StereoParams stereoParams(const AppConfig& c, const render::DisplayOptics& optics) {
+    render::StereoParams p = c.stereo;
+    p.ipd_m = c.neck.ipd_m;  // one IPD for the eye positions and the renderer
+    p.optics = optics;
+    return p;
+}
+
+// An error that exits 1 whatever its code (kInvalidArgument from open() means exit 2).
+Error failure(const Error& e, const std::string& prefix = "") {
+    return Error{e.code == ErrorCode::kInvalidArgument ? ErrorCode::kIo : e.code, prefix + e.message};
+}
+
+struct LoadedConfig {
+    AppConfig config;
+    std::string path;
+};
+
+Expected<LoadedConfig> loadDemoConfig(const DemoOptions& o) {
+    const bool explicit_config = !o.config_path.empty();
+    LoadedConfig c;
+    c.path = explicit_config ? o.config_path : defaultConfigPath();
+    Expected<AppConfig> loaded = loadConfig(c.path, !explicit_config || o.save_config);
+    if (!loaded) return makeError(ErrorCode::kInvalidArgument, loaded.error().message);
+    c.config = *loaded;
+    if (auto ok = applySettings(c.config, o.sets); !ok) {  // per key, then the checks across keys
+        return makeError(ErrorCode::kInvalidArgument, "--set: " + ok.error().message);
+    }
+    return c;
+}
+
+// --print-config / --save-config: the configuration only, no demo.
+int configOnly(const DemoOptions& o) {
+    auto c = loadDemoConfig(o);
+    if (!c) {
+        std::cerr << "riftlab demo: " << c.error().message << "\n";
+        return kExitUsage;
+    }
+    if (o.print_config) {
+        std::cout << formatConfigTable(c->config, o.print_format == "markdown");
+        return kExitOk;
+    }
+    if (auto ok = saveConfig(c->path, c->config); !ok) {
+        std::cerr << "riftlab demo: " << ok.error().message << "\n";
+        return kExitFailure;
+    }
+    std::cout << "saved the configuration to " << c->path << "\n";
+    return kExitOk;
+}
+
+}  // namespace
+
+struct DemoSession::State {
+    DemoOptions o;
+    AppConfig config;
+    std::string config_path;
+    OpenedSource opened;
+    DisplayOpticsChoice optics;
+    std::unique_ptr<DemoDisplay> display;  // before everything drawn with it: destroyed last
+    bool headless = false;
+    long frames = 0;
+    std::unique_ptr<render::StereoRenderer> renderer;
+    std::unique_ptr<ui::TuningUi> tuning;
+    ui::ReplayPanel replay;
+    bool ui_visible = true;
+    bool hud_visible = false;
+    std::optional<tracker::Tracker> tracker;
+    glm::vec3 rest{0.0f};
+    std::vector<tracker::ImuSample> buffer;
+    FrameLog log;
+    // Applied since the last frame: the filter's tilt + yaw corrections, the display's corrections (deg) and the
+    // integral of the display's bound (deg), over frame_dt_s of samples.
+    double filter_correction_deg = 0.0, display_correction_deg = 0.0, display_bound_deg = 0.0, frame_dt_s = 0.0;
+    double period_s = 1.0 / 60.0;
+    Clock::time_point wall0;
+    std::unique_ptr<Progress> progress;
+    std::int64_t last_packets = 0;
+    double last_packet_t = kWarmupS;
+    double packet_rate_hz = std::numeric_limits<double>::quiet_NaN();
+    long k = 0;
+    std::string error;
+    long ui_toggles = 0, hud_toggles = 0, recentres = 0, pause_keys = 0;
+
+    SampleSource& source() { return *opened.source; }
+    // A live DK1 (or the real-time emulator) stamps samples with its own clock: then it is the loop's clock.
+    double wallS() const {
+        const double own = opened.source->ownClockS();
+        if (own >= 0.0) return own - kWarmupS;
+        return std::chrono::duration<double>(Clock::now() - wall0).count();
+    }
+    void drain(double now_s);
+    Expected<void> openSource();
+    Expected<void> openOutput();
+    Expected<void> openRenderer();
+    FrameRow renderHmd(double now_s);
+    void telemetry(const FrameRow& row, double now_s);
+    ui::UiActions drawUi();
+    void handleKeys(ui::UiActions& actions);
+    void applyActions(const ui::UiActions& actions);
+    Expected<void> writeScreenshots(bool desktop);
+};
+
+void DemoSession::State::drain(double now_s) {
+    buffer.clear();
+    source().read(now_s, buffer);
+    for (const auto& s : buffer) {
+        tracker->addSample(s);
+        if (s.mag_valid) tuning->addMagSample(s.mag_imu);
+        const auto& fd = tracker->fusion().diagnostics();
+        filter_correction_deg += (std::abs(fd.tilt_correction_rad) + std::abs(fd.yaw_correction_rad)) * kRadToDeg;
+        display_correction_deg += tracker->display().lastCorrectionRad() * kRadToDeg;
+        display_bound_deg += tracker->display().lastBoundRadS() * fd.dt_s * kRadToDeg;
+        frame_dt_s += fd.dt_s;
+    }
+    log.resolve(*tracker);
+}
+
+Expected<void> DemoSession::State::openSource() {
+    Expected<SourceSpec> spec = parseSourceSpec(o.replay.empty() ? o.source : "replay:" + o.replay);
+    if (!spec) return makeError(ErrorCode::kInvalidArgument, spec.error().message);
+    SourceOptions source_options;
+    source_options.default_scenario = config.app.sim_scenario;
+    source_options.seed = o.seed;
+    source_options.sim_seconds = o.seconds;
+    source_options.realtime = !(o.headless || !platform::displayAvailable());
+    Expected<OpenedSource> s = app::openSource(*spec, source_options);
+    if (!s) return s.error();  // kInvalidArgument: e.g. no such scenario (exit 2)
+    opened = std::move(*s);
+    std::cout << opened.first_line << "\n";
+    optics = displayOpticsFor(source());
+    std::cout << optics.line << "\n";
+    return {};
+}
+
+Expected<void> DemoSession::State::openOutput() {
+    DisplayOptions d;
+    d.headless = o.headless;
+    d.window_width_px = config.app.window_width_px;
+    d.window_height_px = config.app.window_height_px;
+    d.fullscreen_on_rift = config.app.fullscreen_on_rift;
+    d.hmd_monitor = o.hmd_monitor;
+    d.panel_width_px = optics.optics.h_resolution_px;
+    d.panel_height_px = optics.optics.v_resolution_px;
+    d.panel_width_mm = optics.optics.h_screen_size_m * 1e3;
+    d.panel_height_mm = optics.optics.v_screen_size_m * 1e3;
+    d.desktop_fps = o.desktop_fps;
+    d.two_windows = !o.one_window;
+    auto opened_display = DemoDisplay::open(d);
+    if (!opened_display) return opened_display.error();
+    display = std::move(*opened_display);
+    headless = display->headless();
+    frames = o.frames >= 0 ? o.frames : (headless ? config.app.headless_frames : 0);
+    if (headless && frames == 0) {
+        return makeError(ErrorCode::kInvalidArgument,
+                         "--frames 0 means until the window is closed; a headless run needs a count of frames (1 or "
+                         "more)");
+    }
+    std::vector<std::string> lines = display->lines();
+    if (headless) {
+        auto prepared = prepareDemoOutDir(o.out);  // a reused folder: the earlier run's frames go first
+        if (!prepared) return failure(prepared.error());
+        if (*prepared > 0) std::cout << "removed " << *prepared << " frames of an earlier run from " << o.out << "/\n";
+        lines.back() += ", " + std::to_string(frames) + " frames to " + o.out + "/";
+    }
+    for (const std::string& line : lines) std::cout << line << "\n";
+    return {};
+}
+
+Expected<void> DemoSession::State::openRenderer() {
+    display->beginHmd();
+    render::RenderConfig render_config;
+    render_config.output_width_px = display->hmdWidth();
+    render_config.output_height_px = display->hmdHeight();
+    auto r = render::StereoRenderer::create(render_config, stereoParams(config, optics.optics));
+    if (!r) return failure(r.error());
+    renderer = std::move(*r);
+    rest = glm::vec3(0.0f, renderer->scene().description().eye_height_m, 0.0f);
+    return {};
+}
+
+Expected<std::unique_ptr<DemoSession>> DemoSession::open(const DemoOptions& options) {
+    auto s = std::make_unique<State>();
+    s->o = options;
+    auto c = loadDemoConfig(options);
+    if (!c) return c.error();
+    s->config = c->config;
+    s->config_path = c->path;
+    if (auto ok = s->openSource(); !ok) return ok.error();
+    if (auto ok = s->openOutput(); !ok) return ok.error();
+    if (auto ok = s->openRenderer(); !ok) return ok.error();
+    s->tuning = std::make_unique<ui::TuningUi>(s->config, s->config_path);
+    s->tuning->status().source = s->opened.first_line;
+    s->ui_visible = s->config.app.ui_visible && !options.no_ui;
+    if (!options.replay.empty()) {
+        if (auto ok = loadReplay(s->replay, options.replay, s->config, options.replay_bench); !ok) {
+            return failure(ok.error(), "--replay: ");
+        }
+        s->tuning->setReplayPanel(&s->replay);
+    }
+    s->tracker.emplace(trackerParams(s->config));
+    s->period_s = 1.0 / s->config.app.frame_rate_hz;
+    s->drain(kWarmupS);
+    s->wall0 = Clock::now();
+    ProgressOptions progress_options;
+    progress_options.quiet = options.quiet || !s->headless;
+    progress_options.unit = "frames";
+    s->progress = std::make_unique<Progress>("demo", s->frames, progress_options);
+    installInterruptHandlers();  // SIGINT / SIGTERM: finish this frame, write the CSV and the summary, 130 / 143
+    return std::unique_ptr<DemoSession>(new DemoSession(std::move(s)));
+}
+
+DemoSession::DemoSession(std::unique_ptr<State> state) : s_(std::move(state)) {}
+
+DemoSession::~DemoSession() {
+    if (s_ && s_->display) s_->display->beginHmd();  // the renderer's objects are the HMD context's
+}
+
+const std::string& DemoSession::error() const { return s_->error; }
+
+// The scene for the newest samples, distorted into the HMD view; the row of the CSV it gives.
+FrameRow DemoSession::State::renderHmd(double now_s) {
+    const double newest = tracker->diagnostics().newest_t_s;
+    const render::FrameTimingParams& timing_params = config.timing;
+    const render::FrameTiming timing = render::frameTiming(timing_params, render::nextVsync(timing_params, now_s));
+    FrameRow row;
+    row.frame = k;
+    row.t_s = now_s;
+    row.newest_sample_t_s = newest;
+    row.shown = tracker->predict(newest).world_from_head;  // the display orientation of the newest sample
+    bool first_query = true;
+    const render::PoseProvider poses = [&](double display_t_s) {
+        const double target =
+            config.horizon.mode == HorizonMode::kFixed ? newest + config.horizon.fixed_ms * 1e-3 : display_t_s;
+        tracker::HeadPose head = tracker->headPose(target);
+        if (replay.loaded() && tuning->config().app.ui_visible && replay.scrubS() > 0.0) {
+            head.orientation.world_from_head = replay.scrubOrientation();  // scrubbing: show the log's pose
+        }
+        render::HeadPose p = toRenderPose(head, rest);
+        p.query_t_s = headless ? now_s : kWarmupS + wallS();
+        p.newest_sample_t_s = tracker->diagnostics().newest_t_s;
+        if (first_query) {  // the left eye's scene pose: the one the CSV follows
+            first_query = false;
+            row.target_t_s = target;
+            row.sample_age_ms = (p.query_t_s - p.newest_sample_t_s) * 1e3;
+            row.horizon_ms = (target - p.newest_sample_t_s) * 1e3;
+            row.horizon_used_ms = head.orientation.horizon_used_s * 1e3;
+            row.speed_deg_s = head.orientation.omega_head.norm() * kRadToDeg;
+            row.predicted = head.orientation.world_from_head;
+        }
+        return p;
+    };
+    display->beginHmd();
+    if (auto ok = renderer->setOutputSize(display->hmdWidth(), display->hmdHeight()); !ok) {
+        error = ok.error().message;
+        return row;
+    }
+    const render::FrameReport report = renderer->renderFrame(poses, timing, display->hmdFramebuffer(), [&] {
+        if (!headless) drain(kWarmupS + wallS());  // timewarp sees the newest samples
+    });
+    row.timewarp = report.timewarp_applied;
+    return row;
+}
+
+// The plots' samples and the status line.
+void DemoSession::State::telemetry(const FrameRow& row, double now_s) {
+    const SourceStats st = source().stats();
+    if (now_s - last_packet_t >= 0.25) {
+        packet_rate_hz = static_cast<double>(st.packets - last_packets) / (now_s - last_packet_t);
+        last_packets = st.packets;
+        last_packet_t = now_s;
+    }
+    ui::LiveSample live;
+    live.t_s = now_s;
+    live.angular_speed_deg_s = row.speed_deg_s;
+    live.prediction_error_deg = log.lastErrorDeg();
+    live.sample_age_ms = row.sample_age_ms;
+    live.horizon_ms = row.horizon_ms;
+    live.packet_rate_hz = packet_rate_hz;
+    live.lost_samples = static_cast<double>(st.lost_samples);
+    if (frame_dt_s > 0.0) {
+        live.display_correction_deg_s = display_correction_deg / frame_dt_s;
+        live.display_bound_deg_s = display_bound_deg / frame_dt_s;
+        live.filter_correction_deg_s = filter_correction_deg / frame_dt_s;
+    }
+    filter_correction_deg = display_correction_deg = display_bound_deg = frame_dt_s = 0.0;
+    tuning->addLive(live);
+    tuning->status().frame = k;
+    tuning->status().fps = headless ? config.app.frame_rate_hz : (k > 0 ? static_cast<double>(k) / wallS() : 0.0);
+}
+
+// The tuning UI: over the HMD view with one window, over the eyes' mirror in the desktop window with two.
+ui::UiActions DemoSession::State::drawUi() {
+    ui::UiActions actions;
+    display->beginUi(static_cast<float>(period_s));
+    display->mirror(renderer->eyeTexture(render::Eye::kLeft), renderer->eyeTexture(render::Eye::kRight),
+                    renderer->eyeBufferSize().x / 2, renderer->eyeBufferSize().y);
+    if (ui_visible) actions = tuning->draw(display->uiWidth(), display->uiHeight());
+    display->endUi();
+    return actions;
+}
+
+// Every key pressed since the last frame acts (the windows queue them): F1 the UI, H the HUD, R recentres, space
+// pauses a replay, Esc quits. R is left to a text field that has the keyboard.
+void DemoSession::State::handleKeys(ui::UiActions& actions) {
+    std::vector<platform::KeyEvent> keys;
+    display->takeKeys(keys);
+    for (const platform::KeyEvent& e : keys) {
+        switch (e.key) {
+            case platform::Key::kF1:
+                ui_visible = !ui_visible;
+                ++ui_toggles;
+                break;
+            case platform::Key::kH:
+                hud_visible = !hud_visible;
+                ++hud_toggles;
+                break;
+            case platform::Key::kR:
+                if (!ImGui::GetIO().WantCaptureKeyboard) actions.recenter = true, ++recentres;
+                break;
+            case platform::Key::kSpace:
+                ++pause_keys;
+                break;
+            case platform::Key::kEscape:
+                actions.quit = true;
+                break;
+        }
+    }
+}
+
+void DemoSession::State::applyActions(const ui::UiActions& actions) {
+    if (actions.recenter) {
+        tracker->recenter();
+        log.dropPending();
+        tuning->status().message = "recentred";
+    }
+    if (actions.config_changed) {
+        config = tuning->config();
+        if (auto ok = tracker->setParams(trackerParams(config)); !ok) tuning->status().message = ok.error().message;
+        display->beginHmd();
+        if (auto ok = renderer->setParams(stereoParams(config, optics.optics)); !ok) {
+            tuning->status().message = ok.error().message;
+        }
+    }
+    if (actions.save_config) {
+        auto ok = saveConfig(tuning->configPath(), tuning->config());
+        tuning->status().message = ok ? "saved " + tuning->configPath() : ok.error().message;
+    }
+}
+
+Expected<void> DemoSession::State::writeScreenshots(bool desktop) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.screenshot_dir, ec);
+    const std::string dir = o.screenshot_dir;
+    const render::Image img = desktop ? display->readDesktop() : display->readHmd();
+    const std::string path = (std::filesystem::path(dir) / (desktop ? "desktop.png" : "hmd.png")).string();
+    if (auto ok = plot::writePngFile(path, img.width, img.height, img.rgb.data()); !ok) return ok;
+    std::cout << "wrote " << path << " (" << img.width << "x" << img.height << ")\n";
+    return {};
+}
+
+StepResult DemoSession::step() {
+    State& s = *s_;
+    if (s.frames > 0 && s.k >= s.frames) return StepResult::kDone;
+    if (interruptSignal()) return StepResult::kDone;
+    const auto frame_start = Clock::now();
+    // Headless: a simulated clock, one frame period per frame (deterministic: the same run gives the same CSV).
+    // Window: the wall clock since start.
+    const double now_s = s.headless ? kWarmupS + static_cast<double>(s.k) * s.period_s : kWarmupS + s.wallS();
+    if (!s.headless && !s.display->poll()) return StepResult::kDone;
+    s.drain(now_s);
+    const FrameRow row = s.renderHmd(now_s);
+    if (!s.error.empty()) return StepResult::kFailed;
+    s.log.add(row);
+    s.telemetry(row, now_s);
+    const bool last = s.frames > 0 && s.k + 1 == s.frames;
+    const bool shots = last && !s.o.screenshot_dir.empty();
+    const bool two = s.display->twoWindows();
+    if (two) {  // the HMD view first: the desktop window never delays its swap
+        if (shots) (void)s.writeScreenshots(false);
+        s.display->presentHmd();
+    }
+    ui::UiActions actions;
+    if (s.display->uiDue(now_s, shots)) {
+        actions = s.drawUi();
+        if (shots) (void)s.writeScreenshots(two);
+        s.display->presentDesktop();
+    }
+    s.handleKeys(actions);
+    s.applyActions(actions);
+    if (!two) s.display->presentHmd();
+    if (!s.headless && s.k == 0) std::cout << "window: first frame shown" << std::endl;
+    if (s.headless && s.o.png_every > 0 && s.k % s.o.png_every == 0) {
+        const render::Image img = s.display->readHmd();
+        if (auto ok = plot::writePngFile(framePngPath(s.o.out, s.k), img.width, img.height, img.rgb.data()); !ok) {
+            s.error = ok.error().message;
+            return StepResult::kFailed;
+        }
+    }
+    s.progress->set(s.k + 1);
+    ++s.k;
+    if (s.o.min_frame_ms > 0.0)
+        std::this_thread::sleep_until(frame_start + std::chrono::duration<double, std::milli>(s.o.min_frame_ms));
+    if (actions.quit) return StepResult::kDone;
+    if (s.source().finished() && s.headless) return StepResult::kDone;
+    return StepResult::kContinue;
+}
+
+int DemoSession::finish() {
+    State& s = *s_;
+    s.progress->finish();
+    const FrameLog::Summary sum = s.log.summary();
+    // The CSV goes to the output folder in a window too (frames are only written headless).
+    const std::string csv_path = (std::filesystem::path(s.o.out) / "frames.csv").string();
+    std::error_code ec;
+    std::filesystem::create_directories(s.o.out, ec);
+    if (auto ok = writeFrameCsv(csv_path, s.log.rows()); !ok) {
+        std::cerr << "riftlab demo: " << ok.error().message << "\n";
+        return kExitFailure;
+    }
+    std::printf(
+        "frames=%ld predictor=%s horizon=%s error_mean_deg=%.4f error_worst_deg=%.4f (%ld frames compared) "
+        "sample_age_ms_max=%.2f\n",
+        s.k, tracker::predictorName(s.config.prediction.kind),
+        s.config.horizon.mode == HorizonMode::kFixed ? "fixed" : "photons", sum.mean_deg, sum.worst_deg, sum.compared,
+        sum.sample_age_ms_max);
+    if (!s.headless) {
+        std::printf("keys: ui_toggles=%ld hud_toggles=%ld recentres=%ld pause_keys=%ld\n", s.ui_toggles, s.hud_toggles,
+                    s.recentres, s.pause_keys);
+    }
+    if (s.headless && s.o.png_every > 0) {
+        std::cout << "wrote " << s.o.out << "/frame_*.png (every " << s.o.png_every << " frame(s)) and " << csv_path
+                  << "\n";
+    } else {
+        std::cout << "wrote " << csv_path << "\n";
+    }
+    if (interruptSignal()) {
+        std::cerr << "riftlab demo: interrupted by " << interruptSignalName() << " after " << s.k
+                  << " frames: kept frames.csv and the summary of those frames" << (s.headless ? " and their PNGs" : "")
+                  << " in " << s.o.out << "/\n";
+        return interruptExitCode();
+    }
+    return kExitOk;
+}
+
+int runDemo(const DemoOptions& options) {
+    if (options.print_config || options.save_config) return configOnly(options);
+    auto session = DemoSession::open(options);
+    if (!session) {
+        std::cerr << "riftlab demo: " << session.error().message << "\n";
+        return session.error().code == ErrorCode::kInvalidArgument ? kExitUsage : kExitFailure;
+    }
+    StepResult r = StepResult::kContinue;
+    while (r == StepResult::kContinue) r = (*session)->step();
+    if (r == StepResult::kFailed) {  // no CSV and no summary: the run did not finish
+        std::cerr << "riftlab demo: " << (*session)->error() << "\n";
+        return kExitFailure;
+    }
+    return (*session)->finish();
+}
+
+}  // namespace riftlab::app::demo

@@ -1,0 +1,66 @@
+// `riftlab demo` as an object: open(options) builds the configuration, the sample source, the display (headless,
+// one window or two: app/demo/demo_display.hpp), the renderer, the tracker and the tuning UI; step() runs one frame
+// (samples in, pose, render, UI, keys and actions, PNG); finish() writes frames.csv and prints the summary. runDemo
+// is the whole command: --print-config / --save-config, then open, step until done, finish.
+// Times in s on the source's timeline (the source starts at 0).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tracker/expected.hpp"
+
+namespace riftlab::app::demo {
+
+struct DemoOptions {
+    std::string source = "auto";
+    bool headless = false;
+    int frames = -1;          // -1: app.headless_frames headless, until closed in a window
+    std::string out;          // empty: a new riftlab-demo/<date>-<time>/ here (defaultDemoOutDir)
+    std::string config_path;  // empty: the default path
+    std::vector<std::string> sets;
+    bool print_config = false;
+    std::string print_format = "text";
+    bool save_config = false;
+    bool no_ui = false;
+    std::string replay;
+    int replay_bench = 0;
+    int png_every = 1;
+    std::uint64_t seed = 1;
+    double seconds = 600.0;
+    bool quiet = false;
+    std::string hmd_monitor;     // --hmd-monitor NAME|INDEX
+    bool one_window = false;     // --one-window: no desktop window even with the Rift's monitor there
+    double desktop_fps = 30.0;   // the desktop window's redraw cap, Hz
+    std::string screenshot_dir;  // after the last frame: hmd.png (and desktop.png with two windows)
+    double min_frame_ms = 0.0;   // diagnostic: each frame takes at least this long (the loop sleeps)
+};
+
+// What step() did.
+enum class StepResult { kContinue, kDone, kFailed };
+
+class DemoSession {
+public:
+    // Errors: kInvalidArgument for what the user can fix on the command line (exit 2), others exit 1.
+    static Expected<std::unique_ptr<DemoSession>> open(const DemoOptions& options);
+    ~DemoSession();
+    DemoSession(const DemoSession&) = delete;
+    DemoSession& operator=(const DemoSession&) = delete;
+
+    StepResult step();
+    // Writes frames.csv, prints the summary; returns the exit code (interrupted: 130 / 143).
+    int finish();
+    const std::string& error() const;
+
+    struct State;
+
+private:
+    explicit DemoSession(std::unique_ptr<State> state);
+    std::unique_ptr<State> s_;
+};
+
+int runDemo(const DemoOptions& options);
+
+}  // namespace riftlab::app::demo

@@ -1,0 +1,257 @@
+// Windowed GL through GLFW 3.3 (X11/GLX). GLFW 3.3 has no null platform, so headless runs use OSMesa instead.
+// GLFW is initialised while a window exists (or for listMonitors) and terminated with the last window.
+#include "app/platform/window.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "app/platform/imgui_gl_backend.hpp"
+
+#ifdef RIFTLAB_HAVE_GLFW
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#endif
+
+namespace riftlab::app::platform {
+
+void GlContext::uiNewFrame(float delta_s) {
+    headlessNewFrame(static_cast<float>(width()), static_cast<float>(height()), delta_s);
+}
+
+bool displayAvailable() {
+    const char* x = std::getenv("DISPLAY");
+    const char* w = std::getenv("WAYLAND_DISPLAY");
+    return (x && *x) || (w && *w);
+}
+
+namespace {
+
+bool sizeClose(double monitor_mm, double panel_mm) {
+    return monitor_mm <= 0.0 || panel_mm <= 0.0 || std::abs(monitor_mm - panel_mm) <= 0.1 * panel_mm;
+}
+
+std::string describe(const MonitorInfo& m, int index) {
+    return "#" + std::to_string(index) + " " + m.name + " (" + std::to_string(m.width_px) + "x" +
+           std::to_string(m.height_px) + " at " + std::to_string(m.x) + "," + std::to_string(m.y) + ")";
+}
+
+}  // namespace
+
+Expected<HmdMonitorChoice> chooseHmdMonitor(const std::vector<MonitorInfo>& monitors, int width_px, int height_px,
+                                            double panel_w_mm, double panel_h_mm, const std::string& wanted) {
+    HmdMonitorChoice c;
+    if (!wanted.empty()) {
+        char* end = nullptr;
+        const long i = std::strtol(wanted.c_str(), &end, 10);
+        const bool numeric = end != wanted.c_str() && *end == '\0';
+        for (std::size_t k = 0; k < monitors.size(); ++k) {
+            if ((numeric && static_cast<long>(k) == i) || monitors[k].name == wanted) {
+                c.index = static_cast<int>(k);
+                c.line = "hmd monitor: " + describe(monitors[k], c.index) + " (--hmd-monitor " + wanted + ")";
+                return c;
+            }
+        }
+        std::string names;
+        for (std::size_t k = 0; k < monitors.size(); ++k) names += (k ? ", " : "") + describe(monitors[k], int(k));
+        return makeError(ErrorCode::kInvalidArgument, "--hmd-monitor " + wanted + ": no such monitor (there are " +
+                                                          (names.empty() ? std::string("none") : names) + ")");
+    }
+    int by_size = -1, by_mode = -1;
+    for (std::size_t k = 0; k < monitors.size(); ++k) {
+        const MonitorInfo& m = monitors[k];
+        if (m.primary && monitors.size() > 1) continue;
+        if (m.width_px != width_px || m.height_px != height_px) continue;
+        if (by_mode < 0) by_mode = static_cast<int>(k);
+        if (by_size < 0 && sizeClose(m.width_mm, panel_w_mm) && sizeClose(m.height_mm, panel_h_mm)) {
+            by_size = static_cast<int>(k);
+        }
+    }
+    c.index = by_size >= 0 ? by_size : by_mode;
+    const std::string panel = std::to_string(width_px) + "x" + std::to_string(height_px);
+    if (c.index < 0) {
+        c.line = "hmd monitor: none (no monitor besides the primary runs the panel's " + panel + ")";
+    } else {
+        c.line = "hmd monitor: " + describe(monitors[c.index], c.index) + ", the panel's " + panel +
+                 (by_size >= 0 ? "" : " (its reported size differs from the panel's)");
+    }
+    return c;
+}
+
+#ifdef RIFTLAB_HAVE_GLFW
+namespace {
+
+std::string g_last_glfw_error;
+int g_glfw_users = 0;  // windows alive (plus a listMonitors call in progress)
+
+void onGlfwError(int code, const char* description) {
+    g_last_glfw_error = "GLFW error " + std::to_string(code) + ": " + (description ? description : "?");
+}
+
+bool acquireGlfw() {
+    if (g_glfw_users == 0) {
+        glfwSetErrorCallback(onGlfwError);
+        if (glfwInit() != GLFW_TRUE) return false;
+    }
+    ++g_glfw_users;
+    return true;
+}
+
+void releaseGlfw() {
+    if (--g_glfw_users == 0) glfwTerminate();
+}
+
+class GlfwWindow final : public GlContext {
+public:
+    explicit GlfwWindow(GLFWwindow* window) : window_(window) {
+        glfwSetWindowUserPointer(window_, this);
+        glfwSetKeyCallback(window_, onKey);  // before ImGui's, which chains to it
+    }
+    ~GlfwWindow() override {
+        glfwDestroyWindow(window_);
+        releaseGlfw();
+    }
+    GlfwWindow(const GlfwWindow&) = delete;
+    GlfwWindow& operator=(const GlfwWindow&) = delete;
+    void setInfo(const render::GlInfo& info) { gl_info_ = info; }
+    bool headless() const override { return false; }
+    int width() const override { return framebufferSize().first; }
+    int height() const override { return framebufferSize().second; }
+    void present() override { glfwSwapBuffers(window_); }
+    bool poll() override {
+        glfwPollEvents();
+        return glfwWindowShouldClose(window_) == 0;
+    }
+    void makeCurrent() override {
+        if (glfwGetCurrentContext() != window_) glfwMakeContextCurrent(window_);
+    }
+    void setSwapInterval(int interval) override {
+        makeCurrent();
+        glfwSwapInterval(interval);
+    }
+    void takeKeyEvents(std::vector<KeyEvent>& out) override {
+        out.insert(out.end(), keys_.begin(), keys_.end());
+        keys_.clear();
+    }
+    bool initUi() override { return ui_ = ImGui_ImplGlfw_InitForOpenGL(window_, true); }
+    void uiNewFrame(float) override { ImGui_ImplGlfw_NewFrame(); }
+    void shutdownUi() override {
+        if (ui_) ImGui_ImplGlfw_Shutdown();
+        ui_ = false;
+    }
+    GLFWwindow* window() const { return window_; }
+
+private:
+    std::pair<int, int> framebufferSize() const {
+        int w = 0, h = 0;
+        glfwGetFramebufferSize(window_, &w, &h);
+        return {w, h};
+    }
+    static void onKey(GLFWwindow* w, int key, int, int action, int) {
+        if (action != GLFW_PRESS) return;
+        auto* self = static_cast<GlfwWindow*>(glfwGetWindowUserPointer(w));
+        switch (key) {
+            case GLFW_KEY_F1:
+                self->keys_.push_back({Key::kF1});
+                break;
+            case GLFW_KEY_H:
+                self->keys_.push_back({Key::kH});
+                break;
+            case GLFW_KEY_R:
+                self->keys_.push_back({Key::kR});
+                break;
+            case GLFW_KEY_ESCAPE:
+                self->keys_.push_back({Key::kEscape});
+                break;
+            case GLFW_KEY_SPACE:
+                self->keys_.push_back({Key::kSpace});
+                break;
+            default:
+                break;
+        }
+    }
+
+    GLFWwindow* window_;
+    std::vector<KeyEvent> keys_;
+    bool ui_ = false;
+};
+
+}  // namespace
+
+std::vector<MonitorInfo> listMonitors() {
+    std::vector<MonitorInfo> out;
+    if (!displayAvailable() || !acquireGlfw()) return out;
+    int count = 0;
+    GLFWmonitor** monitors = glfwGetMonitors(&count);
+    GLFWmonitor* primary = glfwGetPrimaryMonitor();
+    for (int i = 0; i < count; ++i) {
+        MonitorInfo m;
+        const char* name = glfwGetMonitorName(monitors[i]);
+        m.name = name ? name : "monitor " + std::to_string(i);
+        glfwGetMonitorPos(monitors[i], &m.x, &m.y);
+        if (const GLFWvidmode* mode = glfwGetVideoMode(monitors[i])) {
+            m.width_px = mode->width;
+            m.height_px = mode->height;
+            m.refresh_hz = mode->refreshRate;
+        }
+        glfwGetMonitorPhysicalSize(monitors[i], &m.width_mm, &m.height_mm);
+        m.primary = monitors[i] == primary;
+        out.push_back(m);
+    }
+    releaseGlfw();
+    return out;
+}
+
+Expected<std::unique_ptr<GlContext>> createWindow(const WindowOptions& o) {
+    GLFWwindow* share = nullptr;
+    if (o.share != nullptr) {
+        auto* w = dynamic_cast<GlfwWindow*>(o.share);
+        if (w == nullptr) return makeError(ErrorCode::kInvalidArgument, "a window can only share another window's GL");
+        share = w->window();
+    }
+    if (!acquireGlfw()) {
+        return makeError(ErrorCode::kUnsupported,
+                         "cannot open a window (no display?): " + g_last_glfw_error + "; use --headless");
+    }
+    GLFWmonitor* monitor = nullptr;
+    int width = o.width_px, height = o.height_px;
+    if (o.fullscreen_monitor >= 0) {
+        int count = 0;
+        GLFWmonitor** monitors = glfwGetMonitors(&count);
+        if (o.fullscreen_monitor < count) monitor = monitors[o.fullscreen_monitor];
+        if (const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr) {
+            width = mode->width;
+            height = mode->height;
+            glfwWindowHint(GLFW_REFRESH_RATE, mode->refreshRate);
+        }
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    GLFWwindow* window = glfwCreateWindow(width, height, o.title.c_str(), monitor, share);
+    glfwDefaultWindowHints();
+    if (window == nullptr) {
+        releaseGlfw();
+        return makeError(ErrorCode::kUnsupported, "cannot create an OpenGL 3.3 core window: " + g_last_glfw_error);
+    }
+    if (monitor == nullptr && o.x >= 0 && o.y >= 0) glfwSetWindowPos(window, o.x, o.y);
+    auto context = std::make_unique<GlfwWindow>(window);
+    context->setSwapInterval(o.swap_interval);
+    auto info = render::loadGl(reinterpret_cast<render::GlGetProcAddress>(&glfwGetProcAddress));
+    if (!info) return info.error();
+    context->setInfo(*info);
+    return std::unique_ptr<GlContext>(std::move(context));
+}
+
+#else
+
+std::vector<MonitorInfo> listMonitors() { return {}; }
+
+Expected<std::unique_ptr<GlContext>> createWindow(const WindowOptions&) {
+    return makeError(ErrorCode::kUnsupported, "riftlab was built without GLFW (RIFTLAB_WITH_GLFW=OFF); use --headless");
+}
+
+#endif
+
+}  // namespace riftlab::app::platform
