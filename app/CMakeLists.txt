@@ -9,6 +9,14 @@ add_library(riftlab_app_io STATIC atomic_file.cpp)
 target_include_directories(riftlab_app_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riftlab_app_io PUBLIC riftlab_tracker PRIVATE riftlab_warnings)
 
+# riftlab_app_config: the config (config.hpp: the table, its JSON codec and file, validation, the text printer), the
+# progress bar and the parallel prediction evaluation. No GL, no ImGui, so the app tests link it alone.
+add_library(riftlab_app_config STATIC config_table.cpp config_validate.cpp config_codec.cpp config_printer.cpp
+            progress.cpp parallel_eval.cpp)
+target_include_directories(riftlab_app_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(riftlab_app_config PUBLIC riftlab_app_io riftlab_tracker riftlab_render_math nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE riftlab_warnings)
+
 add_library(riftlab_app_lib STATIC
     cli.cpp cmd_demo.cpp cmd_render.cpp cmd_record.cpp cmd_sim.cpp cmd_info.cpp cmd_calibrate.cpp
     cmd_eval_orientation.cpp cmd_eval_prediction.cpp cmd_eval_position.cpp cmd_eval_stability.cpp
@@ -28,7 +36,7 @@ target_sources(riftlab_app_lib PRIVATE demo/demo_session.cpp demo/demo_display.c
 add_executable(riftlab main.cpp)
 target_link_libraries(riftlab PRIVATE riftlab_app_lib riftlab_warnings)
 
-# Config file, progress bar and tuning UI (app/ui: riftlab_app_config, riftlab_ui) and the --source factory.
+# The tuning UI (app/ui: riftlab_ui) and the --source factory.
 add_subdirectory(ui)
 target_sources(riftlab_app_lib PRIVATE sources/source_factory.cpp interrupt.cpp)
 target_sources(riftlab_app_lib PRIVATE sources/replay_source.cpp)  # SampleSource over a log (issue 2)

@@ -1,6 +1,8 @@
 // The application's configuration: one AppConfig aggregate of the tracker, predictor, neck/torso, renderer and app
 // parameters, a single descriptor table (key, type, unit, default, range, one-line description) that the config
-// file, the tuning UI and `riftlab demo --print-config` all read, and JSON load/save with validation.
+// file, the tuning UI and `riftlab demo --print-config` all read, and JSON load/save with validation. The parts:
+// app/config_table.cpp (the table), config_validate.cpp (ranges, checks across fields, suggestions),
+// config_codec.cpp (JSON, --set text, the file) and config_printer.cpp (the table as text or Markdown).
 // Units: as in each params struct (SI; other units in the key names, e.g. `_ms`, `_deg`).
 #pragma once
 
@@ -90,6 +92,7 @@ struct ParamDescriptor {
     std::string description;  // one line for the table, the docs and the UI tooltip
     std::function<ParamValue(const AppConfig&)> get;
     std::function<void(AppConfig&, const ParamValue&)> set;  // the value has been validated already
+    std::string field;        // the AppConfig member get and set use, e.g. "prediction.kind" (test_config_fields)
     bool advanced = false;    // hidden from --print-config's short form and the UI's main panels
 };
 
@@ -100,6 +103,14 @@ tracker::TrackerParams trackerParams(const AppConfig& config);
 
 const std::vector<ParamDescriptor>& paramDescriptors();
 const ParamDescriptor* findParam(std::string_view key);
+
+// The AppConfig fields deliberately without a row, each with the reason (values the device or another row sets).
+// Every other field of the params structs has a row: tests/app/test_config_fields.cpp checks it field by field.
+struct ConfigFieldExclusion {
+    std::string_view field;  // as ParamDescriptor::field, e.g. "stereo.optics"
+    std::string_view reason;
+};
+const std::vector<ConfigFieldExclusion>& configFieldExclusions();
 
 // Checks a value against a descriptor; on success returns it normalised (an integer given for a double becomes a
 // double). Errors name the key, the bad value and the allowed range or choices.

@@ -4,6 +4,8 @@
 riftlab_add_tests(riftlab_app_tests LABELS "unit"
     SOURCES test_config.cpp test_progress.cpp test_ui_model.cpp test_source.cpp test_parallel_eval.cpp
     LIBS riftlab_app_lib)
+# Every field of the params structs in AppConfig has a row in the config table or a listed exclusion (issue 21).
+riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES test_config_fields.cpp LIBS riftlab_app_config)
 # Installed layout (issue 19): the data-dir lookup and the demo's output folder (unit); `riftlab --version` and the
 # error naming the folder tried when RIFTLAB_DATA_DIR points nowhere (gl: the error comes after the OSMesa context).
 riftlab_add_tests(riftlab_install_tests LABELS "unit" SOURCES test_install_layout.cpp LIBS riftlab_app_lib)

@@ -1,13 +1,15 @@
 // Config file: round trip of every parameter through JSON and the file, the defaults, and each validation error
 // (syntax with line and column, top level, version, unknown section, unknown key, wrong type, not an integer, out
 // of range, non-finite, bad choice, array length and element), all named with key, value and allowed range.
+#include <algorithm>
 #include <catch2/catch.hpp>
-
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "app/config.hpp"
 
@@ -224,4 +226,38 @@ TEST_CASE("the table lists every key with default and range", "[app][config]") {
         CHECK_THAT(md, Contains("`" + d.key + "`"));
     }
     CHECK_THAT(text, Contains("default 60"));  // the changed value shows its default
+}
+
+TEST_CASE("limits off by default read 0 and take 0 for off; the clipping planes are checked together",
+          "[app][config]") {
+    const AppConfig defaults;
+    REQUIRE(std::isinf(defaults.fusion.accel_reject_norm_rel));
+    const ParamDescriptor* norm = findParam("fusion.accel_reject_norm_rel");
+    REQUIRE(norm != nullptr);
+    CHECK(std::get<double>(norm->get(defaults)) == 0.0);  // JSON has no infinity: 0 is "off"
+    CHECK_THAT(serializeConfig(defaults), Contains("\"accel_reject_norm_rel\": 0.0"));
+    AppConfig c;
+    REQUIRE(applySettings(c, {"fusion.accel_reject_norm_rel=0.5", "fusion.accel_reject_spike_m_s2=2"}).ok());
+    CHECK(c.fusion.accel_reject_norm_rel == 0.5);
+    CHECK(trackerParams(c).fusion.accel_reject_spike_m_s2 == 2.0);
+    auto back = parseConfig(serializeConfig(c), "roundtrip");
+    REQUIRE(back.ok());
+    CHECK(back->fusion.accel_reject_norm_rel == 0.5);
+    REQUIRE(setFromText(c, "fusion.accel_reject_norm_rel=0").ok());
+    CHECK(std::isinf(c.fusion.accel_reject_norm_rel));
+
+    auto bad = applySettings(c, {"render.z_near_m=5", "render.z_far_m=2"});
+    REQUIRE_FALSE(bad.ok());
+    CHECK_THAT(bad.error().message, Contains("render.z_near_m = 5 m must be below render.z_far_m = 2 m"));
+    CHECK(c.stereo.z_near_m == defaults.stereo.z_near_m);  // unchanged on an error
+}
+
+TEST_CASE("the Markdown table has six cells in every row (no '|' inside a description)", "[app][config]") {
+    std::istringstream md(formatConfigTable(AppConfig{}, true));
+    std::size_t rows = 0;
+    for (std::string line; std::getline(md, line); ++rows) {
+        INFO(line);
+        CHECK(std::count(line.begin(), line.end(), '|') == 7);
+    }
+    CHECK(rows == paramDescriptors().size() + 2);
 }
