@@ -26,16 +26,32 @@ consteval bool braceInitializable(std::index_sequence<I...>) {
 }
 
 // Never defined: only its members' addresses are taken, in constant expressions.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wundefined-var-template"
+#endif
 template <class T>
 extern const T fake_object;
 
-// The member's name from "... [with auto P = (& fake_object<S>.S::name); ...]" (GCC) or "[P = &fake_object.name]"
-// (Clang): the identifier before the first ')' or ']' after "P =".
+// A member's address wrapped in a class: Clang (14) takes no pointer to a subobject as a template argument itself.
+template <class M>
+struct FieldPtr {
+    const M* p;
+};
+template <class M>
+consteval FieldPtr<M> fieldPtr(const M* p) {
+    return {p};
+}
+
+// The member's name from the compiler's text of P: "[with auto P = FieldPtr<double>{(& fake_object<S>.S::name)};
+// ...]" (GCC) or "[P = {&fake_object.name}]" (Clang): P's text ends at the first ';' or at the last ']', and the name
+// is the identifier before its closing ')' and '}'.
 template <auto P>
 consteval std::string_view memberName() {
     std::string_view s = __PRETTY_FUNCTION__;
     s = s.substr(s.find("P = "));
-    s = s.substr(0, s.find_first_of(")]"));
+    s = s.substr(0, s.find(';') != std::string_view::npos ? s.find(';') : s.rfind(']'));
+    while (!s.empty() && (s.back() == ')' || s.back() == '}' || s.back() == ' ')) s.remove_suffix(1);
     std::size_t begin = s.size();
     auto ident = [](char c) {
         return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
@@ -109,70 +125,70 @@ consteval std::string_view memberName() {
 #define RIFTLAB_B62 RIFTLAB_B61, f61
 #define RIFTLAB_B63 RIFTLAB_B62, f62
 #define RIFTLAB_B64 RIFTLAB_B63, f63
-#define RIFTLAB_N1 memberName<&f0>()
-#define RIFTLAB_N2 RIFTLAB_N1, memberName<&f1>()
-#define RIFTLAB_N3 RIFTLAB_N2, memberName<&f2>()
-#define RIFTLAB_N4 RIFTLAB_N3, memberName<&f3>()
-#define RIFTLAB_N5 RIFTLAB_N4, memberName<&f4>()
-#define RIFTLAB_N6 RIFTLAB_N5, memberName<&f5>()
-#define RIFTLAB_N7 RIFTLAB_N6, memberName<&f6>()
-#define RIFTLAB_N8 RIFTLAB_N7, memberName<&f7>()
-#define RIFTLAB_N9 RIFTLAB_N8, memberName<&f8>()
-#define RIFTLAB_N10 RIFTLAB_N9, memberName<&f9>()
-#define RIFTLAB_N11 RIFTLAB_N10, memberName<&f10>()
-#define RIFTLAB_N12 RIFTLAB_N11, memberName<&f11>()
-#define RIFTLAB_N13 RIFTLAB_N12, memberName<&f12>()
-#define RIFTLAB_N14 RIFTLAB_N13, memberName<&f13>()
-#define RIFTLAB_N15 RIFTLAB_N14, memberName<&f14>()
-#define RIFTLAB_N16 RIFTLAB_N15, memberName<&f15>()
-#define RIFTLAB_N17 RIFTLAB_N16, memberName<&f16>()
-#define RIFTLAB_N18 RIFTLAB_N17, memberName<&f17>()
-#define RIFTLAB_N19 RIFTLAB_N18, memberName<&f18>()
-#define RIFTLAB_N20 RIFTLAB_N19, memberName<&f19>()
-#define RIFTLAB_N21 RIFTLAB_N20, memberName<&f20>()
-#define RIFTLAB_N22 RIFTLAB_N21, memberName<&f21>()
-#define RIFTLAB_N23 RIFTLAB_N22, memberName<&f22>()
-#define RIFTLAB_N24 RIFTLAB_N23, memberName<&f23>()
-#define RIFTLAB_N25 RIFTLAB_N24, memberName<&f24>()
-#define RIFTLAB_N26 RIFTLAB_N25, memberName<&f25>()
-#define RIFTLAB_N27 RIFTLAB_N26, memberName<&f26>()
-#define RIFTLAB_N28 RIFTLAB_N27, memberName<&f27>()
-#define RIFTLAB_N29 RIFTLAB_N28, memberName<&f28>()
-#define RIFTLAB_N30 RIFTLAB_N29, memberName<&f29>()
-#define RIFTLAB_N31 RIFTLAB_N30, memberName<&f30>()
-#define RIFTLAB_N32 RIFTLAB_N31, memberName<&f31>()
-#define RIFTLAB_N33 RIFTLAB_N32, memberName<&f32>()
-#define RIFTLAB_N34 RIFTLAB_N33, memberName<&f33>()
-#define RIFTLAB_N35 RIFTLAB_N34, memberName<&f34>()
-#define RIFTLAB_N36 RIFTLAB_N35, memberName<&f35>()
-#define RIFTLAB_N37 RIFTLAB_N36, memberName<&f36>()
-#define RIFTLAB_N38 RIFTLAB_N37, memberName<&f37>()
-#define RIFTLAB_N39 RIFTLAB_N38, memberName<&f38>()
-#define RIFTLAB_N40 RIFTLAB_N39, memberName<&f39>()
-#define RIFTLAB_N41 RIFTLAB_N40, memberName<&f40>()
-#define RIFTLAB_N42 RIFTLAB_N41, memberName<&f41>()
-#define RIFTLAB_N43 RIFTLAB_N42, memberName<&f42>()
-#define RIFTLAB_N44 RIFTLAB_N43, memberName<&f43>()
-#define RIFTLAB_N45 RIFTLAB_N44, memberName<&f44>()
-#define RIFTLAB_N46 RIFTLAB_N45, memberName<&f45>()
-#define RIFTLAB_N47 RIFTLAB_N46, memberName<&f46>()
-#define RIFTLAB_N48 RIFTLAB_N47, memberName<&f47>()
-#define RIFTLAB_N49 RIFTLAB_N48, memberName<&f48>()
-#define RIFTLAB_N50 RIFTLAB_N49, memberName<&f49>()
-#define RIFTLAB_N51 RIFTLAB_N50, memberName<&f50>()
-#define RIFTLAB_N52 RIFTLAB_N51, memberName<&f51>()
-#define RIFTLAB_N53 RIFTLAB_N52, memberName<&f52>()
-#define RIFTLAB_N54 RIFTLAB_N53, memberName<&f53>()
-#define RIFTLAB_N55 RIFTLAB_N54, memberName<&f54>()
-#define RIFTLAB_N56 RIFTLAB_N55, memberName<&f55>()
-#define RIFTLAB_N57 RIFTLAB_N56, memberName<&f56>()
-#define RIFTLAB_N58 RIFTLAB_N57, memberName<&f57>()
-#define RIFTLAB_N59 RIFTLAB_N58, memberName<&f58>()
-#define RIFTLAB_N60 RIFTLAB_N59, memberName<&f59>()
-#define RIFTLAB_N61 RIFTLAB_N60, memberName<&f60>()
-#define RIFTLAB_N62 RIFTLAB_N61, memberName<&f61>()
-#define RIFTLAB_N63 RIFTLAB_N62, memberName<&f62>()
-#define RIFTLAB_N64 RIFTLAB_N63, memberName<&f63>()
+#define RIFTLAB_N1 memberName<fieldPtr(&f0)>()
+#define RIFTLAB_N2 RIFTLAB_N1, memberName<fieldPtr(&f1)>()
+#define RIFTLAB_N3 RIFTLAB_N2, memberName<fieldPtr(&f2)>()
+#define RIFTLAB_N4 RIFTLAB_N3, memberName<fieldPtr(&f3)>()
+#define RIFTLAB_N5 RIFTLAB_N4, memberName<fieldPtr(&f4)>()
+#define RIFTLAB_N6 RIFTLAB_N5, memberName<fieldPtr(&f5)>()
+#define RIFTLAB_N7 RIFTLAB_N6, memberName<fieldPtr(&f6)>()
+#define RIFTLAB_N8 RIFTLAB_N7, memberName<fieldPtr(&f7)>()
+#define RIFTLAB_N9 RIFTLAB_N8, memberName<fieldPtr(&f8)>()
+#define RIFTLAB_N10 RIFTLAB_N9, memberName<fieldPtr(&f9)>()
+#define RIFTLAB_N11 RIFTLAB_N10, memberName<fieldPtr(&f10)>()
+#define RIFTLAB_N12 RIFTLAB_N11, memberName<fieldPtr(&f11)>()
+#define RIFTLAB_N13 RIFTLAB_N12, memberName<fieldPtr(&f12)>()
+#define RIFTLAB_N14 RIFTLAB_N13, memberName<fieldPtr(&f13)>()
+#define RIFTLAB_N15 RIFTLAB_N14, memberName<fieldPtr(&f14)>()
+#define RIFTLAB_N16 RIFTLAB_N15, memberName<fieldPtr(&f15)>()
+#define RIFTLAB_N17 RIFTLAB_N16, memberName<fieldPtr(&f16)>()
+#define RIFTLAB_N18 RIFTLAB_N17, memberName<fieldPtr(&f17)>()
+#define RIFTLAB_N19 RIFTLAB_N18, memberName<fieldPtr(&f18)>()
+#define RIFTLAB_N20 RIFTLAB_N19, memberName<fieldPtr(&f19)>()
+#define RIFTLAB_N21 RIFTLAB_N20, memberName<fieldPtr(&f20)>()
+#define RIFTLAB_N22 RIFTLAB_N21, memberName<fieldPtr(&f21)>()
+#define RIFTLAB_N23 RIFTLAB_N22, memberName<fieldPtr(&f22)>()
+#define RIFTLAB_N24 RIFTLAB_N23, memberName<fieldPtr(&f23)>()
+#define RIFTLAB_N25 RIFTLAB_N24, memberName<fieldPtr(&f24)>()
+#define RIFTLAB_N26 RIFTLAB_N25, memberName<fieldPtr(&f25)>()
+#define RIFTLAB_N27 RIFTLAB_N26, memberName<fieldPtr(&f26)>()
+#define RIFTLAB_N28 RIFTLAB_N27, memberName<fieldPtr(&f27)>()
+#define RIFTLAB_N29 RIFTLAB_N28, memberName<fieldPtr(&f28)>()
+#define RIFTLAB_N30 RIFTLAB_N29, memberName<fieldPtr(&f29)>()
+#define RIFTLAB_N31 RIFTLAB_N30, memberName<fieldPtr(&f30)>()
+#define RIFTLAB_N32 RIFTLAB_N31, memberName<fieldPtr(&f31)>()
+#define RIFTLAB_N33 RIFTLAB_N32, memberName<fieldPtr(&f32)>()
+#define RIFTLAB_N34 RIFTLAB_N33, memberName<fieldPtr(&f33)>()
+#define RIFTLAB_N35 RIFTLAB_N34, memberName<fieldPtr(&f34)>()
+#define RIFTLAB_N36 RIFTLAB_N35, memberName<fieldPtr(&f35)>()
+#define RIFTLAB_N37 RIFTLAB_N36, memberName<fieldPtr(&f36)>()
+#define RIFTLAB_N38 RIFTLAB_N37, memberName<fieldPtr(&f37)>()
+#define RIFTLAB_N39 RIFTLAB_N38, memberName<fieldPtr(&f38)>()
+#define RIFTLAB_N40 RIFTLAB_N39, memberName<fieldPtr(&f39)>()
+#define RIFTLAB_N41 RIFTLAB_N40, memberName<fieldPtr(&f40)>()
+#define RIFTLAB_N42 RIFTLAB_N41, memberName<fieldPtr(&f41)>()
+#define RIFTLAB_N43 RIFTLAB_N42, memberName<fieldPtr(&f42)>()
+#define RIFTLAB_N44 RIFTLAB_N43, memberName<fieldPtr(&f43)>()
+#define RIFTLAB_N45 RIFTLAB_N44, memberName<fieldPtr(&f44)>()
+#define RIFTLAB_N46 RIFTLAB_N45, memberName<fieldPtr(&f45)>()
+#define RIFTLAB_N47 RIFTLAB_N46, memberName<fieldPtr(&f46)>()
+#define RIFTLAB_N48 RIFTLAB_N47, memberName<fieldPtr(&f47)>()
+#define RIFTLAB_N49 RIFTLAB_N48, memberName<fieldPtr(&f48)>()
+#define RIFTLAB_N50 RIFTLAB_N49, memberName<fieldPtr(&f49)>()
+#define RIFTLAB_N51 RIFTLAB_N50, memberName<fieldPtr(&f50)>()
+#define RIFTLAB_N52 RIFTLAB_N51, memberName<fieldPtr(&f51)>()
+#define RIFTLAB_N53 RIFTLAB_N52, memberName<fieldPtr(&f52)>()
+#define RIFTLAB_N54 RIFTLAB_N53, memberName<fieldPtr(&f53)>()
+#define RIFTLAB_N55 RIFTLAB_N54, memberName<fieldPtr(&f54)>()
+#define RIFTLAB_N56 RIFTLAB_N55, memberName<fieldPtr(&f55)>()
+#define RIFTLAB_N57 RIFTLAB_N56, memberName<fieldPtr(&f56)>()
+#define RIFTLAB_N58 RIFTLAB_N57, memberName<fieldPtr(&f57)>()
+#define RIFTLAB_N59 RIFTLAB_N58, memberName<fieldPtr(&f58)>()
+#define RIFTLAB_N60 RIFTLAB_N59, memberName<fieldPtr(&f59)>()
+#define RIFTLAB_N61 RIFTLAB_N60, memberName<fieldPtr(&f60)>()
+#define RIFTLAB_N62 RIFTLAB_N61, memberName<fieldPtr(&f61)>()
+#define RIFTLAB_N63 RIFTLAB_N62, memberName<fieldPtr(&f62)>()
+#define RIFTLAB_N64 RIFTLAB_N63, memberName<fieldPtr(&f63)>()
 // clang-format on
 
 inline constexpr std::size_t kMaxFields = 64;
@@ -198,6 +214,7 @@ consteval std::size_t fieldCount() {
 // The names of T's members in declaration order.
 template <class T>
 consteval auto fieldNames() {
+    using aggregate_detail::fieldPtr;
     using aggregate_detail::memberName;
     constexpr std::size_t N = fieldCount<T>();
     static_assert(N >= 1 && N <= aggregate_detail::kMaxFields, "fieldNames: 1 to 64 members supported");
@@ -215,5 +232,8 @@ consteval auto fieldNames() {
 }
 
 #undef RIFTLAB_CASE
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 
 }  // namespace riftlab::test

@@ -56,7 +56,11 @@ std::string memberPath(const StructFields& s, const std::string& name) {
     return s.path.empty() ? name : s.path + "." + name;
 }
 
-// A test aggregate of the kinds of members the params structs have.
+}  // namespace
+
+// A test aggregate of the kinds of members the params structs have (in a named namespace: Clang refuses
+// fake_object of a type without linkage).
+namespace config_fields_test {
 struct Inner {
     double a = 1.0;
     double b = 2.0;
@@ -73,8 +77,10 @@ struct Mixed {
     std::array<double, 3> triple{};  // std::array: one field
     double last = 0.0;
 };
+}  // namespace config_fields_test
 
-}  // namespace
+using config_fields_test::Inner;
+using config_fields_test::Mixed;
 
 TEST_CASE("aggregate field lists: counts and names of nested, Eigen, container and enum members") {
     static_assert(test::fieldCount<Inner>() == 2);
