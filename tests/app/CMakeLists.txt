@@ -62,3 +62,21 @@ target_compile_definitions(riftlab_app_gl_tests PRIVATE
     RIFTLAB_IMPORT="${RIFTLAB_IMPORT}"
     RIFTLAB_APP_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     RIFTLAB_APP_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
+
+# Two monitors (issue 21): scripts/x-two-monitors.sh starts Xorg with the dummy driver (which needs root here) and
+# stops it after; xdotool taps keys through it. The HMD and desktop windows' screenshots, and key taps that all act.
+find_program(RIFTLAB_XORG Xorg)
+find_program(RIFTLAB_XDOTOOL xdotool)
+execute_process(COMMAND id -u OUTPUT_VARIABLE riftlab_uid OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(RIFTLAB_XORG AND RIFTLAB_XDOTOOL AND riftlab_uid STREQUAL "0")
+    riftlab_add_tests(riftlab_app_two_windows_tests LABELS "gl"
+        SOURCES test_demo_two_windows.cpp screenshot_checks.cpp LIBS riftlab_app_lib)
+    add_dependencies(riftlab_app_two_windows_tests riftlab)
+    target_compile_definitions(riftlab_app_two_windows_tests PRIVATE
+        RIFTLAB_BIN="$<TARGET_FILE:riftlab>"
+        RIFTLAB_X_TWO_MONITORS="${PROJECT_SOURCE_DIR}/scripts/x-two-monitors.sh"
+        RIFTLAB_XDOTOOL="${RIFTLAB_XDOTOOL}"
+        RIFTLAB_APP_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
+else()
+    message(STATUS "riftlab: Xorg, xdotool or root missing: the two-monitor demo tests are left out")
+endif()
