@@ -280,6 +280,14 @@ FrameReport StereoRenderer::renderFrame(const PoseProvider& poses, const FrameTi
     for (int e = 0; e < 2; ++e) {
         report.scene_pose[e] = poses(timing.eye_mid_s[e]);
         renderEye(static_cast<Eye>(e), report.scene_pose[e]);
+        if (eye_overlay_) {
+            const EyeSetup setup = eyeSetup(params_, derived_, static_cast<Eye>(e));
+            const RenderTarget& buffer = eye_buffer_[e];
+            glBindFramebuffer(GL_FRAMEBUFFER, buffer.framebuffer.id());
+            eye_overlay_(EyeOverlayTarget{static_cast<Eye>(e), buffer.framebuffer.id(),
+                                          glm::ivec4(1, 1, content_size_.x, content_size_.y), setup.clip_from_view,
+                                          setup.head_from_eye});
+        }
     }
     if (before_distortion) before_distortion();
     if (params_.timewarp_enabled) {

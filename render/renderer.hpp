@@ -40,6 +40,19 @@ struct FrameReport {
     bool timewarp_applied = false;
 };
 
+// What an eye overlay (a HUD) draws into: an eye's buffer after its scene is drawn and before distortion, so it is
+// distorted (and timewarped) with the scene. Pixels of the picture: viewport_px inside the buffer's 1-px ring.
+struct EyeOverlayTarget {
+    Eye eye = Eye::kLeft;
+    GLuint framebuffer = 0;          // the eye buffer, bound when the overlay is called
+    glm::ivec4 viewport_px{0};       // (x, y, w, h) of the picture in it (GL: origin bottom left)
+    glm::mat4 clip_from_view{1.0f};  // the eye's projection (lens centre offset applied)
+    glm::vec3 head_from_eye{0.0f};   // m, the eye in the head frame (-ipd/2 left, +ipd/2 right)
+};
+// Called once per eye and frame (left, then right). It may change the GL state renderFrame sets per pass (blend,
+// scissor, viewport, program, bindings) and must leave the eye buffer bound.
+using EyeOverlay = std::function<void(const EyeOverlayTarget&)>;
+
 class StereoRenderer {
 public:
     // Loads the scene and shaders and creates the eye buffer. Needs a current context with GL loaded.
@@ -65,6 +78,9 @@ public:
     // after the scene is drawn and before the timewarp re-read, e.g. to drain new IMU samples into the tracker.
     FrameReport renderFrame(const PoseProvider& poses, const FrameTiming& timing, GLuint target_framebuffer,
                             const std::function<void()>& before_distortion = {});
+
+    // An overlay drawn into each eye's buffer by renderFrame after the eye's scene (empty: none, the default).
+    void setEyeOverlay(EyeOverlay overlay) { eye_overlay_ = std::move(overlay); }
 
     // The stages, for benchmarks and tests.
     void renderEye(Eye eye, const HeadPose& pose);
@@ -102,6 +118,7 @@ private:
     std::array<std::map<int, std::vector<CoverBand>>, 2> lens_cover_;
     std::array<DistortionUniforms, 2> lens_area_for_{};  // what lens_area_ was measured for
     glm::ivec2 lens_area_output_{0}, lens_area_picture_{0};
+    EyeOverlay eye_overlay_;
 };
 
 }  // namespace riftlab::render

@@ -95,7 +95,7 @@ void ImGuiGlBackend::newFrame() {
     if (!io.Fonts->IsBuilt()) createFontTexture();
 }
 
-void ImGuiGlBackend::setupState(const ImDrawData* d, int fb_w, int fb_h) {
+void ImGuiGlBackend::setupState(const ImDrawData* d, int x, int y, int fb_w, int fb_h) {
     glEnable(GL_BLEND);
     glBlendEquation(GL_FUNC_ADD);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
@@ -103,7 +103,7 @@ void ImGuiGlBackend::setupState(const ImDrawData* d, int fb_w, int fb_h) {
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_STENCIL_TEST);
     glEnable(GL_SCISSOR_TEST);
-    glViewport(0, 0, fb_w, fb_h);
+    glViewport(x, y, fb_w, fb_h);
     const float l = d->DisplayPos.x, r = d->DisplayPos.x + d->DisplaySize.x;
     const float t = d->DisplayPos.y, b = d->DisplayPos.y + d->DisplaySize.y;
     const float ortho[4][4] = {
@@ -121,7 +121,7 @@ void ImGuiGlBackend::setupState(const ImDrawData* d, int fb_w, int fb_h) {
     glActiveTexture(GL_TEXTURE0);
 }
 
-void ImGuiGlBackend::render(const ImDrawData* d) {
+void ImGuiGlBackend::render(const ImDrawData* d, int vx, int vy) {
     if (!initialized_ || d == nullptr) return;
     const int fb_w = static_cast<int>(d->DisplaySize.x * d->FramebufferScale.x);
     const int fb_h = static_cast<int>(d->DisplaySize.y * d->FramebufferScale.y);
@@ -142,7 +142,7 @@ void ImGuiGlBackend::render(const ImDrawData* d) {
                     last_depth = glIsEnabled(GL_DEPTH_TEST), last_stencil = glIsEnabled(GL_STENCIL_TEST),
                     last_scissor_test = glIsEnabled(GL_SCISSOR_TEST);
 
-    setupState(d, fb_w, fb_h);
+    setupState(d, vx, vy, fb_w, fb_h);
     const ImVec2 clip_off = d->DisplayPos, clip_scale = d->FramebufferScale;
     for (int n = 0; n < d->CmdListsCount; ++n) {
         const ImDrawList* list = d->CmdLists[n];
@@ -153,7 +153,8 @@ void ImGuiGlBackend::render(const ImDrawData* d) {
         for (int c = 0; c < list->CmdBuffer.Size; ++c) {
             const ImDrawCmd* cmd = &list->CmdBuffer[c];
             if (cmd->UserCallback != nullptr) {
-                if (cmd->UserCallback == ImDrawCallback_ResetRenderState) setupState(d, fb_w, fb_h);
+                if (cmd->UserCallback == ImDrawCallback_ResetRenderState)
+                    setupState(d, vx, vy, fb_w, fb_h);
                 else cmd->UserCallback(list, cmd);
                 continue;
             }
@@ -162,7 +163,7 @@ void ImGuiGlBackend::render(const ImDrawData* d) {
             const float x1 = (cmd->ClipRect.z - clip_off.x) * clip_scale.x;
             const float y1 = (cmd->ClipRect.w - clip_off.y) * clip_scale.y;
             if (x1 <= x0 || y1 <= y0) continue;
-            glScissor(static_cast<GLint>(x0), static_cast<GLint>(static_cast<float>(fb_h) - y1),
+            glScissor(vx + static_cast<GLint>(x0), vy + static_cast<GLint>(static_cast<float>(fb_h) - y1),
                       static_cast<GLsizei>(x1 - x0), static_cast<GLsizei>(y1 - y0));
             glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<std::intptr_t>(cmd->GetTexID())));
             glDrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(cmd->ElemCount),

@@ -25,14 +25,16 @@ public:
     Expected<void> init();
     // Rebuilds the font texture if the atlas changed (fonts added after init).
     void newFrame();
-    // Draws into the bound framebuffer (size from draw_data's DisplaySize * FramebufferScale). Restores the GL state
-    // it changes (program, VAO, texture, blend, scissor, viewport, depth, cull).
-    void render(const ImDrawData* draw_data);
+    // Draws into the bound framebuffer (size from draw_data's DisplaySize * FramebufferScale), its top left corner
+    // at viewport_x_px, viewport_y_px (GL coordinates of the viewport's lower left corner: an eye buffer's picture
+    // starts at 1, 1; see render::EyeOverlayTarget). Restores the GL state it changes (program, VAO, texture, blend,
+    // scissor, viewport, depth, cull).
+    void render(const ImDrawData* draw_data, int viewport_x_px = 0, int viewport_y_px = 0);
     void shutdown();
 
 private:
     void createFontTexture();
-    void setupState(const ImDrawData* draw_data, int fb_w, int fb_h);
+    void setupState(const ImDrawData* draw_data, int x, int y, int fb_w, int fb_h);
 
     render::GlProgram program_;
     render::GlVertexArray vao_;

@@ -71,17 +71,34 @@ ReplaySource::ReplaySource(tracker::log::ImuLog log, const ReplayOptions& option
     }
 }
 
+double ReplaySource::playbackAt(double now_s) const {
+    return playing_ ? base_pos_s_ + options_.speed * (now_s - base_now_s_) : base_pos_s_;
+}
+
+void ReplaySource::rebase() {
+    base_pos_s_ = std::min(playbackAt(last_now_s_), loop_offset_s_ + duration_s_ + median_period_s_);
+    base_now_s_ = last_now_s_;
+}
+
 void ReplaySource::read(double now_s, std::vector<tracker::ImuSample>& out) {
+    if (now_s > last_now_s_) frame_s_ = std::clamp(now_s - last_now_s_, 1e-3, 0.25);
+    last_now_s_ = now_s;
     const double shift = options_.rebase_time ? t_first_ : 0.0;
+    const double played_s = playbackAt(now_s);
     for (;;) {
         if (next_ >= log_.records.size()) {
-            if (!options_.loop) return;
+            if (!options_.loop) {  // the end: paused on the last sample
+                base_pos_s_ = loop_offset_s_ + duration_s_;
+                base_now_s_ = now_s;
+                playing_ = false;
+                return;
+            }
             next_ = 0;
             loop_offset_s_ += duration_s_ + median_period_s_;
         }
         const tracker::log::LogRecord& r = log_.records[next_];
         const double t = r.sample.t_s - shift + loop_offset_s_;
-        if ((t - (options_.rebase_time ? 0.0 : t_first_)) / options_.speed > now_s) return;
+        if (t - (options_.rebase_time ? 0.0 : t_first_) > played_s) return;
         tracker::ImuSample s = r.sample;
         s.t_s = t;
         if (next_ > 0 && median_period_s_ > 0.0) {
@@ -95,6 +112,54 @@ void ReplaySource::read(double now_s, std::vector<tracker::ImuSample>& out) {
         ++stats_.packets;
         ++stats_.samples;
     }
+}
+
+double ReplaySource::positionS() const {
+    return std::clamp(playbackAt(last_now_s_) - loop_offset_s_, 0.0, duration_s_);
+}
+
+double ReplaySource::clockS() const {
+    const double base = options_.rebase_time ? 0.0 : t_first_;
+    double played = playbackAt(last_now_s_);
+    if (!options_.loop) played = std::min(played, loop_offset_s_ + duration_s_);
+    return base + std::max(0.0, played);
+}
+
+void ReplaySource::setPlaying(bool playing) {
+    if (playing && atEnd()) seek(0.0);  // play at the end: from the start
+    rebase();
+    playing_ = playing;
+}
+
+void ReplaySource::setSpeed(double speed) {
+    rebase();
+    options_.speed = std::isfinite(speed) ? std::clamp(speed, kMinSpeed, kMaxSpeed) : 1.0;
+}
+
+void ReplaySource::stepFrame() {
+    rebase();
+    playing_ = false;
+    base_pos_s_ += options_.speed * frame_s_;
+}
+
+void ReplaySource::seek(double position_s) {
+    if (!std::isfinite(position_s)) return;
+    const double target = std::clamp(position_s, 0.0, duration_s_);
+    rebase();
+    if (atEnd() || loop_offset_s_ + target < base_pos_s_) {  // delivered past it: the log again from its start
+        next_ = 0;
+        loop_offset_s_ = 0.0;
+        restarted_ = true;
+        base_pos_s_ = target;
+    } else {
+        base_pos_s_ = loop_offset_s_ + target;
+    }
+}
+
+bool ReplaySource::takeRestart() {
+    const bool r = restarted_;
+    restarted_ = false;
+    return r;
 }
 
 std::string ReplaySource::description() const {

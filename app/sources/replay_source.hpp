@@ -1,7 +1,10 @@
 // ReplaySource: a SampleSource over a recorded log (riftlab CSV or BROAD, read with riftlab_log). Samples are
-// delivered on the caller's clock: read(now_s) returns those with (t_s - t_first) / speed <= now_s. Times are
-// rebased so the first sample is at t_s = 0 (optional). Gaps in the log (an interval above 1.5 times the median
-// sample period) count as lost samples in stats(). Not thread-safe; one consumer.
+// delivered on the caller's clock: read(now_s) returns those with (t_s - t_first) <= the playback position, which
+// advances by speed x the caller's clock while playing (untouched: (t_s - t_first) <= speed x now_s). Times are
+// rebased so the first sample is at t_s = 0 (optional). Its transport() (sample_source.hpp: ReplayTransport) plays,
+// pauses, loops, steps one frame, changes the speed and seeks; at the end of a log that does not loop playback
+// pauses there (clockS() stops at the last sample). Gaps in the log (an interval above 1.5 times the median sample
+// period) count as lost samples in stats(). Not thread-safe; one consumer.
 #pragma once
 
 #include <memory>
@@ -33,7 +36,7 @@ struct ReplayOptions {
     bool loop = false;          // start again at the end (times keep increasing); default false
 };
 
-class ReplaySource final : public SampleSource {
+class ReplaySource final : public SampleSource, public ReplayTransport {
 public:
     // Reads the whole log. Errors: the reader's (kNotFound, kParse with file:line:column), kInvalidArgument for a
     // bad option, kParse for a log without samples.
@@ -44,16 +47,33 @@ public:
 
     void read(double now_s, std::vector<tracker::ImuSample>& out) override;
     bool live() const override { return false; }
-    bool finished() const override { return !options_.loop && next_ >= log_.records.size(); }
+    bool finished() const override { return atEnd(); }
     std::string description() const override;
     SourceStats stats() const override { return stats_; }
+    ReplayTransport* transport() override { return this; }
 
     const tracker::log::ImuLog& log() const { return log_; }
-    double durationS() const { return duration_s_; }       // s of samples in the log
+    double durationS() const override { return duration_s_; }  // s of samples in the log
     double medianPeriodS() const { return median_period_s_; }  // s
+
+    // ReplayTransport (sample_source.hpp)
+    double positionS() const override;
+    double clockS() const override;
+    bool playing() const override { return playing_; }
+    void setPlaying(bool playing) override;
+    bool looping() const override { return options_.loop; }
+    void setLooping(bool loop) override { options_.loop = loop; }
+    double speed() const override { return options_.speed; }
+    void setSpeed(double speed) override;
+    void stepFrame() override;
+    void seek(double position_s) override;
+    bool takeRestart() override;
+    bool atEnd() const override { return !options_.loop && next_ >= log_.records.size(); }
 
 private:
     ReplaySource(tracker::log::ImuLog log, const ReplayOptions& options, std::string path);
+    double playbackAt(double now_s) const;  // s since the start of playback, loops included
+    void rebase();                          // the playback position fixed at the last read's clock
 
     tracker::log::ImuLog log_;
     ReplayOptions options_;
@@ -64,6 +84,12 @@ private:
     double loop_offset_s_ = 0.0;  // added to times after each loop
     std::size_t next_ = 0;
     SourceStats stats_;
+    // Playback: position = base_pos_s_ + speed x (now - base_now_s_) while playing, base_pos_s_ when paused.
+    bool playing_ = true;
+    double base_now_s_ = 0.0, base_pos_s_ = 0.0;
+    double last_now_s_ = 0.0;      // the caller's clock at the last read()
+    double frame_s_ = 1.0 / 60.0;  // the last interval between two read() calls (stepFrame)
+    bool restarted_ = false;       // a seek back started the log over: takeRestart()
 };
 
 }  // namespace riftlab::app
