@@ -5,4 +5,5 @@ add_library(riftlab_ui STATIC)
 target_include_directories(riftlab_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riftlab_ui PUBLIC riftlab_app_config riftlab_tracker riftlab_log PkgConfig::RIFTLAB_IMGUI
                       PRIVATE riftlab_warnings)
-target_sources(riftlab_ui PRIVATE plot_series.cpp mag_wizard.cpp tuning_ui.cpp replay_panel.cpp)
+target_sources(riftlab_ui PRIVATE plot_series.cpp mag_wizard.cpp tuning_ui.cpp replay_panel.cpp toasts.cpp
+                                  plot_widget.cpp live_comparison.cpp hud.cpp)

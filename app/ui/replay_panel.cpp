@@ -1,14 +1,15 @@
 #include "app/ui/replay_panel.hpp"
 
-#include "app/parallel_eval.hpp"
-
 #include <imgui.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <future>
 
+#include "app/parallel_eval.hpp"
+#include "app/ui/toasts.hpp"
 #include "tracker/units.hpp"
 
 namespace riftlab::app::ui {
@@ -103,20 +104,49 @@ double ReplayPanel::scrubSpeedDegS() const {
     return speed_deg_s_[i];
 }
 
-void ReplayPanel::draw(const AppConfig& config, bool config_changed) {
-    if (!loaded()) {
-        ImGui::TextUnformatted("no log loaded (riftlab demo --replay FILE)");
-        return;
+void ReplayPanel::drawTransport() {
+    ReplayTransport& t = *transport_;
+    if (ImGui::Button(t.playing() ? "Pause" : "Play", ImVec2(64, 0))) t.setPlaying(!t.playing());
+    ImGui::SameLine();
+    if (ImGui::Button("Step")) t.stepFrame();
+    ImGui::SameLine();
+    bool loop = t.looping();
+    if (ImGui::Checkbox("Loop", &loop)) t.setLooping(loop);
+    ImGui::SameLine();
+    float speed = static_cast<float>(t.speed());
+    ImGui::SetNextItemWidth(std::max(60.0f, ImGui::GetContentRegionAvail().x));
+    if (ImGui::SliderFloat("##replay_speed_x", &speed, static_cast<float>(ReplayTransport::kMinSpeed),
+                           static_cast<float>(ReplayTransport::kMaxSpeed), "speed %.2fx",
+                           ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp)) {
+        t.setSpeed(speed);
     }
-    ImGui::Text("%s: %zu samples, %.1f s", log_.name.c_str(), log_.records.size(), durationS());
-    float scrub = static_cast<float>(scrub_s_);
-    if (ImGui::SliderFloat("time (s)##replay", &scrub, 0.0f, static_cast<float>(durationS()), "%.2f")) {
-        setScrubS(scrub);
+    // The time slider follows playback; dragging shows the new time and seeks when let go.
+    float pos = dragging_ ? drag_s_ : static_cast<float>(t.positionS());
+    char fmt[64];
+    std::snprintf(fmt, sizeof fmt, "%%.2f / %.2f s", t.durationS());
+    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x);
+    ImGui::SliderFloat("##replay_time", &pos, 0.0f, static_cast<float>(t.durationS()), fmt);
+    if (ImGui::IsItemActive()) {
+        dragging_ = true;
+        drag_s_ = pos;
     }
-    ImGui::PlotLines("##replay_speed", speed_deg_s_.data(), static_cast<int>(speed_deg_s_.size()), 0,
-                     "angular speed over the log (deg/s)", 0.0f, FLT_MAX,
-                     ImVec2(ImGui::GetContentRegionAvail().x, 40));
-    if (config_changed || (rows_.empty() && error_.empty())) (void)evaluate(config);
+    if (ImGui::IsItemDeactivated() && dragging_) {
+        t.seek(drag_s_);
+        dragging_ = false;
+    }
+    if (t.atEnd()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.75f, 0.3f, 1.0f));
+        ImGui::TextWrapped("END OF LOG (%.2f s): the view holds the last sample; Play starts again, or tick Loop.",
+                           t.durationS());
+        ImGui::PopStyleColor();
+        if (!end_shown_ && toasts_ != nullptr) toasts_->info("replay: end of log " + log_.name, ImGui::GetTime());
+        end_shown_ = true;
+    } else {
+        end_shown_ = false;
+    }
+}
+
+void ReplayPanel::drawTable() {
     if (!error_.empty()) {
         ImGui::TextWrapped("evaluation failed: %s", error_.c_str());
         return;
@@ -144,6 +174,43 @@ void ReplayPanel::draw(const AppConfig& config, bool config_changed) {
         }
         ImGui::EndTable();
     }
+}
+
+void ReplayPanel::draw(const AppConfig& config, bool config_changed) {
+    if (!loaded()) {
+        ImGui::TextUnformatted("no log loaded (riftlab demo --replay FILE)");
+        return;
+    }
+    ImGui::Text("%s: %zu samples, %.1f s", log_.name.c_str(), log_.records.size(), durationS());
+    if (transport_ != nullptr) {
+        drawTransport();
+    } else {
+        float scrub = static_cast<float>(scrub_s_);
+        if (ImGui::SliderFloat("time (s)##replay", &scrub, 0.0f, static_cast<float>(durationS()), "%.2f")) {
+            setScrubS(scrub);
+        }
+    }
+    ImGui::PlotLines("##replay_speed", speed_deg_s_.data(), static_cast<int>(speed_deg_s_.size()), 0,
+                     "angular speed over the log (deg/s)", 0.0f, FLT_MAX, ImVec2(ImGui::GetContentRegionAvail().x, 40));
+    if (transport_ != nullptr && durationS() > 0.0) {  // where playback is, on the speed plot
+        const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+        const float x = a.x + (b.x - a.x) * static_cast<float>(transport_->positionS() / durationS());
+        ImGui::GetWindowDrawList()->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(255, 210, 80, 255), 2.0f);
+    }
+    if (config_changed || (rows_.empty() && error_.empty())) {
+        if (auto ok = evaluate(config); !ok && toasts_ != nullptr) {
+            toasts_->error("replay evaluation: " + ok.error().message, ImGui::GetTime());
+        }
+    }
+    drawTable();
+}
+
+void ReplayPanel::drawWindow(const AppConfig& config, bool config_changed, float x, float y, float w) {
+    ImGui::SetNextWindowPos(ImVec2(x, y), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(w, 0.0f), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.88f);
+    if (ImGui::Begin("Replay")) draw(config, config_changed);
+    ImGui::End();
 }
 
 }  // namespace riftlab::app::ui

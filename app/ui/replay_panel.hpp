@@ -1,18 +1,26 @@
-// Replay mode: a log loaded into memory, a timeline to scrub (the demo renders the head pose at the scrubbed time),
-// and the whole-log prediction evaluation (mean / p99 / worst error per predictor, the paper's protocol) re-run
-// whenever a parameter changes, with the time the re-evaluation took. Orientation in world_from_head; times in s.
+// Replay mode: a log loaded into memory, a timeline, and the whole-log prediction evaluation (mean / p99 / worst
+// error per predictor, the paper's protocol) re-run whenever a parameter changes, with the time the re-evaluation
+// took. With the replayed source's transport (app/sources/sample_source.hpp: ReplayTransport) the panel is its own
+// ImGui window "Replay" whose top holds play / pause, step (one frame), loop, speed (0.25x-4x), a time slider that
+// follows playback and seeks (on release), an "end of log" banner (and a toast), then the predictor table.
+// Without a transport the slider scrubs (the demo renders the log's pose at the scrubbed time).
+// Orientation in world_from_head; times in s.
+//
+// How to wire (the demo loop): once, after load(): replay.setTransport(source.transport()); tuning.setReplayPanel(
+// &replay) (TuningUi::draw then draws the window and hands its toasts to the panel). Nothing per frame.
 #pragma once
 
 #include <Eigen/Geometry>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/config.hpp"
-#include "tracker/expected.hpp"
+#include "app/sources/sample_source.hpp"
 #include "tracker/eval/prediction_eval.hpp"
+#include "tracker/expected.hpp"
 #include "tracker/log/imu_log.hpp"
-#include <memory>
 
 namespace riftlab::app::ui {
 
@@ -53,11 +61,21 @@ public:
     Eigen::Quaterniond scrubOrientation() const;
     double scrubSpeedDegS() const;
 
-    // ImGui: the timeline slider and the table; re-evaluates when config_changed (a slider moved).
+    // Playback control of the replayed source (nullptr: the scrub slider of old). Not owned.
+    void setTransport(ReplayTransport* transport) { transport_ = transport; }
+    ReplayTransport* transport() const { return transport_; }
+    // Where "end of log" and evaluation errors go (TuningUi sets its own). Not owned.
+    void setToasts(class Toasts* toasts) { toasts_ = toasts; }
+
+    // ImGui: the transport row, the timeline and the table; re-evaluates when config_changed (a slider moved).
     void draw(const AppConfig& config, bool config_changed);
+    // The same in its own window at (x, y), w wide (the top of the display, between the panels).
+    void drawWindow(const AppConfig& config, bool config_changed, float x, float y, float w);
 
 private:
     std::size_t indexAt(double t_rel_s) const;
+    void drawTransport();
+    void drawTable();
 
     tracker::log::ImuLog log_;
     std::string path_;
@@ -69,6 +87,11 @@ private:
     std::vector<ReplayEvalRow> rows_;
     double last_eval_s_ = 0.0;
     std::string error_;
+    ReplayTransport* transport_ = nullptr;
+    class Toasts* toasts_ = nullptr;
+    bool dragging_ = false;  // the time slider is held: it shows drag_s_, seeks on release
+    float drag_s_ = 0.0f;
+    bool end_shown_ = false;  // the "end of log" toast was pushed for this end
 };
 
 }  // namespace riftlab::app::ui

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "app/ui/live_comparison.hpp"
+#include "app/ui/plot_widget.hpp"
 #include "app/ui/replay_panel.hpp"
 
 namespace riftlab::app::ui {
@@ -133,6 +135,21 @@ TuningUi::TuningUi(const AppConfig& config, std::string config_path)
 
 TuningUi::~TuningUi() = default;
 
+void TuningUi::setReplayPanel(ReplayPanel* panel) {
+    replay_ = panel;
+    if (replay_ != nullptr) replay_->setToasts(&toasts_);
+}
+
+void TuningUi::notify(const std::string& text) {
+    status_.message = message_shown_ = text;
+    toasts_.info(text, ImGui::GetCurrentContext() ? ImGui::GetTime() : 0.0);
+}
+
+void TuningUi::notifyError(const std::string& text) {
+    status_.message = message_shown_ = text;
+    toasts_.error(text, ImGui::GetCurrentContext() ? ImGui::GetTime() : 0.0);
+}
+
 void TuningUi::addLive(const LiveSample& s) {
     const double values[kSeriesCount] = {
         s.angular_speed_deg_s, s.prediction_error_deg,     s.sample_age_ms,          s.horizon_ms, s.packet_rate_hz,
@@ -153,7 +170,7 @@ bool TuningUi::drawSection(const char* title, const std::vector<std::string>& pr
         if (!match) continue;
         std::string error;
         changed = drawParamWidget(d, config_, &error) || changed;
-        if (!error.empty()) status_.message = "not applied: " + error;
+        if (!error.empty()) notifyError("not applied: " + error);
     }
     ImGui::PopID();
     return changed;
@@ -176,7 +193,7 @@ void TuningUi::drawWizard(UiActions& actions) {
             ImGui::ProgressBar(cov, ImVec2(-1, 0), overlay);
             ImGui::Text("%zu samples (%ld rejected)", wizard_.samples(), wizard_.rejected());
             if (ImGui::Button("Fit")) {
-                if (auto why = wizard_.fit()) status_.message = "calibration: " + *why;
+                if (auto why = wizard_.fit()) notifyError("calibration: " + *why);
             }
             ImGui::SameLine();
             if (ImGui::Button("Discard")) wizard_.discard();
@@ -190,7 +207,7 @@ void TuningUi::drawWizard(UiActions& actions) {
             if (ImGui::Button("Accept")) {
                 wizard_.accept(config_);
                 actions.config_changed = true;
-                status_.message = "calibration accepted (Save to keep it)";
+                notify("calibration accepted (Save to keep it)");
             }
             ImGui::SameLine();
             if (ImGui::Button("Discard")) wizard_.discard();
@@ -205,37 +222,38 @@ void TuningUi::drawPlots(float x, float y, float w, float h) {
     ImGui::SetNextWindowBgAlpha(0.85f);
     if (ImGui::Begin("Live plots")) {
         char window_label[64];
-        std::snprintf(window_label, sizeof window_label, "last %.0f s", config_.app.plot_window_s);
+        std::snprintf(window_label, sizeof window_label, "last %.0f s (dashed: mean)", config_.app.plot_window_s);
         ImGui::TextUnformatted(window_label);
-        const float plot_h = std::max(28.0f, (h - 60.0f) / static_cast<float>(series_.size()) - 6.0f);
+        const float line_h = ImGui::GetTextLineHeightWithSpacing();
+        const float plot_h = std::max(28.0f, (h - 60.0f) / static_cast<float>(series_.size()) - 8.0f - line_h);
         for (std::size_t i = 0; i < series_.size(); ++i) {
             PlotSeries& s = series_[i];
             s.setWindowS(config_.app.plot_window_s);
-            const std::vector<float> v = s.resampled(200);
             const SeriesStats st = s.stats();
-            const bool bounded = i == kDisplayCorrection && std::isfinite(display_bound_deg_s_);
-            char overlay[160];
-            std::snprintf(overlay, sizeof overlay, "%s: %.3g %s (min %.3g, max %.3g)", s.label().c_str(), st.last,
-                          s.unit().c_str(), st.min, st.max);
-            if (bounded) {
-                std::snprintf(overlay, sizeof overlay, "display correction: %.3g deg/s (max %.3g, bound %.3g)", st.last,
-                              st.max, display_bound_deg_s_);
+            PlotAxis axis;
+            axis.unit = s.unit();
+            char title[160];
+            std::snprintf(title, sizeof title, "%s: %.3g %s", s.label().c_str(), st.last, s.unit().c_str());
+            if (s.size() == 0) std::snprintf(title, sizeof title, "%s: no data", s.label().c_str());
+            if (i == kDisplayCorrection && std::isfinite(display_bound_deg_s_)) axis.reference = display_bound_deg_s_;
+            std::vector<PlotLine> lines;
+            if (i == kError && comparison_ != nullptr) {
+                comparison_->setPlotWindowS(config_.app.plot_window_s);
+                std::snprintf(title, sizeof title, "prediction error, every predictor (thick: the one shown)");
+                static const ImU32 kColors[] = {IM_COL32(160, 160, 160, 255), IM_COL32(90, 170, 250, 255),
+                                                IM_COL32(250, 170, 60, 255), IM_COL32(110, 220, 110, 255)};
+                const auto& cs = comparison_->predictors();
+                for (std::size_t j = 0; j < cs.size(); ++j) {
+                    const bool sel = j == comparison_->selected();
+                    lines.push_back({&cs[j].errors, kColors[j % 4], cs[j].name + (sel ? " (shown)" : ""),
+                                     cs[j].scored > 0 ? cs[j].meanDeg() : std::numeric_limits<double>::quiet_NaN(),
+                                     sel ? 2.5f : 1.0f});
+                }
+            } else {
+                lines.push_back({&s, IM_COL32(230, 230, 230, 255), "", s.size() ? st.mean : std::nan(""), 1.0f});
             }
-            if (v.empty()) std::snprintf(overlay, sizeof overlay, "%s: no data", s.label().c_str());
-            float lo = static_cast<float>(std::min(0.0, st.min));
-            double top = bounded ? std::max(st.max, 1.25 * display_bound_deg_s_) : st.max;
-            float hi = static_cast<float>(top > lo ? top * 1.05 : lo + 1.0);
-            static const float kNoData[2] = {0.0f, 0.0f};
-            // Explicit width: ImGui 1.86's PlotLines does not take -1 as "to the right edge".
-            ImGui::PlotLines(("##" + s.label()).c_str(), v.empty() ? kNoData : v.data(),
-                             v.empty() ? 2 : static_cast<int>(v.size()), 0, overlay, lo, hi,
-                             ImVec2(ImGui::GetContentRegionAvail().x, plot_h));
-            if (bounded) {  // the bound as a horizontal line across the plot
-                const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-                const float f = (static_cast<float>(display_bound_deg_s_) - lo) / (hi - lo);
-                const float yb = b.y - f * (b.y - a.y);
-                ImGui::GetWindowDrawList()->AddLine(ImVec2(a.x, yb), ImVec2(b.x, yb), IM_COL32(230, 80, 60, 255), 1.5f);
-            }
+            axis.title = title;
+            drawPlot(s.label().c_str(), lines, axis, plot_h);
         }
     }
     ImGui::End();
@@ -251,6 +269,8 @@ UiActions TuningUi::draw(float display_w_px, float display_h_px) {
         ImGui::PushItemWidth(ImGui::GetWindowWidth() * 0.42f);
         ImGui::TextWrapped("%s", status_.source.c_str());
         ImGui::Text("frame %ld, %.1f fps", status_.frame, status_.fps);
+        ImGui::SameLine();
+        ImGui::Checkbox("HUD in the headset", &hud_visible_);
         if (ImGui::Button("Recenter (R)")) actions.recenter = true;
         ImGui::SameLine();
         if (ImGui::Button("Save config")) actions.save_config = true;
@@ -278,15 +298,21 @@ UiActions TuningUi::draw(float display_w_px, float display_h_px) {
         changed = drawSection("Application", {"app."}, false) || changed;
         actions.config_changed = actions.config_changed || changed;
         drawWizard(actions);
-        if (replay_ != nullptr && ImGui::CollapsingHeader("Replay", ImGuiTreeNodeFlags_DefaultOpen)) {
-            replay_->draw(config_, changed);
-        }
-        if (!status_.message.empty()) ImGui::TextWrapped("%s", status_.message.c_str());
+        if (!status_.message.empty()) ImGui::TextWrapped("last: %s", status_.message.c_str());
         ImGui::PopItemWidth();
     }
     ImGui::End();
     const float plots_w = std::min(460.0f, display_w_px * 0.38f);
     drawPlots(display_w_px - plots_w - 8, 8, plots_w, std::min(display_h_px - 16, 640.0f));
+    if (replay_ != nullptr) {  // the top of the display, between the panel and the plots
+        const float x = panel_w + 16.0f, w = std::max(300.0f, display_w_px - panel_w - plots_w - 40.0f);
+        replay_->drawWindow(config_, actions.config_changed, x, 8.0f, w);
+    }
+    if (status_.message != message_shown_) {  // set by the loop through status().message
+        toasts_.info(status_.message, ImGui::GetTime());
+        message_shown_ = status_.message;
+    }
+    toasts_.draw(ImGui::GetTime(), display_w_px);
     return actions;
 }
 

@@ -14,10 +14,12 @@
 #include "app/config.hpp"
 #include "app/ui/mag_wizard.hpp"
 #include "app/ui/plot_series.hpp"
+#include "app/ui/toasts.hpp"
 
 namespace riftlab::app::ui {
 
 class ReplayPanel;
+class LiveComparison;
 
 // One frame's telemetry, fed by the demo loop. NaN where a value is not known (it is then not plotted).
 struct LiveSample {
@@ -47,7 +49,9 @@ struct UiStatus {
     std::string source;  // first line of the source ("source: ...")
     double fps = 0.0;    // frames per second of the loop
     long frame = 0;
-    std::string message;  // last result (saved, errors), shown at the bottom of the panel
+    // Last result (saved, errors): a new text here is also shown as an info toast at the next draw(); prefer
+    // TuningUi::notify / notifyError, which also say whether it is an error.
+    std::string message;
 };
 
 class TuningUi {
@@ -64,9 +68,22 @@ public:
     void addMagSample(const Eigen::Vector3d& mag_imu) { wizard_.addSample(mag_imu); }
     MagWizard& wizard() { return wizard_; }
     UiStatus& status() { return status_; }
+    // Toasts near the top of the window (drawn by draw(); on ImGui's clock, ImGui::GetTime()). notify* also set
+    // status().message. Call them with an ImGui context alive.
+    Toasts& toasts() { return toasts_; }
+    void notify(const std::string& text);
+    void notifyError(const std::string& text);
 
-    // Replay mode: a panel with its own log and evaluation (optional; nullptr hides it).
-    void setReplayPanel(ReplayPanel* panel) { replay_ = panel; }
+    // Replay mode: a panel with its own log and evaluation (optional; nullptr hides it), drawn as its own window
+    // "Replay" at the top between the settings panel and the plots; its toasts go to toasts().
+    void setReplayPanel(ReplayPanel* panel);
+    // The in-headset HUD's toggle (checkbox "HUD in the headset"; the loop's key flips it too). Config key wanted:
+    // app.hud_visible (owned by the config table; until then the default, true).
+    bool hudVisible() const { return hud_visible_; }
+    void setHudVisible(bool visible) { hud_visible_ = visible; }
+
+    // Live comparison (optional): the prediction-error plot then shows every predictor with its mean.
+    void setComparison(LiveComparison* comparison) { comparison_ = comparison; }
 
     // Builds the ImGui windows for a display of the given size (px). Returns what the user did.
     UiActions draw(float display_w_px, float display_h_px);
@@ -85,7 +102,11 @@ private:
     double display_bound_deg_s_ = std::numeric_limits<double>::quiet_NaN();  // the newest bound, for its line
     MagWizard wizard_;
     UiStatus status_;
+    std::string message_shown_;  // status_.message already pushed as a toast
+    Toasts toasts_;
     ReplayPanel* replay_ = nullptr;
+    LiveComparison* comparison_ = nullptr;
+    bool hud_visible_ = true;
 };
 
 // One widget for one parameter, from its descriptor (checkbox, slider with the range and unit, combo for names,

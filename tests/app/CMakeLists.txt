@@ -3,6 +3,7 @@
 # window whose screenshot (imagemagick `import -window root`) must show the stereo scene and the panels.
 riftlab_add_tests(riftlab_app_tests LABELS "unit"
     SOURCES test_config.cpp test_progress.cpp test_ui_model.cpp test_source.cpp test_parallel_eval.cpp
+        test_toasts.cpp test_live_comparison.cpp test_replay_transport.cpp test_hud.cpp
     LIBS riftlab_app_lib)
 # Every field of the params structs in AppConfig has a row in the config table or a listed exclusion (issue 21).
 riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES test_config_fields.cpp LIBS riftlab_app_config)
@@ -45,7 +46,8 @@ if(NOT RIFTLAB_GL_TESTS)
 endif()
 find_program(RIFTLAB_XVFB_RUN xvfb-run)
 find_program(RIFTLAB_IMPORT import)
-set(app_gl_sources test_demo_headless.cpp test_ui_golden.cpp screenshot_checks.cpp ../render_gl/image_compare.cpp)
+set(app_gl_sources test_demo_headless.cpp test_ui_golden.cpp test_hud_golden.cpp screenshot_checks.cpp
+    ../render_gl/image_compare.cpp)
 if(RIFTLAB_XVFB_RUN AND RIFTLAB_IMPORT)
     list(APPEND app_gl_sources test_demo_window.cpp)
 else()

@@ -1,51 +1,37 @@
 // TuningUiGLTest: the tuning overlay drawn headless (OSMesa) over the stereo scene, compared with a golden PNG
 // (thresholds of tests/render_gl: the same llvmpipe renders both), and checked by pixel statistics.
 // RIFTLAB_UPDATE_GOLDEN=1 rewrites the golden (review the image before committing it).
-#include <catch2/catch.hpp>
+#include <imgui.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <imgui.h>
 
-#include "../render_gl/image_compare.hpp"
 #include "app/config.hpp"
 #include "app/platform/gl_context.hpp"
 #include "app/platform/imgui_gl_backend.hpp"
+#include "app/sources/sim_source.hpp"
+#include "app/ui/live_comparison.hpp"
 #include "app/ui/tuning_ui.hpp"
 #include "render/gl.hpp"
 #include "render/gl_loader.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
-#include "tracker/units.hpp"
 #include "screenshot_checks.hpp"
+#include "ui_golden_check.hpp"
+#include "tracker/tracker.hpp"
+#include "tracker/units.hpp"
 
 using namespace riftlab;
 
-namespace {
-
-// As tests/render_gl: max 128 lets single flipped edge pixels through, mean 0.6 catches a moved panel or a changed
-// value (a different number in one slider changes the mean by ~1 on this image), rounding noise stays under 0.1.
-constexpr int kMaxDelta = 128;
-constexpr double kMeanDelta = 0.6;
-
-}  // namespace
-
 TEST_CASE("Golden: the tuning UI over the stereo scene, headless", "[app][ui][golden]") {
     constexpr int w = 1280, h = 800;
-    auto ctx = app::platform::createOsmesaContext(w, h);
-    REQUIRE(ctx.ok());
-    render::RenderConfig rc;
-    rc.output_width_px = w;
-    rc.output_height_px = h;
-    auto renderer = render::StereoRenderer::create(rc, render::StereoParams{});
-    REQUIRE(renderer.ok());
-    auto target = render::makeRenderTarget(w, h, false);
-    REQUIRE(target.ok());
-    render::HeadPose pose;
-    pose.world_from_head = render::orientationFromYawPitchRollDeg(10.0, -15.0, 0.0);
-    pose.head_world.y = (*renderer)->scene().description().eye_height_m;
+    test::GoldenScene scene(w, h);
+    auto& renderer = scene.renderer;
+    auto& target = scene.target;
+    const render::HeadPose pose = scene.pose;
 
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
@@ -71,6 +57,19 @@ TEST_CASE("Golden: the tuning UI over the stereo scene, headless", "[app][ui][go
         s.filter_correction_deg_s = 40.0 * std::abs(std::sin(2.0 * kPi * s.t_s));
         ui.addLive(s);
     }
+    // Every predictor live on 3 s of the simulated head (40 ms ahead), for the prediction-error plot.
+    auto sim = app::SimSource::create("look_around", 4.0, 1);
+    REQUIRE(sim.ok());
+    tracker::Tracker tracker(app::trackerParams(config));
+    app::ui::LiveComparison comparison(config.prediction, config.app.plot_window_s);
+    std::vector<tracker::ImuSample> samples;
+    for (int k = 0; k < 180; ++k) {
+        samples.clear();
+        sim->read(0.1 + k / 60.0, samples);
+        for (const auto& s : samples) tracker.addSample(s);
+        comparison.update(tracker, tracker.diagnostics().newest_t_s + 0.040);
+    }
+    ui.setComparison(&comparison);
     ui.status().frame = 180;
     ui.status().fps = 60.0;
     render::Image image;
@@ -94,26 +93,5 @@ TEST_CASE("Golden: the tuning UI over the stereo scene, headless", "[app][ui][go
     INFO(why);
     CHECK(why.empty());
 
-    const std::string golden = std::string(RIFTLAB_APP_GOLDEN_DIR) + "/tuning_ui.png";
-    const char* update = std::getenv("RIFTLAB_UPDATE_GOLDEN");
-    if (update != nullptr && std::string(update) == "1") {
-        std::filesystem::create_directories(RIFTLAB_APP_GOLDEN_DIR);
-        REQUIRE(render::writePng(golden, image).ok());
-        WARN("golden tuning_ui rewritten (RIFTLAB_UPDATE_GOLDEN=1)");
-        return;
-    }
-    auto expected = render::readPng(golden);
-    INFO((expected.ok() ? "" : expected.error().message) << " (run with RIFTLAB_UPDATE_GOLDEN=1 to create it)");
-    REQUIRE(expected.ok());
-    const test::ImageDelta d = test::compareImages(image, *expected);
-    REQUIRE(d.same_size);
-    INFO("max delta " << d.max_delta << " (limit " << kMaxDelta << "), mean delta " << d.mean_delta << " (limit "
-                      << kMeanDelta << ")");
-    if (d.max_delta > kMaxDelta || d.mean_delta > kMeanDelta) {
-        std::filesystem::create_directories(RIFTLAB_APP_TEST_OUT_DIR);
-        (void)render::writePng(std::string(RIFTLAB_APP_TEST_OUT_DIR) + "/tuning_ui.actual.png", image);
-        (void)render::writePng(std::string(RIFTLAB_APP_TEST_OUT_DIR) + "/tuning_ui.diff.png", d.diff);
-    }
-    CHECK(d.max_delta <= kMaxDelta);
-    CHECK(d.mean_delta <= kMeanDelta);
+    test::checkAppGolden(image, "tuning_ui");
 }

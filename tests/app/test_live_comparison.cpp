@@ -1,0 +1,116 @@
+// LiveComparison: every predictor on the tracker's samples. With the simulated head, the selected predictor's errors
+// are the demo's (the loop of app/cmd_demo.cpp: predict at the frame's target, score once the newest sample passes
+// it), to the last bit; on a turning head no prediction is worse than constant velocity.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <deque>
+#include <vector>
+
+#include "app/config.hpp"
+#include "app/sources/sim_source.hpp"
+#include "app/ui/live_comparison.hpp"
+#include "tracker/math.hpp"
+#include "tracker/tracker.hpp"
+#include "tracker/units.hpp"
+
+using namespace riftlab;
+using namespace riftlab::app;
+
+namespace {
+
+struct DemoRow {
+    double target_t_s = 0.0;
+    Eigen::Quaterniond predicted;
+    double error_deg = std::nan("");
+};
+
+}  // namespace
+
+TEST_CASE("live comparison: the selected predictor's errors are the demo's; none is worse than velocity",
+          "[app][ui][comparison]") {
+    auto sim = SimSource::create("look_around", 12.0, 3);
+    REQUIRE(sim.ok());
+    AppConfig config;
+    config.prediction.kind = GENERATE(tracker::PredictorKind::kAdaptive, tracker::PredictorKind::kConstantVelocity);
+    tracker::Tracker tracker(trackerParams(config));
+    ui::LiveComparison comparison(config.prediction, 5.0);
+    std::vector<tracker::ImuSample> buffer;
+    std::vector<DemoRow> rows;
+    std::deque<std::size_t> pending;
+    std::vector<double> demo_errors, comparison_errors;
+    const double period_s = 1.0 / 60.0, horizon_s = 0.040;
+    for (int k = 0; k < 600; ++k) {
+        const double now_s = 0.1 + k * period_s;
+        buffer.clear();
+        sim->read(now_s, buffer);
+        for (const auto& s : buffer) tracker.addSample(s);
+        const double newest = tracker.diagnostics().newest_t_s;
+        // The demo's scoring (cmd_demo.cpp, drain).
+        while (!pending.empty() && rows[pending.front()].target_t_s <= newest) {
+            DemoRow& r = rows[pending.front()];
+            r.error_deg = tracker::angleBetween(r.predicted, tracker.predict(r.target_t_s).world_from_head) * kRadToDeg;
+            demo_errors.push_back(r.error_deg);
+            pending.pop_front();
+        }
+        const long scored_before = comparison.predictors()[comparison.selected()].scored;
+        const double target = newest + horizon_s;
+        comparison.update(tracker, target);
+        const auto& sel = comparison.predictors()[comparison.selected()];
+        if (sel.scored > scored_before) comparison_errors.push_back(sel.last_error_deg);
+        // The demo's prediction (the left eye's pose query, fixed horizon).
+        rows.push_back({target, tracker.headPose(target).orientation.world_from_head});
+        pending.push_back(rows.size() - 1);
+    }
+    CHECK(comparison.predictors()[comparison.selected()].kind == config.prediction.kind);
+    REQUIRE(demo_errors.size() > 500);
+    // One score per frame in both (the frame's target is passed in the next frame): the same numbers.
+    REQUIRE(comparison_errors.size() == demo_errors.size());
+    for (std::size_t i = 0; i < demo_errors.size(); ++i) {
+        INFO("frame " << i);
+        CHECK(comparison_errors[i] == demo_errors[i]);
+    }
+    double demo_mean = 0.0;
+    for (double e : demo_errors) demo_mean += e;
+    demo_mean /= static_cast<double>(demo_errors.size());
+    CHECK(comparison.predictors()[comparison.selected()].meanDeg() == Approx(demo_mean).epsilon(1e-12));
+
+    const auto& none = comparison.predictors()[0];
+    const auto& velocity = comparison.predictors()[1];
+    REQUIRE(none.kind == tracker::PredictorKind::kNone);
+    REQUIRE(velocity.kind == tracker::PredictorKind::kConstantVelocity);
+    INFO("none mean " << none.meanDeg() << " deg, velocity mean " << velocity.meanDeg() << " deg");
+    CHECK(none.scored == velocity.scored);
+    CHECK(none.meanDeg() > 1.5 * velocity.meanDeg());
+    CHECK(velocity.meanDeg() > 0.0);
+}
+
+TEST_CASE("live comparison: a tracker reset (replay seek back) starts over; a recenter drops the pending",
+          "[app][ui][comparison]") {
+    auto sim = SimSource::create("look_around", 4.0, 5);
+    REQUIRE(sim.ok());
+    AppConfig config;
+    tracker::Tracker tracker(trackerParams(config));
+    ui::LiveComparison comparison(config.prediction);
+    std::vector<tracker::ImuSample> buffer;
+    for (int k = 0; k < 60; ++k) {
+        buffer.clear();
+        sim->read(0.1 + k / 60.0, buffer);
+        for (const auto& s : buffer) tracker.addSample(s);
+        comparison.update(tracker, tracker.diagnostics().newest_t_s + 0.03);
+    }
+    CHECK(comparison.predictors()[0].scored > 50);
+    CHECK(comparison.pending() == 2);  // 30 ms ahead: this frame's and the last one's targets
+    tracker.recenter();
+    comparison.update(tracker, std::nan(""));  // no new sample: the recenter alone
+    CHECK(comparison.pending() == 0);
+    // Replayed from the start: time goes back.
+    tracker.reset();
+    auto again = SimSource::create("look_around", 4.0, 5);
+    REQUIRE(again.ok());
+    buffer.clear();
+    again->read(0.2, buffer);
+    for (const auto& s : buffer) tracker.addSample(s);
+    comparison.update(tracker, tracker.diagnostics().newest_t_s + 0.03);
+    CHECK(comparison.predictors()[0].scored == 0);
+    CHECK(comparison.pending() == 1);
+}
