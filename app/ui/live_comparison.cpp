@@ -59,6 +59,8 @@ void LiveComparison::feed(const tracker::Tracker& tracker) {
     const tracker::PoseHistory& h = tracker.history();
     if (h.empty()) return;
     if (h.newest().t_s < fed_t_s_) reset();  // the tracker was reset (a replay seek back): start over
+    // A jump forward (a replay seek): the pending targets may have left the history; nothing to compare them with.
+    if (std::isfinite(fed_t_s_) && h.newest().t_s - fed_t_s_ > kMaxGapS) pending_.clear();
     std::size_t first = h.size();
     while (first > 0 && h.entry(first - 1).t_s > fed_t_s_) --first;
     for (std::size_t i = first; i < h.size(); ++i) {
@@ -75,6 +77,10 @@ void LiveComparison::score(const tracker::Tracker& tracker) {
         // As the demo: the selected one against tracker.predict (recentred), the copies against the history.
         const Eigen::Quaterniond seen = tracker.predict(p.target_t_s).world_from_head;
         const tracker::PoseQuery seen_raw = tracker.history().at(p.target_t_s);
+        if (seen_raw.status == tracker::PoseStatus::kBeforeStart || seen_raw.status == tracker::PoseStatus::kInvalid) {
+            pending_.pop_front();  // older than the history: not observed any more
+            continue;
+        }
         for (std::size_t i = 0; i < compared_.size(); ++i) {
             const Eigen::Quaterniond& observed = i == selected_ ? seen : seen_raw.pose.world_from_head;
             const double e = tracker::angleBetween(p.predicted[i], observed) * kRadToDeg;

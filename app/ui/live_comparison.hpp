@@ -13,8 +13,9 @@
 //   per frame:  comparison.update(tracker, target_t_s);      // target: newest + fixed horizon, or the left eye's
 //                                                            // mid-display time (timing.eye_mid_s[0]) in photons mode
 //   on a config change (where tracker.setParams is called): comparison.setParams(config.prediction);
-// A recenter, a tracker reset (time going back: a replay seek) or a jump in the history are detected by update()
-// itself: the pending predictions are dropped (a reset also clears the means).
+// A recenter, a tracker reset (time going back: a replay seek) or a jump forward (over 0.5 s of new samples in one
+// update: a seek forward) are detected by update() itself: the pending predictions are dropped (a reset also clears
+// the means).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -64,6 +65,7 @@ public:
 
 private:
     static constexpr std::size_t kMaxPending = 1024;  // frames waiting for their target time
+    static constexpr double kMaxGapS = 0.5;           // s, new samples in one update beyond this: a jump
     struct Pending {
         double target_t_s = 0.0;
         std::array<Eigen::Quaterniond, kComparedPredictors.size()> predicted;  // the selected one recentred

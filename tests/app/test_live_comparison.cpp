@@ -2,7 +2,9 @@
 // are the demo's (the loop of app/cmd_demo.cpp: predict at the frame's target, score once the newest sample passes
 // it), to the last bit; on a turning head no prediction is worse than constant velocity.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <vector>
 
@@ -100,7 +102,18 @@ TEST_CASE("live comparison: a tracker reset (replay seek back) starts over; a re
     }
     CHECK(comparison.predictors()[0].scored > 50);
     CHECK(comparison.pending() == 2);  // 30 ms ahead: this frame's and the last one's targets
+    {  // a jump of 1 s in one update (a replay seek forward): the pending are dropped, not scored
+        const long scored = comparison.predictors()[0].scored;
+        buffer.clear();
+        sim->read(2.1, buffer);
+        for (const auto& s : buffer) tracker.addSample(s);
+        comparison.update(tracker, std::nan(""));
+        CHECK(comparison.pending() == 0);
+        CHECK(comparison.predictors()[0].scored == scored);
+        comparison.update(tracker, tracker.diagnostics().newest_t_s + 0.03);
+    }
     tracker.recenter();
+    CHECK(comparison.pending() == 1);
     comparison.update(tracker, std::nan(""));  // no new sample: the recenter alone
     CHECK(comparison.pending() == 0);
     // Replayed from the start: time goes back.
@@ -113,4 +126,41 @@ TEST_CASE("live comparison: a tracker reset (replay seek back) starts over; a re
     comparison.update(tracker, tracker.diagnostics().newest_t_s + 0.03);
     CHECK(comparison.predictors()[0].scored == 0);
     CHECK(comparison.pending() == 1);
+}
+
+// Hidden (run with "[.bench]"): what the comparison costs per frame and what a seek back costs on a 10-minute log
+// (the tracker fed the log from its start). Prints figures; checks nothing about time.
+TEST_CASE("live comparison and replay seek: cost figures", "[.bench]") {
+    auto sim = SimSource::create("look_around", 600.0, 7);
+    REQUIRE(sim.ok());
+    std::vector<tracker::ImuSample> all;
+    sim->read(601.0, all);
+    REQUIRE(all.size() > 500000);
+    AppConfig config;
+    tracker::Tracker tracker(trackerParams(config));
+    ui::LiveComparison comparison(config.prediction);
+    using clock = std::chrono::steady_clock;
+    double cmp_s = 0.0, feed_s = 0.0;
+    long frames = 0;
+    std::size_t next = 0;
+    for (double now_s = 0.1; next < all.size(); now_s += 1.0 / 60.0, ++frames) {
+        const auto t0 = clock::now();
+        while (next < all.size() && all[next].t_s <= now_s) tracker.addSample(all[next++]);
+        const auto t1 = clock::now();
+        comparison.update(tracker, tracker.diagnostics().newest_t_s + 0.040);
+        const auto t2 = clock::now();
+        feed_s += std::chrono::duration<double>(t1 - t0).count();
+        cmp_s += std::chrono::duration<double>(t2 - t1).count();
+    }
+    std::printf("live_comparison_us_per_frame=%.2f (4 predictors, %ld frames at 60 Hz over %zu samples at 1 kHz)\n",
+                1e6 * cmp_s / static_cast<double>(frames), frames, all.size());
+    std::printf("tracker_feed_us_per_frame=%.2f\n", 1e6 * feed_s / static_cast<double>(frames));
+    tracker.reset();
+    const auto t0 = clock::now();
+    for (const auto& s : all) tracker.addSample(s);
+    const auto t1 = clock::now();
+    comparison.update(tracker, tracker.diagnostics().newest_t_s + 0.040);
+    const auto t2 = clock::now();
+    std::printf("seek_back_to_end_of_10min_log_s=%.3f (tracker), comparison catch-up %.4f s\n",
+                std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
 }
