@@ -20,6 +20,7 @@ int benchFusion(const std::vector<std::string>& args);
 int benchPrediction(const std::vector<std::string>& args);
 int benchDevice(const std::vector<std::string>& args);
 int benchRender(const std::vector<std::string>& args);
+int benchWindows(const std::vector<std::string>& args);  // under scripts/x-two-monitors.sh
 int benchSoak(const std::vector<std::string>& args);
 int benchIo(const std::vector<std::string>& args);
 

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
         {"prediction", "riftlab eval prediction cost per predictor over a 10-minute 1 kHz log", benchPrediction},
         {"device", "report-to-tracker latency through the hidapi emulator", benchDevice},
         {"render", "headless OSMesa stereo frame time at 1280x800", benchRender},
+        {"windows", "the demo's HMD window frame time alone and with the desktop window (two monitors)", benchWindows},
         {"io", "IMU log read cost per line and per MB, plain and gzip, beside inflate only [FILES...]", benchIo},
         {"soak", "24 h of simulated 1 kHz data through tracker and predictor [--hours H]", benchSoak},
     };

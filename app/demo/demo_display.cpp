@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 
 #include "app/platform/window.hpp"
@@ -151,12 +152,16 @@ void DemoDisplay::takeKeys(std::vector<platform::KeyEvent>& out) {
 
 bool DemoDisplay::uiDue(double now_s, bool force) {
     if (!desktop_) return true;
-    if (!force && now_s - last_desktop_s_ < desktop_period_s_) return false;
+    // At most desktop_fps, and at most kDesktopShare of the loop's time: a desktop redraw that costs more (a CPU
+    // renderer) comes less often, so the HMD window keeps most of its frames.
+    const double gap_s = std::max(desktop_period_s_, desktop_cost_s_ / kDesktopShare);
+    if (!force && now_s - last_desktop_s_ < gap_s) return false;
     last_desktop_s_ = now_s;
     return true;
 }
 
 void DemoDisplay::beginUi(float delta_s) {
+    ui_start_ = std::chrono::steady_clock::now();
     ui_->makeCurrent();
     backend_.newFrame();
     ui_->uiNewFrame(delta_s);
@@ -199,7 +204,9 @@ void DemoDisplay::endUi() {
 }
 
 void DemoDisplay::presentDesktop() {
-    if (desktop_) desktop_->present();
+    if (!desktop_) return;
+    desktop_->present();
+    desktop_cost_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - ui_start_).count();
 }
 
 render::Image DemoDisplay::readHmd() {

@@ -6,7 +6,9 @@
 // undistorted mirror of the two eye buffers. ImGui lives in the window that shows the UI.
 #pragma once
 
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,7 +58,8 @@ public:
     bool poll();
     void takeKeys(std::vector<platform::KeyEvent>& out);
 
-    // The UI. Two windows: due at most desktop_fps times a second of now_s (force: now, e.g. for a screenshot);
+    // The UI. Two windows: due at most desktop_fps times a second of now_s and at most a quarter of the time (the
+    // last redraw's cost x 4 apart; force: now, e.g. for a screenshot);
     // one window or headless: every frame. beginUi makes the UI's context current and starts an ImGui frame of the
     // UI window's size; with two windows, mirror(...) draws the eye textures undistorted behind the panels; endUi
     // draws the UI into its framebuffer (over the HMD view with one window); presentDesktop swaps the desktop window
@@ -88,6 +91,9 @@ private:
     bool imgui_ = false;
     double desktop_period_s_ = 0.0;
     double last_desktop_s_ = -1e300;
+    double desktop_cost_s_ = 0.0;  // s, the last desktop redraw (UI built, drawn, swapped)
+    std::chrono::steady_clock::time_point ui_start_;
+    static constexpr double kDesktopShare = 0.25;  // of the loop's time, at most, for the desktop window
     std::vector<std::string> lines_;
 };
 

@@ -1,0 +1,144 @@
+// riftlab-bench windows [--frames N] [--rounds R] [--desktop-fps F]: the demo's two-window loop (app/demo/
+// demo_display.hpp) needs a display with the Rift's monitor besides another: run it under scripts/x-two-monitors.sh.
+// The HMD window's frame time (from one HMD swap's return to the next; the frame: the stereo scene, distortion and
+// swap with interval 1) in three setups, side by side, in alternating rounds of N frames each:
+//   hmd_only        one window, full screen on the Rift's monitor, nothing else drawn;
+//   desktop_capped  the HMD window plus the desktop window (tuning UI over the mirror, swap interval 0) redrawn as
+//                   the demo does: at most F times a second (default 30) and at most a quarter of the time;
+//   desktop_every   the desktop window redrawn after every HMD frame.
+// Prints median, p90, p99 and max (ms) per setup and name=value lines (frame_ms_median_<setup>, ...).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/config.hpp"
+#include "app/demo/demo_display.hpp"
+#include "app/ui/tuning_ui.hpp"
+#include "bench/bench.hpp"
+#include "render/frame_timing.hpp"
+#include "render/renderer.hpp"
+
+namespace riftlab::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Setup {
+    const char* name;
+    bool two_windows;
+    double desktop_fps;  // 0: every frame
+};
+
+// One round of `frames` HMD frames in a fresh display; appends the frame times (ms), the first frame left out, and
+// the desktop redraws' times (ms, UI built, drawn and swapped).
+bool runRound(const Setup& setup, int frames, std::vector<double>& out, std::vector<double>& redraws) {
+    app::demo::DisplayOptions d;
+    d.two_windows = setup.two_windows;
+    d.desktop_fps = setup.desktop_fps > 0.0 ? setup.desktop_fps : 1e9;
+    auto display = app::demo::DemoDisplay::open(d);
+    if (!display) {
+        std::cerr << "riftlab-bench windows: " << display.error().message << "\n";
+        return false;
+    }
+    if ((*display)->headless() || (setup.two_windows && !(*display)->twoWindows())) {
+        std::cerr << "riftlab-bench windows: no Rift monitor besides another (run under scripts/x-two-monitors.sh)\n";
+        return false;
+    }
+    app::demo::DemoDisplay& w = **display;
+    render::RenderConfig rc;
+    rc.output_width_px = w.hmdWidth();
+    rc.output_height_px = w.hmdHeight();
+    auto renderer = render::StereoRenderer::create(rc, render::StereoParams{});
+    if (!renderer) {
+        std::cerr << "riftlab-bench windows: " << renderer.error().message << "\n";
+        return false;
+    }
+    app::AppConfig config;
+    app::ui::TuningUi ui(config, "");
+    render::HeadPose pose;
+    pose.head_world.y = (*renderer)->scene().description().eye_height_m;
+    const render::FrameTimingParams timing;
+    const auto t0 = Clock::now();
+    auto last = t0;
+    for (int k = 0; k <= frames; ++k) {
+        const double now = std::chrono::duration<double>(Clock::now() - t0).count();
+        w.poll();
+        w.beginHmd();
+        pose.world_from_head = render::orientationFromYawPitchRollDeg(20.0 * now, 0.0, 0.0);
+        (*renderer)->renderFrame(render::fixedPose(pose), render::frameTiming(timing, render::nextVsync(timing, now)),
+                                 w.hmdFramebuffer());
+        w.presentHmd();
+        const auto t = Clock::now();
+        if (k > 0) out.push_back(std::chrono::duration<double, std::milli>(t - last).count());
+        last = t;
+        if (setup.two_windows && w.uiDue(now, setup.desktop_fps <= 0.0)) {
+            const auto u0 = Clock::now();
+            w.beginUi(1.0f / 60.0f);
+            w.mirror((*renderer)->eyeTexture(render::Eye::kLeft), (*renderer)->eyeTexture(render::Eye::kRight),
+                     (*renderer)->eyeBufferSize().x / 2, (*renderer)->eyeBufferSize().y);
+            ui.draw(w.uiWidth(), w.uiHeight());
+            w.endUi();
+            w.presentDesktop();
+            redraws.push_back(std::chrono::duration<double, std::milli>(Clock::now() - u0).count());
+        }
+    }
+    w.beginHmd();
+    renderer->reset();
+    return true;
+}
+
+double quantile(std::vector<double> v, double q) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+}  // namespace
+
+int benchWindows(const std::vector<std::string>& args) {
+    int frames = 120, rounds = 3;
+    double desktop_fps = 30.0;
+    for (std::size_t i = 0; i + 1 < args.size(); i += 2) {
+        if (args[i] == "--frames")
+            frames = std::max(2, std::atoi(args[i + 1].c_str()));
+        else if (args[i] == "--rounds")
+            rounds = std::max(1, std::atoi(args[i + 1].c_str()));
+        else if (args[i] == "--desktop-fps")
+            desktop_fps = std::max(1.0, std::atof(args[i + 1].c_str()));
+        else {
+            std::cerr << "riftlab-bench windows: unknown option " << args[i] << "\n";
+            return 2;
+        }
+    }
+    const Setup setups[] = {
+        {"hmd_only", false, 0.0}, {"desktop_capped", true, desktop_fps}, {"desktop_every", true, 0.0}};
+    std::map<std::string, std::vector<double>> times, redraws;
+    for (int r = 0; r < rounds; ++r) {
+        for (const Setup& s : setups) {
+            if (!runRound(s, frames, times[s.name], redraws[s.name])) return 1;
+        }
+    }
+    std::printf("HMD window frame time, ms (%d rounds of %d frames per setup, alternating; desktop cap %.0f Hz)\n",
+                rounds, frames, desktop_fps);
+    std::printf("%-16s %8s %8s %8s %8s   %s\n", "setup", "median", "p90", "p99", "max",
+                "desktop redraws (count, median ms)");
+    for (const Setup& s : setups) {
+        const std::vector<double>& v = times[s.name];
+        std::printf("%-16s %8.2f %8.2f %8.2f %8.2f   %zu, %.2f\n", s.name, quantile(v, 0.5), quantile(v, 0.9),
+                    quantile(v, 0.99), quantile(v, 1.0), redraws[s.name].size(), quantile(redraws[s.name], 0.5));
+    }
+    for (const Setup& s : setups) {
+        std::printf("frame_ms_median_%s=%.3f\nframe_ms_p99_%s=%.3f\n", s.name, quantile(times[s.name], 0.5), s.name,
+                    quantile(times[s.name], 0.99));
+    }
+    return 0;
+}
+
+}  // namespace riftlab::bench
