@@ -149,13 +149,18 @@ int benchIo(const std::vector<std::string>& args) {
     const Cost gz_inflate = measure(passes, files, inflate_zlib);
     const Cost pl_read = measure(passes, plain, read_columns);
     const Cost pl_bytes = measure(passes, plain, read_bytes);
+    // The file read as the reader reads it (whole, into a block of 2 MiB pages), then inflated into another.
     auto inflate_reader = [&](const std::string& f) {
-        std::string gz;
-        std::unique_ptr<char[]> text;
-        if (!slurp(f, gz)) return false;
-        auto r = tracker::log::inflateGzip(gz, f, text);
+        std::ifstream in(f, std::ios::binary | std::ios::ate);
+        if (!in) return false;
+        const auto size = static_cast<std::size_t>(in.tellg());
+        in.seekg(0);
+        const auto block = tracker::log::hugePageBlock(size);
+        char* gz = static_cast<char*>(block->allocate(size, 64));
+        if (!in.read(gz, static_cast<std::streamsize>(size))) return false;
+        auto r = tracker::log::inflateGzip(std::string_view(gz, size), f);
         if (!r) return fail(r.error());
-        sink += *r;
+        sink += r->size;
         return true;
     };
     const Cost gz_inflate_reader = measure(passes, files, inflate_reader);

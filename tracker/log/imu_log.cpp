@@ -13,6 +13,9 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <memory_resource>
+#include <mutex>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -164,6 +167,26 @@ std::vector<bool> ImuLogColumns::movementFlags() const {
     return out;
 }
 
+void ImuLogColumns::useMemory(std::shared_ptr<std::pmr::memory_resource> m) {
+    std::pmr::memory_resource* r = m ? m.get() : std::pmr::get_default_resource();
+    auto place = [r](auto& column) {
+        using Column = std::remove_reference_t<decltype(column)>;
+        std::destroy_at(&column);
+        std::construct_at(&column, Column(r));
+    };
+    place(t_s);
+    place(gyro);
+    place(accel);
+    place(mag);
+    place(mag_valid);
+    place(temperature_c);
+    place(host_t_s);
+    place(gt_q);
+    place(gt_p);
+    place(movement);
+    memory = std::move(m);
+}
+
 ImuLog toImuLog(ImuLogColumns&& c) {
     ImuLog log;
     log.records.reserve(c.size());
@@ -178,11 +201,118 @@ ImuLog toImuLog(ImuLogColumns&& c) {
 
 // ---- readers ----
 
+namespace {
+
+constexpr std::size_t kHugePage = std::size_t{1} << 21;
+
+// Advice for the 2 MiB-aligned part of a buffer (the records' array, on the heap).
 void adviseHugePages(void* p, std::size_t bytes) {
-    constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
-    const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-    const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+    const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHugePage - 1) & ~(kHugePage - 1);
+    const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHugePage - 1);
     if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+// Mappings of 2 MiB pages, 2 MiB-aligned. Up to kCachedMappings freed ones are kept (their pages resident) for the
+// next blocks: a reader taking a file after another then fills pages already there, without page faults, as the C
+// library's heap does for buffers it keeps.
+class MappingCache {
+public:
+    static constexpr std::size_t kCachedMappings = 3;
+    static constexpr std::size_t kCachedBytes = std::size_t{32} << 20;
+
+    std::pair<char*, std::size_t> take(std::size_t size) {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            // The smallest cached mapping that holds `size` and is at most twice it.
+            std::size_t best = free_.size();
+            for (std::size_t i = 0; i < free_.size(); ++i) {
+                const std::size_t s = free_[i].second;
+                if (s >= size && s <= 2 * size && (best == free_.size() || s < free_[best].second)) best = i;
+            }
+            if (best < free_.size()) {
+                const auto m = free_[best];
+                free_.erase(free_.begin() + static_cast<std::ptrdiff_t>(best));
+                cached_bytes_ -= m.second;
+                return m;
+            }
+        }
+        // Mapped 2 MiB larger, then cut to a 2 MiB-aligned start: every page of the block can be a 2 MiB page.
+        void* p = mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (p == MAP_FAILED) return {nullptr, 0};
+        const auto raw = reinterpret_cast<std::uintptr_t>(p);
+        const auto start = (raw + kHugePage - 1) & ~(kHugePage - 1);
+        if (start > raw) munmap(p, start - raw);
+        if (raw + kHugePage > start) munmap(reinterpret_cast<void*>(start + size), raw + kHugePage - start);
+        char* base = reinterpret_cast<char*>(start);
+        (void)madvise(base, size, MADV_HUGEPAGE);
+        return {base, size};
+    }
+
+    void give(char* base, std::size_t size) {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (size <= kCachedBytes) {
+                while (!free_.empty() && (free_.size() >= kCachedMappings || cached_bytes_ + size > kCachedBytes)) {
+                    munmap(free_.front().first, free_.front().second);  // the oldest goes back to the system
+                    cached_bytes_ -= free_.front().second;
+                    free_.erase(free_.begin());
+                }
+                free_.emplace_back(base, size);
+                cached_bytes_ += size;
+                return;
+            }
+        }
+        munmap(base, size);
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::pair<char*, std::size_t>> free_;
+    std::size_t cached_bytes_ = 0;
+};
+
+MappingCache& mappingCache() {
+    static MappingCache* cache = new MappingCache;  // never destroyed: blocks may outlive static destruction order
+    return *cache;
+}
+
+class HugePageBlock final : public std::pmr::memory_resource {
+public:
+    explicit HugePageBlock(std::size_t bytes) {
+        const std::size_t size = (bytes + kHugePage - 1) & ~(kHugePage - 1);
+        if (size == 0) return;
+        std::tie(base_, size_) = mappingCache().take(size);
+    }
+    ~HugePageBlock() override {
+        if (base_) mappingCache().give(base_, size_);
+    }
+    HugePageBlock(const HugePageBlock&) = delete;
+    HugePageBlock& operator=(const HugePageBlock&) = delete;
+
+private:
+    void* do_allocate(std::size_t bytes, std::size_t align) override {
+        const std::size_t at = (used_ + align - 1) & ~(align - 1);
+        if (base_ && at <= size_ && bytes <= size_ - at) {
+            used_ = at + bytes;
+            return base_ + at;
+        }
+        return std::pmr::new_delete_resource()->allocate(bytes, align);
+    }
+    void do_deallocate(void* p, std::size_t bytes, std::size_t align) override {
+        if (base_ && p >= base_ && p < base_ + size_) return;  // given back with the block
+        std::pmr::new_delete_resource()->deallocate(p, bytes, align);
+    }
+    bool do_is_equal(const std::pmr::memory_resource& other) const noexcept override { return this == &other; }
+
+    char* base_ = nullptr;
+    std::size_t size_ = 0;
+    std::size_t used_ = 0;
+};
+
+}  // namespace
+
+std::shared_ptr<std::pmr::memory_resource> hugePageBlock(std::size_t bytes) {
+    return std::make_shared<HugePageBlock>(bytes);
 }
 
 namespace {
@@ -191,7 +321,7 @@ namespace {
 // gives what zlib gives: members without a header CRC (zlib checks it, libdeflate skips it), content within 2 GiB.
 // Anything else (corrupt, truncated, oversized, FHCRC) returns false and is read again through zlib, whose errors the
 // reader reports word for word.
-bool inflateLibdeflate(std::string_view in, std::unique_ptr<char[]>& out, std::size_t& size) {
+bool inflateLibdeflate(std::string_view in, InflatedText& out) {
     struct Free {
         void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
     };
@@ -199,27 +329,30 @@ bool inflateLibdeflate(std::string_view in, std::unique_ptr<char[]>& out, std::s
     if (!d) return false;
     std::size_t cap = std::max<std::size_t>(gzipSizeHint(in), 1 << 16);
     if (cap > kMaxInflatedBytes) return false;
-    out.reset(new char[cap]);
-    adviseHugePages(out.get(), cap);
-    size = 0;
+    auto fresh = [&out](std::size_t bytes) {
+        out.memory = hugePageBlock(bytes);
+        out.data = static_cast<char*>(out.memory->allocate(bytes, 64));
+    };
+    fresh(cap);
+    out.size = 0;
     std::size_t pos = 0;
     for (;;) {
         const std::string_view member = in.substr(pos);
         if (member.size() < 10 || (static_cast<unsigned char>(member[3]) & 0x02) != 0) return false;  // FHCRC
         std::size_t in_used = 0, out_used = 0;
-        const auto r = libdeflate_gzip_decompress_ex(d.get(), member.data(), member.size(), out.get() + size,
-                                                     cap - size, &in_used, &out_used);
+        const auto r = libdeflate_gzip_decompress_ex(d.get(), member.data(), member.size(), out.data + out.size,
+                                                     cap - out.size, &in_used, &out_used);
         if (r == LIBDEFLATE_INSUFFICIENT_SPACE) {
             if (cap >= kMaxInflatedBytes) return false;
             cap = std::min(cap * 2, kMaxInflatedBytes);
-            std::unique_ptr<char[]> bigger(new char[cap]);
-            adviseHugePages(bigger.get(), cap);
-            std::memcpy(bigger.get(), out.get(), size);
-            out = std::move(bigger);
+            InflatedText smaller = std::move(out);
+            fresh(cap);
+            out.size = smaller.size;
+            std::memcpy(out.data, smaller.data, smaller.size);
             continue;  // the same member again, into the larger buffer
         }
         if (r != LIBDEFLATE_SUCCESS) return false;
-        size += out_used;
+        out.size += out_used;
         pos += in_used;
         // Concatenated gzip members are legal: continue when another member follows (trailing bytes are ignored).
         if (!isGzip(in.substr(pos))) return true;
@@ -240,17 +373,18 @@ Expected<Result> readFromMemory(std::string_view bytes, const std::string& name)
         std::is_same_v<Result, ImuLog> ? ImuLogParser::Output::kRecords : ImuLogParser::Output::kColumns;
     ImuLogParser parser(name, kOutput);
     parser.adviseReservedMemory(adviseHugePages);
+    parser.useMemoryBlocks(hugePageBlock);
     if (!isGzip(bytes)) {
         parser.expectTextBytes(bytes.size());
         if (auto r = parser.feed(bytes); !r) return r.error();
         return finishAs<Result>(parser);
     }
     {
-        std::unique_ptr<char[]> text;
-        std::size_t size = 0;
-        if (inflateLibdeflate(bytes, text, size)) {
-            parser.expectTextBytes(size);
-            if (auto r = parser.feed(std::string_view(text.get(), size)); !r) return r.error();
+        InflatedText text;
+        if (inflateLibdeflate(bytes, text)) {
+            parser.expectTextBytes(text.size);
+            if (auto r = parser.feed(text.view()); !r) return r.error();
+            text = {};  // the text's pages back before the log is handed on
             return finishAs<Result>(parser);
         }
     }
@@ -274,29 +408,31 @@ Expected<Result> readFromFile(const std::string& path) {
     }
     in.seekg(0, std::ios::beg);
     const auto total = static_cast<std::size_t>(size);
-    std::string bytes;
-    // The first block tells gzip (read whole, then inflated) from plain text (read and parsed a block at a time).
-    bytes.resize(std::min(total, kReadBlockBytes));
-    if (total > 0 && !in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) {
+    // The first two bytes tell gzip (read whole, then inflated) from plain text (read and parsed a block at a time).
+    char head[2] = {0, 0};
+    const std::size_t have = std::min<std::size_t>(total, 2);
+    if (have > 0 && !in.read(head, static_cast<std::streamsize>(have))) {
         return makeError(ErrorCode::kIo, path + ": read failed");
     }
-    if (isGzip(bytes)) {
-        const std::size_t have = bytes.size();
-        std::string whole;
-        whole.reserve(total);
-        adviseHugePages(whole.data(), total);
-        whole.assign(bytes);
-        bytes = std::move(whole);
-        bytes.resize(total);
-        if (total > have && !in.read(bytes.data() + have, static_cast<std::streamsize>(total - have))) {
+    if (isGzip(std::string_view(head, have))) {
+        const auto block = hugePageBlock(total);
+        char* whole = static_cast<char*>(block->allocate(total, 64));
+        std::memcpy(whole, head, have);
+        if (total > have && !in.read(whole + have, static_cast<std::streamsize>(total - have))) {
             return makeError(ErrorCode::kIo, path + ": read failed");
         }
-        return readFromMemory<Result>(bytes, path);
+        return readFromMemory<Result>(std::string_view(whole, total), path);
+    }
+    std::string bytes(head, have);
+    bytes.resize(std::min(total, kReadBlockBytes));
+    if (total > have && !in.read(bytes.data() + have, static_cast<std::streamsize>(bytes.size() - have))) {
+        return makeError(ErrorCode::kIo, path + ": read failed");
     }
     constexpr auto kOutput =
         std::is_same_v<Result, ImuLog> ? ImuLogParser::Output::kRecords : ImuLogParser::Output::kColumns;
     ImuLogParser parser(path, kOutput);
     parser.adviseReservedMemory(adviseHugePages);
+    parser.useMemoryBlocks(hugePageBlock);
     parser.expectTextBytes(total);
     ParseSink sink{parser, std::nullopt};
     sink(bytes);
@@ -325,14 +461,16 @@ Expected<ImuLogColumns> readImuLogColumns(const std::string& path) { return read
 
 Expected<ImuLog> readImuLog(const std::string& path) { return readFromFile<ImuLog>(path); }
 
-Expected<std::size_t> inflateGzip(std::string_view gzip, const std::string& name, std::unique_ptr<char[]>& text) {
-    std::size_t size = 0;
-    if (inflateLibdeflate(gzip, text, size)) return size;
+Expected<InflatedText> inflateGzip(std::string_view gzip, const std::string& name) {
+    InflatedText text;
+    if (inflateLibdeflate(gzip, text)) return text;
     std::string all;
     if (auto r = inflateGzipBlocks(gzip, name, [&](std::string_view b) { all.append(b); }); !r) return r.error();
-    text.reset(new char[all.size()]);
-    std::memcpy(text.get(), all.data(), all.size());
-    return all.size();
+    text.memory = hugePageBlock(all.size());
+    text.data = static_cast<char*>(text.memory->allocate(all.size(), 64));
+    text.size = all.size();
+    std::memcpy(text.data, all.data(), all.size());
+    return text;
 }
 
 // ---- writer ----

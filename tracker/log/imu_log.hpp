@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <memory_resource>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -47,23 +48,30 @@ struct ImuLog {
 // The same log as columns (structure of arrays): one array per quantity, no per-sample objects. What a multi-file
 // evaluation keeps (about 114 bytes per BROAD sample against about 200 for a LogRecord). Columns the file does not
 // have are empty arrays; sample(i), record(i) and the accessors give exactly what ImuLog::records[i] holds.
+// The readers place all columns in one block of `memory` (2 MiB pages where the system gives them: a few page faults
+// per file instead of one per 4 KiB); a copy of a log is on the ordinary heap.
 struct ImuLogColumns {
+    std::shared_ptr<std::pmr::memory_resource> memory;  // the columns' block (null: the default resource); first, so
+                                                        // it outlives the columns
     std::string name;
     GroundTruthFrame gt_frame = GroundTruthFrame::kNone;
     std::string mag_unit = "gauss";
     int dropped_truncated_lines = 0;
     std::vector<std::pair<std::string, std::string>> metadata;
 
-    std::vector<double> t_s;               // s
-    std::vector<Eigen::Vector3d> gyro;     // rad/s
-    std::vector<Eigen::Vector3d> accel;    // m/s^2
-    std::vector<Eigen::Vector3d> mag;      // mag_unit; zero where !mag_valid; empty without mag columns
-    std::vector<std::uint8_t> mag_valid;   // 0/1 per sample
-    std::vector<double> temperature_c;     // deg C (NaN unknown); empty without the column
-    std::vector<double> host_t_s;          // s (NaN unknown); empty without the column
-    std::vector<Eigen::Quaterniond> gt_q;  // ground truth, NaN coefficients in a gap; empty without gt_q columns
-    std::vector<Eigen::Vector3d> gt_p;     // m, NaN in a gap; empty without gt_p columns
-    std::vector<std::uint8_t> movement;    // 0/1; empty without the column (all movement)
+    std::pmr::vector<double> t_s;               // s
+    std::pmr::vector<Eigen::Vector3d> gyro;     // rad/s
+    std::pmr::vector<Eigen::Vector3d> accel;    // m/s^2
+    std::pmr::vector<Eigen::Vector3d> mag;      // mag_unit; zero where !mag_valid; empty without mag columns
+    std::pmr::vector<std::uint8_t> mag_valid;   // 0/1 per sample
+    std::pmr::vector<double> temperature_c;     // deg C (NaN unknown); empty without the column
+    std::pmr::vector<double> host_t_s;          // s (NaN unknown); empty without the column
+    std::pmr::vector<Eigen::Quaterniond> gt_q;  // ground truth, NaN coefficients in a gap; empty without gt_q columns
+    std::pmr::vector<Eigen::Vector3d> gt_p;     // m, NaN in a gap; empty without gt_p columns
+    std::pmr::vector<std::uint8_t> movement;    // 0/1; empty without the column (all movement)
+
+    // Puts the (still empty) columns in `m` (null: the default resource).
+    void useMemory(std::shared_ptr<std::pmr::memory_resource> m);
 
     std::size_t size() const { return t_s.size(); }
     ImuSample sample(std::size_t i) const;
@@ -109,15 +117,24 @@ Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string&
 Expected<ImuLogColumns> readImuLogColumns(const std::string& path);
 Expected<ImuLogColumns> readImuLogColumnsFromMemory(std::string_view bytes, const std::string& name);
 
-// Inflates gzip bytes (concatenated members too) as the readers do: libdeflate on whole members, zlib where
-// libdeflate refuses the input (then the errors are zlib's). Returns the text's size. Errors as the readers report
-// them: corrupt or truncated gzip, content over 2 GiB.
-Expected<std::size_t> inflateGzip(std::string_view gzip, const std::string& name, std::unique_ptr<char[]>& text);
+// Inflated text in a hugePageBlock.
+struct InflatedText {
+    std::shared_ptr<std::pmr::memory_resource> memory;
+    char* data = nullptr;
+    std::size_t size = 0;
+    std::string_view view() const { return {data, size}; }
+};
 
-// Asks the system for 2 MiB pages in the 2 MiB-aligned part of a large buffer not yet touched: one page fault per
-// 2 MiB instead of per 4 KiB, which is most of the cost of filling fresh buffers of many MB on a virtual machine.
-// Advice only (no effect where transparent huge pages are off). The readers use it for their large buffers.
-void adviseHugePages(void* p, std::size_t bytes);
+// Inflates gzip bytes (concatenated members too) as the readers do: libdeflate on whole members, zlib where
+// libdeflate refuses the input (then the errors are zlib's). Errors as the readers report them: corrupt or truncated
+// gzip, content over 2 GiB.
+Expected<InflatedText> inflateGzip(std::string_view gzip, const std::string& name);
+
+// A memory block of `bytes` in 2 MiB pages where the system gives them (aligned, advised; one page fault per 2 MiB
+// instead of per 4 KiB, which is most of the cost of filling fresh buffers of many MB on a virtual machine), handing
+// out its memory in order and taking nothing back until it is destroyed; requests beyond it go to the heap. The
+// readers' large buffers (inflated text, columns) live in such blocks.
+std::shared_ptr<std::pmr::memory_resource> hugePageBlock(std::size_t bytes);
 
 // zlib alone, in blocks of 256 KiB handed to `sink` as they come (the readers' path for what libdeflate refuses).
 Expected<void> inflateGzipBlocks(std::string_view gzip, const std::string& name,

@@ -203,25 +203,33 @@ void ImuLogParser::reserve(std::size_t line_bytes) {
     // Lines vary in length: a little spare, then the vectors grow as usual. Reserved pages cost no memory until used.
     const std::size_t n = expected_bytes_ / line_bytes + expected_bytes_ / line_bytes / 8 + 16;
     auto reserve = [&](auto& v, bool used) {
-        if (!used) return;
-        v.reserve(n);
-        if (advice_) advice_(v.data(), v.capacity() * sizeof(v[0]));
+        if (used) v.reserve(n);
     };
     if (output_ == Output::kRecords) {
-        reserve(records_, true);
+        records_.reserve(n);
+        if (advice_) advice_(records_.data(), records_.capacity() * sizeof(LogRecord));
         return;
     }
     ImuLogColumns& l = log_;
+    const bool mag = col_field_[kMx] >= 0, temp = col_field_[kTemp] >= 0, host = col_field_[kHostT] >= 0;
+    const bool gt_q = col_field_[kQw] >= 0, gt_p = col_field_[kPx] >= 0, movement = col_field_[kMovement] >= 0;
+    if (block_) {
+        const std::size_t per_sample = sizeof(double) + 2 * sizeof(Eigen::Vector3d) + 1 +
+                                       (mag ? sizeof(Eigen::Vector3d) : 0) + (temp ? sizeof(double) : 0) +
+                                       (host ? sizeof(double) : 0) + (gt_q ? sizeof(Eigen::Quaterniond) : 0) +
+                                       (gt_p ? sizeof(Eigen::Vector3d) : 0) + (movement ? 1 : 0);
+        l.useMemory(block_(n * per_sample + 10 * 64));  // 64: each column's alignment
+    }
     reserve(l.t_s, true);
     reserve(l.gyro, true);
     reserve(l.accel, true);
     reserve(l.mag_valid, true);
-    reserve(l.mag, col_field_[kMx] >= 0);
-    reserve(l.temperature_c, col_field_[kTemp] >= 0);
-    reserve(l.host_t_s, col_field_[kHostT] >= 0);
-    reserve(l.gt_q, col_field_[kQw] >= 0);
-    reserve(l.gt_p, col_field_[kPx] >= 0);
-    reserve(l.movement, col_field_[kMovement] >= 0);
+    reserve(l.mag, mag);
+    reserve(l.temperature_c, temp);
+    reserve(l.host_t_s, host);
+    reserve(l.gt_q, gt_q);
+    reserve(l.gt_p, gt_p);
+    reserve(l.movement, movement);
 }
 
 // LogRecord of a row, as the reader before ImuLogColumns built it.

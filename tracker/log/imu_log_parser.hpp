@@ -7,6 +7,8 @@
 
 #include <array>
 #include <cstddef>
+#include <memory>
+#include <memory_resource>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,8 +34,13 @@ public:
     // Expected size of the whole text, bytes (0: unknown); lets the columns be reserved once.
     void expectTextBytes(std::size_t bytes) { expected_bytes_ = bytes; }
 
-    // Called with each array reserved from expectTextBytes, before it is filled (the IO layer's memory advice).
+    // Called with the records' array reserved from expectTextBytes, before it is filled (the IO layer's memory
+    // advice; Output::kRecords).
     void adviseReservedMemory(void (*advice)(void* p, std::size_t bytes)) { advice_ = advice; }
+
+    // Output::kColumns: the columns reserved from expectTextBytes are placed in one block of the bytes they need,
+    // from `block` (the IO layer's hugePageBlock); without it, on the heap.
+    void useMemoryBlocks(std::shared_ptr<std::pmr::memory_resource> (*block)(std::size_t bytes)) { block_ = block; }
 
     // Parses every complete line of `text`; the cut line at its end is completed by the next call. After an error
     // the parser is spent: the error is what the whole read reports.
@@ -65,6 +72,7 @@ private:
     std::string carry_;               // the start of a line cut at the end of the previous block
     std::size_t expected_bytes_ = 0;
     void (*advice_)(void*, std::size_t) = nullptr;
+    std::shared_ptr<std::pmr::memory_resource> (*block_)(std::size_t) = nullptr;
     bool reserved_ = false;
     long line_no_ = 0;
     bool unit_set_ = false;
