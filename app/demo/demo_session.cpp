@@ -105,7 +105,6 @@ struct DemoSession::State {
     std::unique_ptr<ui::TuningUi> tuning;
     ui::ReplayPanel replay;
     bool ui_visible = true;
-    bool hud_visible = false;
     std::optional<tracker::Tracker> tracker;
     glm::vec3 rest{0.0f};
     std::vector<tracker::ImuSample> buffer;
@@ -353,7 +352,8 @@ void DemoSession::State::handleKeys(ui::UiActions& actions) {
                 ++ui_toggles;
                 break;
             case platform::Key::kH:
-                hud_visible = !hud_visible;
+                tuning->setHudVisible(!tuning->hudVisible());
+                tuning->notify(tuning->hudVisible() ? "HUD shown" : "HUD hidden");
                 ++hud_toggles;
                 break;
             case platform::Key::kR:
@@ -373,19 +373,22 @@ void DemoSession::State::applyActions(const ui::UiActions& actions) {
     if (actions.recenter) {
         tracker->recenter();
         log.dropPending();
-        tuning->status().message = "recentred";
+        tuning->notify("recentred");
     }
     if (actions.config_changed) {
         config = tuning->config();
-        if (auto ok = tracker->setParams(trackerParams(config)); !ok) tuning->status().message = ok.error().message;
+        if (auto ok = tracker->setParams(trackerParams(config)); !ok) tuning->notifyError(ok.error().message);
         display->beginHmd();
         if (auto ok = renderer->setParams(stereoParams(config, optics.optics)); !ok) {
-            tuning->status().message = ok.error().message;
+            tuning->notifyError(ok.error().message);
         }
     }
     if (actions.save_config) {
-        auto ok = saveConfig(tuning->configPath(), tuning->config());
-        tuning->status().message = ok ? "saved " + tuning->configPath() : ok.error().message;
+        if (auto ok = saveConfig(tuning->configPath(), tuning->config()); ok) {
+            tuning->notify("saved " + tuning->configPath());
+        } else {
+            tuning->notifyError(ok.error().message);
+        }
     }
 }
 
