@@ -217,8 +217,8 @@ void adviseHugePages(void* p, std::size_t bytes) {
 // library's heap does for buffers it keeps.
 class MappingCache {
 public:
-    static constexpr std::size_t kCachedMappings = 3;
-    static constexpr std::size_t kCachedBytes = std::size_t{32} << 20;
+    static constexpr std::size_t kCachedMappings = 2;
+    static constexpr std::size_t kCachedBytes = std::size_t{14} << 20;
 
     std::pair<char*, std::size_t> take(std::size_t size) {
         {
