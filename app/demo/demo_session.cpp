@@ -24,6 +24,7 @@
 #include "app/progress.hpp"
 #include "app/sources/device_source.hpp"
 #include "app/sources/source_factory.hpp"
+#include "app/ui/live_comparison.hpp"
 #include "app/ui/replay_panel.hpp"
 #include "app/ui/tuning_ui.hpp"
 #include "render/frame_timing.hpp"
@@ -106,6 +107,7 @@ struct DemoSession::State {
     ui::ReplayPanel replay;
     bool ui_visible = true;
     std::optional<tracker::Tracker> tracker;
+    std::optional<ui::LiveComparison> comparison;  // every predictor on the tracker's samples, for the error plot
     glm::vec3 rest{0.0f};
     std::vector<tracker::ImuSample> buffer;
     FrameLog log;
@@ -130,6 +132,12 @@ struct DemoSession::State {
         return std::chrono::duration<double>(Clock::now() - wall0).count();
     }
     void drain(double now_s);
+    // The clock of the shown samples: a replay's transport's (it stops while paused and at the end of the log),
+    // else the loop's wall (or device) clock.
+    double liveNowS() const {
+        if (const ReplayTransport* t = opened.source->transport()) return t->clockS();
+        return kWarmupS + wallS();
+    }
     Expected<void> openSource();
     Expected<void> openOutput();
     Expected<void> openRenderer();
@@ -144,6 +152,10 @@ struct DemoSession::State {
 void DemoSession::State::drain(double now_s) {
     buffer.clear();
     source().read(now_s, buffer);
+    if (ReplayTransport* t = source().transport(); t && t->takeRestart()) {  // a seek back: the log from its start
+        tracker->reset();
+        log.dropPending();
+    }
     for (const auto& s : buffer) {
         tracker->addSample(s);
         if (s.mag_valid) tuning->addMagSample(s.mag_imu);
@@ -239,6 +251,9 @@ Expected<std::unique_ptr<DemoSession>> DemoSession::open(const DemoOptions& opti
         s->tuning->setReplayPanel(&s->replay);
     }
     s->tracker.emplace(trackerParams(s->config));
+    s->comparison.emplace(s->config.prediction, s->config.app.plot_window_s);
+    s->tuning->setComparison(&*s->comparison);
+    if (ReplayTransport* t = s->source().transport()) s->replay.setTransport(t);
     s->period_s = 1.0 / s->config.app.frame_rate_hz;
     s->drain(kWarmupS);
     s->wall0 = Clock::now();
@@ -268,6 +283,9 @@ FrameRow DemoSession::State::renderHmd(double now_s) {
     row.t_s = now_s;
     row.newest_sample_t_s = newest;
     row.shown = tracker->predict(newest).world_from_head;  // the display orientation of the newest sample
+    // Every predictor for the left eye's target (the selected one is the tracker's own: the frame's prediction).
+    comparison->update(*tracker, config.horizon.mode == HorizonMode::kFixed ? newest + config.horizon.fixed_ms * 1e-3
+                                                                            : timing.eye_mid_s[0]);
     bool first_query = true;
     const render::PoseProvider poses = [&](double display_t_s) {
         const double target =
@@ -277,7 +295,7 @@ FrameRow DemoSession::State::renderHmd(double now_s) {
             head.orientation.world_from_head = replay.scrubOrientation();  // scrubbing: show the log's pose
         }
         render::HeadPose p = toRenderPose(head, rest);
-        p.query_t_s = headless ? now_s : kWarmupS + wallS();
+        p.query_t_s = headless ? now_s : liveNowS();
         p.newest_sample_t_s = tracker->diagnostics().newest_t_s;
         if (first_query) {  // the left eye's scene pose: the one the CSV follows
             first_query = false;
@@ -360,6 +378,7 @@ void DemoSession::State::handleKeys(ui::UiActions& actions) {
                 if (!ImGui::GetIO().WantCaptureKeyboard) actions.recenter = true, ++recentres;
                 break;
             case platform::Key::kSpace:
+                if (ReplayTransport* t = source().transport()) t->setPlaying(!t->playing());
                 ++pause_keys;
                 break;
             case platform::Key::kEscape:
@@ -378,6 +397,7 @@ void DemoSession::State::applyActions(const ui::UiActions& actions) {
     if (actions.config_changed) {
         config = tuning->config();
         if (auto ok = tracker->setParams(trackerParams(config)); !ok) tuning->notifyError(ok.error().message);
+        comparison->setParams(config.prediction);
         display->beginHmd();
         if (auto ok = renderer->setParams(stereoParams(config, optics.optics)); !ok) {
             tuning->notifyError(ok.error().message);
@@ -410,9 +430,11 @@ StepResult DemoSession::step() {
     const auto frame_start = Clock::now();
     // Headless: a simulated clock, one frame period per frame (deterministic: the same run gives the same CSV).
     // Window: the wall clock since start.
-    const double now_s = s.headless ? kWarmupS + static_cast<double>(s.k) * s.period_s : kWarmupS + s.wallS();
+    const double loop_s = s.headless ? kWarmupS + static_cast<double>(s.k) * s.period_s : kWarmupS + s.wallS();
     if (!s.headless && !s.display->poll()) return StepResult::kDone;
-    s.drain(now_s);
+    s.drain(loop_s);
+    const ReplayTransport* transport = s.source().transport();
+    const double now_s = transport ? transport->clockS() : loop_s;  // a replay: the log's clock, for age and targets
     const FrameRow row = s.renderHmd(now_s);
     if (!s.error.empty()) return StepResult::kFailed;
     s.log.add(row);
