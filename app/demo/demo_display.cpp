@@ -119,10 +119,18 @@ Expected<void> DemoDisplay::startUi() {
     if (auto ok = backend_.init(); !ok) return ok;
     ui_->initUi();
     beginHmd();
+    if (desktop_) {
+        hmd_backend_ = std::make_unique<platform::ImGuiGlBackend>();
+        if (auto ok = hmd_backend_->init(); !ok) return ok;
+    }
     return {};
 }
 
 DemoDisplay::~DemoDisplay() {
+    if (hmd_backend_) {
+        hmd_->makeCurrent();
+        hmd_backend_->shutdown();
+    }
     if (imgui_) {
         ui_->makeCurrent();
         ui_->shutdownUi();
@@ -201,6 +209,15 @@ void DemoDisplay::endUi() {
         glBindFramebuffer(GL_FRAMEBUFFER, hmdFramebuffer());
     }
     backend_.render(ImGui::GetDrawData());
+}
+
+void DemoDisplay::prepareHmdOverlay() {
+    beginHmd();
+    (hmd_backend_ ? *hmd_backend_ : backend_).newFrame();
+}
+
+void DemoDisplay::drawHmdOverlay(const ImDrawData* draw_data, int x_px, int y_px) {
+    (hmd_backend_ ? *hmd_backend_ : backend_).render(draw_data, x_px, y_px);
 }
 
 void DemoDisplay::presentDesktop() {

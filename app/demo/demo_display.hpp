@@ -72,6 +72,13 @@ public:
     void endUi();
     void presentDesktop();
 
+    // Overlays drawn into the HMD view (the HUD, per eye, inside renderFrame): call prepareHmdOverlay before
+    // renderFrame (it rebuilds the font texture when the atlas changed), drawHmdOverlay with each eye's draw data and
+    // picture offset. Two windows: a second ImGui renderer backend in the HMD window's context (vertex arrays are
+    // not shared between contexts); one window: the UI's.
+    void prepareHmdOverlay();
+    void drawHmdOverlay(const ImDrawData* draw_data, int x_px, int y_px);
+
     // The HMD view's and the desktop window's current back buffers (call before their present), RGB, top row first.
     render::Image readHmd();
     render::Image readDesktop();
@@ -88,6 +95,7 @@ private:
     std::optional<render::RenderTarget> offscreen_;  // headless only
     platform::GlContext* ui_ = nullptr;              // where ImGui draws: desktop_ or hmd_
     platform::ImGuiGlBackend backend_;
+    std::unique_ptr<platform::ImGuiGlBackend> hmd_backend_;  // two windows only
     bool imgui_ = false;
     double desktop_period_s_ = 0.0;
     double last_desktop_s_ = -1e300;

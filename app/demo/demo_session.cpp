@@ -24,6 +24,7 @@
 #include "app/progress.hpp"
 #include "app/sources/device_source.hpp"
 #include "app/sources/source_factory.hpp"
+#include "app/ui/hud.hpp"
 #include "app/ui/live_comparison.hpp"
 #include "app/ui/replay_panel.hpp"
 #include "app/ui/tuning_ui.hpp"
@@ -104,6 +105,7 @@ struct DemoSession::State {
     long frames = 0;
     std::unique_ptr<render::StereoRenderer> renderer;
     std::unique_ptr<ui::TuningUi> tuning;
+    std::unique_ptr<ui::Hud> hud;  // in each eye's view before distortion, while tuning->hudVisible()
     ui::ReplayPanel replay;
     bool ui_visible = true;
     std::optional<tracker::Tracker> tracker;
@@ -143,6 +145,8 @@ struct DemoSession::State {
     Expected<void> openRenderer();
     FrameRow renderHmd(double now_s);
     void telemetry(const FrameRow& row, double now_s);
+    void startHud();
+    void setHudFigures();
     ui::UiActions drawUi();
     void handleKeys(ui::UiActions& actions);
     void applyActions(const ui::UiActions& actions);
@@ -242,6 +246,7 @@ Expected<std::unique_ptr<DemoSession>> DemoSession::open(const DemoOptions& opti
     if (auto ok = s->openOutput(); !ok) return ok.error();
     if (auto ok = s->openRenderer(); !ok) return ok.error();
     s->tuning = std::make_unique<ui::TuningUi>(s->config, s->config_path);
+    s->startHud();
     s->tuning->status().source = s->opened.first_line;
     s->ui_visible = s->config.app.ui_visible && !options.no_ui;
     if (!options.replay.empty()) {
@@ -272,6 +277,34 @@ DemoSession::~DemoSession() {
 }
 
 const std::string& DemoSession::error() const { return s_->error; }
+
+// The HUD: drawn into each eye's picture by the renderer's per-eye hook, in the HMD window's context.
+void DemoSession::State::startHud() {
+    hud = std::make_unique<ui::Hud>();
+    renderer->setEyeOverlay([this](const render::EyeOverlayTarget& t) {
+        if (!tuning->hudVisible()) return;
+        const ImDrawData* d = hud->build(ui::HudEyeView{static_cast<int>(t.eye), t.viewport_px.z, t.viewport_px.w,
+                                                        t.clip_from_view, t.head_from_eye});
+        if (d != nullptr) display->drawHmdOverlay(d, t.viewport_px.x, t.viewport_px.y);
+    });
+}
+
+// The last frame's figures (this frame's are known once it is drawn).
+void DemoSession::State::setHudFigures() {
+    ui::HudFigures f;
+    f.predictor = tracker::predictorName(config.prediction.kind);
+    if (!log.rows().empty()) {
+        f.horizon_ms = log.rows().back().horizon_ms;
+        f.sample_age_ms = log.rows().back().sample_age_ms;
+    }
+    f.error_deg = log.lastErrorDeg();
+    f.fps = tuning->status().fps;
+    if (const ReplayTransport* t = opened.source->transport()) {
+        f.note = t->atEnd() ? "end of log" : (t->playing() ? "" : "paused");
+    }
+    hud->setFigures(f);
+    display->prepareHmdOverlay();
+}
 
 // The scene for the newest samples, distorted into the HMD view; the row of the CSV it gives.
 FrameRow DemoSession::State::renderHmd(double now_s) {
@@ -308,7 +341,7 @@ FrameRow DemoSession::State::renderHmd(double now_s) {
         }
         return p;
     };
-    display->beginHmd();
+    setHudFigures();
     if (auto ok = renderer->setOutputSize(display->hmdWidth(), display->hmdHeight()); !ok) {
         error = ok.error().message;
         return row;
