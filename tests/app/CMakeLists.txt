@@ -10,6 +10,8 @@ riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES test_config_
 # Installed layout (issue 19): the data-dir lookup and the demo's output folder (unit); `riftlab --version` and the
 # error naming the folder tried when RIFTLAB_DATA_DIR points nowhere (gl: the error comes after the OSMesa context).
 riftlab_add_tests(riftlab_install_tests LABELS "unit" SOURCES test_install_layout.cpp LIBS riftlab_app_lib)
+# The Rift's monitor from the monitor list and --hmd-monitor (issue 21; pure, no display).
+riftlab_add_tests(riftlab_hmd_monitor_tests LABELS "unit" SOURCES test_hmd_monitor.cpp LIBS riftlab_app_lib)
 add_test(NAME riftlab_version_names_revision_and_data_dir
     COMMAND sh -c [=[out="$("$0" --version)" && printf '%s\n' "$out" &&
         printf '%s\n' "$out" | grep -Eq '^riftlab [0-9]+[.][0-9]+[.][0-9]+ [(]git [0-9a-z.-]+[)]$' &&
