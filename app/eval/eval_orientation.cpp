@@ -1,0 +1,131 @@
+#include "app/eval/eval_orientation.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/config.hpp"
+#include "app/eval/read_logs.hpp"
+#include "app/progress.hpp"
+#include "tracker/eval/orientation_eval.hpp"
+#include "tracker/log/imu_log.hpp"
+
+namespace riftlab::app {
+
+namespace {
+
+nlohmann::json toJson(const tracker::eval::OrientationErrors& e) {
+    auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+    return {{"total_deg", num(e.total_deg)},
+            {"heading_deg", num(e.heading_deg)},
+            {"inclination_deg", num(e.inclination_deg)},
+            {"total_heading_aligned_deg", num(e.total_heading_aligned_deg)},
+            {"samples", e.samples}};
+}
+
+void printRow(const std::string& name, const tracker::eval::OrientationErrors& e) {
+    std::printf("%-44s %9.3f %11.3f %15.3f %17.3f %9ld\n", name.c_str(), e.total_deg, e.heading_deg, e.inclination_deg,
+                e.total_heading_aligned_deg, e.samples);
+}
+
+}  // namespace
+
+int runEvalOrientation(const EvalOrientationOptions& o) {
+    using namespace riftlab::tracker;
+    eval::Correction c = o.mag == "off" ? eval::Correction::kTilt : eval::Correction::kTiltYaw;
+    if (o.correction == "none")
+        c = eval::Correction::kNone;
+    else if (o.correction == "tilt")
+        c = eval::Correction::kTilt;
+    else if (o.correction == "tilt+yaw")
+        c = eval::Correction::kTiltYaw;
+    if (o.mag == "off" && c == eval::Correction::kTiltYaw) {
+        std::cerr << "riftlab eval orientation: --correction tilt+yaw needs the magnetometer (drop --mag off)\n";
+        return kExitUsage;
+    }
+    AppConfig config;
+    if (!o.config_path.empty()) {
+        auto loaded = loadConfig(o.config_path, false);
+        if (!loaded) {
+            std::cerr << "riftlab eval orientation: " << loaded.error().message << "\n";
+            return kExitUsage;
+        }
+        config = *loaded;
+    }
+    for (const std::string& s : o.sets) {
+        if (auto ok = setFromText(config, s); !ok) {
+            std::cerr << "riftlab eval orientation: " << ok.error().message << "\n";
+            return kExitUsage;
+        }
+    }
+    const FusionParams params = eval::paramsForCorrection(c, trackerParams(config).fusion);
+
+    std::vector<eval::OrientationErrors> per_file;
+    std::vector<std::string> names;
+    Progress progress("eval orientation", static_cast<std::int64_t>(o.files.size()),
+                      {.quiet = o.quiet || o.files.size() < 2, .unit = "files"});
+    const auto logs = readLogs(o.files);  // read on every core, taken in order
+    for (std::size_t i = 0; i < o.files.size(); ++i) {
+        const std::string& path = o.files[i];
+        auto log = logs->next();
+        if (!log) {
+            std::cerr << "riftlab eval orientation: " << log.error().message << "\n";
+            return kExitFailure;
+        }
+        Eigen::Quaterniond enu_from_gt = Eigen::Quaterniond::Identity();
+        if (log->gt_frame == log::GroundTruthFrame::kWorld) {
+            enu_from_gt = enuFromWorld();
+        } else if (log->gt_frame == log::GroundTruthFrame::kNone) {
+            std::cerr << "riftlab eval orientation: " << path
+                      << ": no ground-truth orientation (gt_qw..gt_qz columns) to compare with\n";
+            return kExitFailure;
+        }
+        const eval::OrientationRun r = eval::runOrientationEval(log->records, params, enu_from_gt);
+        // A file with nothing scored would turn the mean into NaN: an error naming the file.
+        if (r.errors.samples == 0) {
+            std::cerr << "riftlab eval orientation: " << path << ": no movement samples with ground truth to score ("
+                      << log->records.size() << " samples in the log)\n";
+            return kExitFailure;
+        }
+        if (!std::isfinite(r.errors.total_deg) || !std::isfinite(r.errors.heading_deg) ||
+            !std::isfinite(r.errors.inclination_deg)) {
+            std::cerr << "riftlab eval orientation: " << path << ": the error is not finite (the log holds values "
+                      << "the filter cannot use)\n";
+            return kExitFailure;
+        }
+        per_file.push_back(r.errors);
+        names.push_back(log->name);
+        progress.add();
+    }
+    const eval::OrientationErrors mean = eval::meanErrors(per_file);
+
+    if (o.json) {
+        nlohmann::json j;
+        j["files"] = nlohmann::json::array();
+        for (std::size_t i = 0; i < per_file.size(); ++i) {
+            nlohmann::json f = toJson(per_file[i]);
+            f["name"] = names[i];
+            j["files"].push_back(f);
+        }
+        j["mean"] = toJson(mean);
+        j["mag"] = c == eval::Correction::kTiltYaw ? "on" : "off";
+        j["correction"] = c == eval::Correction::kNone ? "none" : c == eval::Correction::kTilt ? "tilt" : "tilt+yaw";
+        std::cout << j.dump(2) << "\n";
+        return kExitOk;
+    }
+    std::printf("orientation RMSE over movement samples, deg (correction %s)\n", c == eval::Correction::kNone ? "none"
+                                                                                 : c == eval::Correction::kTilt
+                                                                                     ? "tilt"
+                                                                                     : "tilt+yaw");
+    std::printf("%-44s %9s %11s %15s %17s %9s\n", "file", "total", "heading", "inclination", "total_aligned",
+                "samples");
+    for (std::size_t i = 0; i < per_file.size(); ++i) printRow(names[i], per_file[i]);
+    printRow("mean", mean);
+    return kExitOk;
+}
+
+}  // namespace riftlab::app

@@ -1,0 +1,23 @@
+// `riftlab eval orientation`: the Fusion filter over logs with ground truth, scored with the BROAD metric
+// (tracker/eval/orientation_eval.hpp); app/cmd_eval_orientation.cpp declares the options.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace riftlab::app {
+
+struct EvalOrientationOptions {
+    std::vector<std::string> files;
+    std::string mag = "on";
+    std::string correction;  // empty: from --mag
+    bool json = false;
+    bool quiet = false;
+    std::string config_path;        // filter parameters from a config file (default: built-in defaults)
+    std::vector<std::string> sets;  // KEY=VALUE on top
+};
+
+// Prints the table (or JSON) on stdout, errors on stderr; returns the exit code.
+int runEvalOrientation(const EvalOrientationOptions& o);
+
+}  // namespace riftlab::app

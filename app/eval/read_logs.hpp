@@ -1,0 +1,40 @@
+// The eval commands' one way of reading their logs: each file through readCheckedLog (app/sources/replay_source.hpp:
+// the reader's errors, then the plausibility checks of the samples), on worker threads a file or two ahead of the
+// evaluation, which takes them in file order (OrderedPrefetch: the same results and the same first error as reading
+// the files one by one).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/parallel_eval.hpp"
+#include "app/sources/replay_source.hpp"
+#include "tracker/expected.hpp"
+#include "tracker/log/imu_log.hpp"
+
+namespace riftlab::app {
+
+// Logs read and then turned into T by `then` (on the worker thread: filtering a log there overlaps with the
+// evaluation); threads = 0: one per core.
+template <class T>
+std::unique_ptr<OrderedPrefetch<T>> readLogs(const std::vector<std::string>& files,
+                                             std::function<Expected<T>(tracker::log::ImuLog log)> then,
+                                             unsigned threads = 0, std::size_t ahead = 2) {
+    auto job = [then = std::move(then)](const std::string& path) -> Expected<T> {
+        auto log = readCheckedLog(path);
+        if (!log) return log.error();
+        return then(std::move(*log));
+    };
+    return std::make_unique<OrderedPrefetch<T>>(files, std::move(job), threads, ahead);
+}
+
+// The logs themselves.
+inline std::unique_ptr<OrderedPrefetch<tracker::log::ImuLog>> readLogs(const std::vector<std::string>& files,
+                                                                       unsigned threads = 0) {
+    return readLogs<tracker::log::ImuLog>(
+        files, [](tracker::log::ImuLog log) -> Expected<tracker::log::ImuLog> { return log; }, threads);
+}
+
+}  // namespace riftlab::app
