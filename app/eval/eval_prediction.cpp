@@ -1,0 +1,286 @@
+#include "app/eval/eval_prediction.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/atomic_file.hpp"
+#include "app/commands.hpp"
+#include "app/config.hpp"
+#include "app/eval/read_logs.hpp"
+#include "app/parallel_eval.hpp"
+#include "app/plot/png_plot.hpp"
+#include "app/progress.hpp"
+#include "tracker/eval/prediction_eval.hpp"
+#include "tracker/log/imu_log.hpp"
+
+namespace riftlab::app {
+
+namespace {
+
+namespace eval = tracker::eval;
+
+// Pooled errors below the bin of this rank (of those so far) are dropped after each file: over the BROAD files, in
+// either order, the p99 then needs no second pass at 0.9 (at 0.98 it needed one).
+constexpr double kTailMargin = 0.9;
+
+// The 3-s window of the series where the unpredicted error is largest on average (the most motion).
+std::size_t busiestWindow(const eval::PredictionSeries& s, std::size_t none_index, double window_s) {
+    const auto& t = s.t_s;
+    const auto& e = s.error_deg[none_index];
+    std::size_t best = 0, j = 0;
+    double sum = 0, best_sum = -1;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        while (j < t.size() && t[j] < t[i] + window_s) {
+            sum += std::isfinite(e[j]) ? e[j] : 0.0;
+            ++j;
+        }
+        if (j == t.size() && t.back() - t[i] < window_s) break;
+        if (sum > best_sum) {
+            best_sum = sum;
+            best = i;
+        }
+        sum -= std::isfinite(e[i]) ? e[i] : 0.0;
+    }
+    return best;
+}
+
+struct Setup {
+    std::vector<eval::PredictorConfig> configs;
+    eval::PredictionEvalParams ep;
+};
+
+// The predictors and the evaluation's parameters from the options; kExitUsage after a message when one is wrong.
+int setUp(const EvalPredictionOptions& o, Setup& s) {
+    AppConfig config;
+    if (auto ok = applySettings(config, o.sets); !ok) {
+        std::cerr << "riftlab eval prediction: " << ok.error().message << "\n";
+        return kExitUsage;
+    }
+    for (const std::string& n : o.predictors) {
+        const auto kind = tracker::predictorFromName(n);
+        if (!kind) {
+            std::cerr << "riftlab eval prediction: unknown predictor '" << n
+                      << "' (use none, velocity, acceleration, adaptive)\n";
+            return kExitUsage;
+        }
+        tracker::PredictionParams p = config.prediction;  // the defaults, or --set
+        p.kind = *kind;
+        s.configs.push_back({n, p});
+    }
+    s.ep.horizons_s.clear();
+    for (double h : o.horizons_ms) {
+        if (!(h > 0.0) || h > 1000.0) {
+            std::cerr << "riftlab eval prediction: horizons must be in (0, 1000] ms\n";
+            return kExitUsage;
+        }
+        s.ep.horizons_s.push_back(h * 1e-3);
+    }
+    s.ep.movement_only = o.movement_only;
+    s.ep.skip_start_s = o.skip_start_s;
+    s.ep.rest_speed_rad_s = o.rest_speed_rad_s;
+    return kExitOk;
+}
+
+struct Pass {
+    std::vector<eval::PredictionResult> results;
+    std::vector<std::uint32_t> floors;  // empty when the p99 is exact, else the floors of a second pass
+};
+
+struct FirstFile {
+    eval::PredictionSeries series;  // Fig. 9: the first file at the first horizon
+    std::string name;
+};
+
+// One pass over the files: read and filtered on a worker thread, a file or two ahead of this loop, which evaluates
+// them in order (the predictors in groups on every core) and keeps no track, so memory is bounded by a few files.
+// The pooled errors keep only their upper tail (PredictionEvaluator's tail_margin) unless `floors` are given.
+std::optional<Pass> runPass(const EvalPredictionOptions& o, const Setup& s, const std::vector<std::uint32_t>& floors,
+                            bool first_pass, FirstFile& first, double& eval_s) {
+    const std::size_t nfiles = o.files.size();
+    ParallelPredictionEvaluator ev(s.configs, s.ep, floors.empty() ? kTailMargin : 0.0, floors);
+    Progress progress("reading and filtering", static_cast<std::int64_t>(nfiles),
+                      {.quiet = nfiles < 2 || !first_pass, .unit = "files"});
+    const auto filtered = readLogs<eval::OrientationTrack>(
+        o.files,
+        [](tracker::log::ImuLog log) -> Expected<eval::OrientationTrack> {
+            return filterLog(std::move(log), tracker::FusionParams{});
+        },
+        1);
+    for (std::size_t i = 0; i < nfiles; ++i) {
+        auto track = filtered->next();
+        if (!track) {
+            std::cerr << "riftlab eval prediction: " << track.error().message << "\n";
+            return std::nullopt;
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        ev.add(track.value());
+        eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (i == 0 && first_pass) {
+            first.name = track.value().name;
+            if (!o.no_files)
+                first.series = eval::predictionErrorSeries(track.value(), s.configs, s.ep.horizons_s.front());
+        }
+        progress.add();
+    }
+    progress.finish();
+    const auto t0 = std::chrono::steady_clock::now();
+    Pass pass{ev.results(), {}};
+    eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!ev.exact()) pass.floors = ev.p99Floors();
+    return pass;
+}
+
+// An evaluation over nothing is no result (a table of 0.0000 would read as a perfect score), and a non-finite
+// figure means an input the checks let through: both are errors, before anything is printed.
+int checkResults(const EvalPredictionOptions& o, const eval::PredictionEvalParams& ep,
+                 const std::vector<eval::PredictionResult>& results) {
+    for (const auto& r : results) {
+        if (r.count == 0) {
+            std::cerr << "riftlab eval prediction: no samples to score for " << r.predictor << " at "
+                      << r.horizon_s * 1e3 << " ms (the logs are empty, too short for the horizon and the "
+                      << o.skip_start_s << " s start-up" << (ep.movement_only ? ", or have no movement samples" : "")
+                      << ")\n";
+            return kExitFailure;
+        }
+        if (!std::isfinite(r.mean_deg) || !std::isfinite(r.p99_deg) || !std::isfinite(r.worst_deg)) {
+            std::cerr << "riftlab eval prediction: the error of " << r.predictor << " at " << r.horizon_s * 1e3
+                      << " ms is not finite (mean " << r.mean_deg << "): the input holds values the filter "
+                      << "cannot use\n";
+            return kExitFailure;
+        }
+    }
+    return kExitOk;
+}
+
+void printResults(const EvalPredictionOptions& o, const eval::PredictionEvalParams& ep,
+                  const std::vector<eval::PredictionResult>& results, double eval_s) {
+    if (o.json) {
+        nlohmann::json j;
+        j["results"] = nlohmann::json::array();
+        for (const auto& r : results) {
+            const double ms = r.horizon_s * 1e3;
+            nlohmann::json e;
+            e["predictor"] = r.predictor;
+            if (std::abs(ms - std::round(ms)) < 1e-9)
+                e["horizon_ms"] = static_cast<long>(std::lround(ms));
+            else
+                e["horizon_ms"] = ms;
+            e["mean_deg"] = r.mean_deg;
+            e["p99_deg"] = r.p99_deg;
+            e["worst_deg"] = r.worst_deg;
+            e["rest_jitter_deg"] = r.rest_jitter_deg;
+            j["results"].push_back(e);
+        }
+        std::cout << j.dump() << "\n";
+    } else {
+        std::cout << "prediction error, pooled over " << o.files.size() << " file(s); truth = the filter's own "
+                  << "estimate at t + horizon" << (ep.movement_only ? "; movement samples only" : "") << "\n";
+        std::cout << std::left << std::setw(14) << "predictor" << std::right << std::setw(8) << "h [ms]"
+                  << std::setw(11) << "mean [deg]" << std::setw(10) << "p99 [deg]" << std::setw(12) << "worst [deg]"
+                  << std::setw(13) << "jitter [deg]" << std::setw(10) << "samples"
+                  << "\n";
+        for (const auto& r : results) {
+            std::cout << std::left << std::setw(14) << r.predictor << std::right << std::fixed << std::setprecision(0)
+                      << std::setw(8) << r.horizon_s * 1e3 << std::setprecision(4) << std::setw(11) << r.mean_deg
+                      << std::setw(10) << r.p99_deg << std::setw(12) << r.worst_deg << std::setw(13)
+                      << r.rest_jitter_deg << std::setw(10) << r.count << "\n";
+        }
+        std::cout << std::defaultfloat << "evaluation time: " << eval_s << " s\n";
+    }
+}
+
+// results.csv, and Fig. 9: the error over the busiest window of the first file at the first horizon (CSV and PNG).
+int writeFiles(const EvalPredictionOptions& o, const Setup& s, const std::vector<eval::PredictionResult>& results,
+               const FirstFile& first) {
+    const auto& configs = s.configs;
+    const auto& series = first.series;
+    const double h = s.ep.horizons_s.front();
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec) {
+        std::cerr << "riftlab eval prediction: cannot create " << o.out << ": " << ec.message() << "\n";
+        return kExitFailure;
+    }
+    std::ostringstream results_csv;
+    results_csv << "predictor,horizon_ms,mean_deg,p99_deg,worst_deg,rest_jitter_deg,count,rest_count\n";
+    for (const auto& r : results) {
+        results_csv << r.predictor << "," << r.horizon_s * 1e3 << "," << r.mean_deg << "," << r.p99_deg << ","
+                    << r.worst_deg << "," << r.rest_jitter_deg << "," << r.count << "," << r.rest_count << "\n";
+    }
+    // Fig. 9: error over a 3-s window of the first file at the first horizon.
+    std::size_t none_index = 0;
+    for (std::size_t k = 0; k < configs.size(); ++k)
+        if (configs[k].params.kind == tracker::PredictorKind::kNone) none_index = k;
+    const std::size_t start = series.t_s.empty() ? 0 : busiestWindow(series, none_index, o.plot_window_s);
+    std::ostringstream stem;
+    stem << o.out << "/fig9_prediction_error_" << std::lround(h * 1e3) << "ms";
+    std::ostringstream csv;
+    csv << "t_s";
+    for (const auto& c : configs) csv << "," << c.name << "_deg";
+    csv << "\n";
+    std::vector<plot::Series> ps(configs.size());
+    for (std::size_t k = 0; k < configs.size(); ++k) {
+        ps[k].label = configs[k].name;
+        ps[k].rgb = plot::seriesColour(static_cast<int>(k));
+    }
+    const double t_start = series.t_s.empty() ? 0.0 : series.t_s[start];
+    for (std::size_t i = start; i < series.t_s.size() && series.t_s[i] <= t_start + o.plot_window_s; ++i) {
+        csv << series.t_s[i] - t_start;
+        for (std::size_t k = 0; k < configs.size(); ++k) {
+            csv << "," << series.error_deg[k][i];
+            ps[k].x.push_back(series.t_s[i] - t_start);
+            ps[k].y.push_back(series.error_deg[k][i]);
+        }
+        csv << "\n";
+    }
+    plot::PlotOptions po;
+    std::ostringstream title;
+    title << "Prediction error, " << std::lround(h * 1e3) << " ms interval (" << first.name
+          << ", from t = " << std::fixed << std::setprecision(1) << t_start << " s)";
+    po.title = title.str();
+    po.x_label = "time [s]";
+    po.y_label = "error [deg]";
+    // The plot first: it refuses a window with nothing to draw before any file is replaced.
+    Expected<void> wrote = plot::writeLinePlot(stem.str() + ".png", ps, po);
+    if (wrote) wrote = writeFileAtomic(stem.str() + ".csv", csv.str());
+    if (wrote) wrote = writeFileAtomic(o.out + "/results.csv", results_csv.str());
+    if (!wrote) {
+        std::cerr << "riftlab eval prediction: " << wrote.error().message << "\n";
+        return kExitFailure;
+    }
+    if (!o.json) std::cout << "wrote " << o.out << "/results.csv, " << stem.str() << ".csv/.png\n";
+    return kExitOk;
+}
+
+}  // namespace
+
+int runEvalPrediction(const EvalPredictionOptions& o) {
+    Setup s;
+    if (const int rc = setUp(o, s); rc != kExitOk) return rc;
+    FirstFile first;
+    double eval_s = 0.0;
+    auto pass = runPass(o, s, {}, true, first, eval_s);
+    if (!pass) return kExitFailure;
+    if (!pass->floors.empty()) {
+        // The tail proved too little for an exact p99: the files once more, with exact floors.
+        const std::vector<std::uint32_t> floors = pass->floors;
+        pass = runPass(o, s, floors, false, first, eval_s);
+        if (!pass) return kExitFailure;
+    }
+    const std::vector<eval::PredictionResult> results = std::move(pass->results);
+    if (const int rc = checkResults(o, s.ep, results); rc != kExitOk) return rc;
+    printResults(o, s.ep, results, eval_s);
+    if (o.no_files || o.files.empty()) return kExitOk;
+    return writeFiles(o, s, results, first);
+}
+
+}  // namespace riftlab::app
