@@ -30,7 +30,8 @@ target_precompile_headers(riftlab_app_lib PRIVATE <CLI/CLI.hpp> <nlohmann/json.h
 
 target_sources(riftlab_app_lib PRIVATE demo_output.cpp)  # the demo's output folder (issue 19)
 # The eval commands' bodies (issue 21 item 6): one way of reading their logs (app/eval/read_logs.hpp).
-target_sources(riftlab_app_lib PRIVATE eval/eval_orientation.cpp eval/eval_position.cpp eval/eval_prediction.cpp)
+target_sources(riftlab_app_lib PRIVATE eval/eval_orientation.cpp eval/eval_position.cpp eval/eval_prediction.cpp
+    eval/eval_stability.cpp)
 # The demo loop (issue 21): DemoSession, its display (headless, one window, HMD + desktop window), frames.csv.
 target_sources(riftlab_app_lib PRIVATE demo/demo_session.cpp demo/demo_display.cpp demo/frame_log.cpp demo/replay_setup.cpp
     demo/render_view.cpp)
