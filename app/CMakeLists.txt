@@ -29,9 +29,10 @@ target_link_libraries(riftlab_app_lib PUBLIC riftlab_tracker riftlab_log riftlab
 target_precompile_headers(riftlab_app_lib PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
 
 target_sources(riftlab_app_lib PRIVATE demo_output.cpp)  # the demo's output folder (issue 19)
-# The eval commands' bodies (issue 21 item 6): one way of reading their logs (app/eval/read_logs.hpp).
+# The eval commands' bodies (issue 21 item 6; their logs read one way, app/eval/read_logs.hpp), calibrate's, record's
+# and sim's.
 target_sources(riftlab_app_lib PRIVATE eval/eval_orientation.cpp eval/eval_position.cpp eval/eval_prediction.cpp
-    eval/eval_stability.cpp)
+    eval/eval_stability.cpp run_calibrate.cpp run_record.cpp run_sim.cpp)
 # The demo loop (issue 21): DemoSession, its display (headless, one window, HMD + desktop window), frames.csv.
 target_sources(riftlab_app_lib PRIVATE demo/demo_session.cpp demo/demo_display.cpp demo/frame_log.cpp demo/replay_setup.cpp
     demo/render_view.cpp)

@@ -1,0 +1,241 @@
+#include "app/run_record.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+
+#include "app/atomic_file.hpp"
+#include "app/commands.hpp"
+#include "app/interrupt.hpp"
+#include "app/sources/device_source.hpp"
+#include "tracker/hid/raw_log.hpp"
+#include "tracker/log/imu_log.hpp"
+
+namespace riftlab::app {
+
+namespace {
+
+// The recorded CSV: streamed into OUT.partial (ImuLogWriter flushes every line, so a killed recorder leaves a
+// readable OUT.partial) and renamed over OUT only when the recording ends or is interrupted; an existing OUT is
+// untouched until then. Samples whose time is not after the previous one are dropped and counted: the reader
+// rejects a log whose time goes backwards.
+class Recording {
+public:
+    Expected<void> open(const std::string& out) {
+        out_ = out;
+        return writer_.open(partialPath(out), "gauss", tracker::log::GroundTruthFrame::kNone);
+    }
+    Expected<void> append(const tracker::ImuSample& s) {
+        if (written_ > 0 && !(s.t_s > last_t_s_)) {
+            ++dropped_time_;
+            return {};
+        }
+        tracker::log::LogRecord r;
+        r.sample = s;
+        if (auto ok = writer_.append(r); !ok) return ok;
+        last_t_s_ = s.t_s;
+        ++written_;
+        return {};
+    }
+    Expected<void> finish() {
+        if (auto ok = writer_.close(); !ok) return ok;
+        return commitPartial(out_);
+    }
+    long written() const { return written_; }
+    long droppedTime() const { return dropped_time_; }
+
+private:
+    tracker::log::ImuLogWriter writer_;
+    std::string out_;
+    double last_t_s_ = 0.0;
+    long written_ = 0;
+    long dropped_time_ = 0;
+};
+
+int fail(const Error& e) {
+    std::cerr << "riftlab record: " << e.message << "\n";
+    return kExitFailure;
+}
+
+// What a summary says about samples that did not make it into the log.
+std::string lossText(const tracker::dk1::StreamCounters& c, long dropped_time) {
+    std::string t =
+        "lost " + std::to_string(c.lost_samples) + ", rejected reports " + std::to_string(c.rejected_reports);
+    if (c.overlap_samples > 0) t += ", overlapping samples dropped " + std::to_string(c.overlap_samples);
+    if (c.corrupt_slots > 0) t += ", corrupt slots " + std::to_string(c.corrupt_slots);
+    if (c.timestamp_discontinuities > 0) {
+        t += ", timestamp discontinuities " + std::to_string(c.timestamp_discontinuities);
+    }
+    if (dropped_time > 0) t += ", samples not after the previous one dropped " + std::to_string(dropped_time);
+    return t;
+}
+
+bool isRawSource(const RecordOptions& o) { return o.source.rfind("raw:", 0) == 0; }
+
+std::string rawOutPath(const RecordOptions& o) { return o.raw_out.empty() ? o.out + ".raw" : o.raw_out; }
+
+// Everything that can be refused is refused before any file is touched: kExitUsage after a message, else kExitOk.
+int checkOptions(const RecordOptions& o) {
+    const bool from_raw = isRawSource(o);
+    const std::string raw_out = rawOutPath(o);
+    if (o.out.empty()) {
+        std::cerr << "riftlab record: --out is empty\n";
+        return kExitUsage;
+    }
+    if (!o.raw_out.empty() && !o.raw) {
+        std::cerr << "riftlab record: --raw-out needs --raw\n";
+        return kExitUsage;
+    }
+    if (o.raw && from_raw) {
+        std::cerr << "riftlab record: --raw needs a device or the emulator, not raw:FILE\n";
+        return kExitUsage;
+    }
+    if (o.raw && samePath(o.out, raw_out)) {
+        std::cerr << "riftlab record: --out and --raw-out name the same file (" << o.out << ")\n";
+        return kExitUsage;
+    }
+    if (from_raw && samePath(o.out, o.source.substr(4))) {
+        std::cerr << "riftlab record: --out is the raw file being read (" << o.out << ")\n";
+        return kExitUsage;
+    }
+    for (const std::string& path : {o.out, o.raw ? raw_out : std::string()}) {
+        std::error_code ec;
+        if (!path.empty() && std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+            std::cerr << "riftlab record: " << path << " exists and is not a regular file\n";
+            return kExitUsage;
+        }
+    }
+    const bool emulator = o.source == "emulator" || o.source.rfind("emulator:", 0) == 0;
+    if (!from_raw && !emulator && o.source != "device") {
+        std::cerr << "riftlab record: --source must be device, emulator[:SCENARIO] or raw:FILE, not '" << o.source
+                  << "'\n";
+        return kExitUsage;
+    }
+    return kExitOk;
+}
+
+// raw:FILE: replay recorded reports through the decoder (the first `seconds` of them).
+int recordFromRaw(const RecordOptions& o) {
+    auto src = RawReplaySource::open(o.source.substr(4));
+    if (!src) return fail(src.error());
+    std::vector<tracker::ImuSample> all;
+    (*src)->read(std::numeric_limits<double>::infinity(), all);
+    // Decide before writing: a replay that keeps almost nothing must not replace an existing OUT.
+    std::vector<tracker::ImuSample> kept;
+    long dropped_time = 0;
+    for (const auto& s : all) {
+        if (s.t_s - all.front().t_s > o.seconds) break;
+        if (!kept.empty() && !(s.t_s > kept.back().t_s)) {
+            ++dropped_time;
+            continue;
+        }
+        kept.push_back(s);
+    }
+    const auto& c = (*src)->decoderCounters();
+    const long n = static_cast<long>(kept.size());
+    if (n < 2 || c.overlap_samples + dropped_time > n) {
+        std::cerr << "riftlab record: only " << n << " sample(s) usable from " << (*src)->stats().packets
+                  << " reports (" << lossText(c, dropped_time)
+                  << "): the raw file's device timestamps do not advance; nothing written\n";
+        return kExitFailure;
+    }
+    Recording rec;
+    if (auto ok = rec.open(o.out); !ok) return fail(ok.error());
+    for (const auto& s : kept) {
+        if (auto ok = rec.append(s); !ok) return fail(ok.error());
+    }
+    if (auto ok = rec.finish(); !ok) return fail(ok.error());
+    std::cout << "recorded " << rec.written() << " samples from " << (*src)->description() << " ("
+              << (*src)->stats().packets << " reports) to " << o.out << " (" << lossText(c, dropped_time) << ")\n";
+    return kExitOk;
+}
+
+// A device or the emulator, until --seconds have passed or a signal came.
+int recordLive(const RecordOptions& o) {
+    const std::string raw_out = rawOutPath(o);
+    tracker::hid::DeviceParams dp;
+    dp.capture_raw = o.raw;
+    Expected<std::unique_ptr<DeviceSource>> src = makeError(ErrorCode::kInternal, "");
+    if (o.source == "device") {
+        src = DeviceSource::openDevice(dp);
+    } else {
+        const std::string scenario = o.source.size() > 9 ? o.source.substr(9) : "look_around";
+        const tracker::hid::EmulatedBusParams
+            bus_params;  // named: a default-argument temporary trips -Wmaybe-uninitialized
+        src = DeviceSource::openEmulatorScenario(scenario, o.seconds + 1.0, 1, false, dp, bus_params);
+    }
+    if (!src) return fail(src.error());
+    DeviceSource& dev = **src;
+    Recording rec;
+    if (auto ok = rec.open(o.out); !ok) return fail(ok.error());
+    std::unique_ptr<tracker::hid::RawReportWriter> raw;
+    if (o.raw) {
+        auto w = tracker::hid::RawReportWriter::open(partialPath(raw_out));
+        if (!w) return fail(w.error());
+        raw = std::move(*w);
+    }
+    installInterruptHandlers();
+    std::cerr << "riftlab record: " << dev.description() << ", " << o.seconds << " s to " << o.out << "\n";
+    std::vector<tracker::dk1::Dk1Sample> batch;
+    std::vector<tracker::hid::RawReport> raws;
+    const double start = dev.nowS();
+    double step_t = start;
+    // One step: the samples and the raw reports that arrived by now, both written.
+    const auto step = [&](double now) -> Expected<void> {
+        batch.clear();
+        dev.readDetailed(now, batch);
+        for (const auto& s : batch) {
+            if (s.kind == tracker::dk1::SampleKind::kBridged) continue;  // synthetic: not recorded
+            if (auto ok = rec.append(s.sample); !ok) return ok;
+        }
+        if (raw) {
+            raws.clear();
+            dev.device().drainRaw(raws);
+            for (const auto& r : raws) {
+                if (auto ok = raw->write(r); !ok) return ok;
+            }
+        }
+        return {};
+    };
+    while (!interruptSignal()) {
+        const double now = dev.live() ? dev.nowS() : (step_t += 0.05);
+        if (now - start >= o.seconds) break;
+        if (dev.live()) dev.device().waitForSamples(0.05);
+        if (auto ok = step(now); !ok) return fail(ok.error());
+    }
+    if (interruptSignal()) {
+        // The reader thread stopped first, then everything it queued drained: the CSV and the raw file end at the
+        // same report.
+        dev.device().stop();
+        if (auto ok = step(dev.live() ? dev.nowS() : step_t); !ok) return fail(ok.error());
+    }
+    const auto c = dev.device().counters();
+    if (raw) {
+        if (auto ok = raw->close(); !ok) return fail(ok.error());
+        if (auto ok = commitPartial(raw_out); !ok) return fail(ok.error());
+    }
+    if (auto ok = rec.finish(); !ok) return fail(ok.error());
+    std::cout << "recorded " << rec.written() << " samples (" << c.packets << " reports, lost " << c.lost_samples
+              << ", reconnects " << c.reconnects << ", queue overruns " << c.queue_overruns
+              << (rec.droppedTime() > 0
+                      ? ", samples not after the previous one dropped " + std::to_string(rec.droppedTime())
+                      : std::string())
+              << ") to " << o.out << (raw ? " and raw reports to " + raw_out : std::string()) << "\n";
+    if (interruptSignal()) {
+        std::cerr << "riftlab record: interrupted by " << interruptSignalName() << ": kept " << rec.written()
+                  << " samples in " << o.out << (raw ? " and the raw reports up to the same sample in " + raw_out : "")
+                  << "\n";
+        return interruptExitCode();
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+int runRecord(const RecordOptions& o) {
+    if (const int rc = checkOptions(o); rc != kExitOk) return rc;
+    return isRawSource(o) ? recordFromRaw(o) : recordLive(o);
+}
+
+}  // namespace riftlab::app
