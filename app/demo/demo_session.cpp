@@ -212,6 +212,10 @@ Expected<void> DemoSession::State::openOutput() {
                          "--frames 0 means until the window is closed; a headless run needs a count of frames (1 or "
                          "more)");
     }
+    if (!o.screenshot_dir.empty() && frames == 0) {
+        return makeError(ErrorCode::kInvalidArgument,
+                         "--screenshot-dir writes after the last frame: give the number of frames (--frames N)");
+    }
     std::vector<std::string> lines = display->lines();
     if (headless) {
         auto prepared = prepareDemoOutDir(o.out);  // a reused folder: the earlier run's frames go first
@@ -448,6 +452,8 @@ void DemoSession::State::applyActions(const ui::UiActions& actions) {
 Expected<void> DemoSession::State::writeScreenshots(bool desktop) {
     std::error_code ec;
     std::filesystem::create_directories(o.screenshot_dir, ec);
+    if (ec)
+        return makeError(ErrorCode::kIo, "--screenshot-dir: cannot create " + o.screenshot_dir + ": " + ec.message());
     const std::string dir = o.screenshot_dir;
     const render::Image img = desktop ? display->readDesktop() : display->readHmd();
     const std::string path = (std::filesystem::path(dir) / (desktop ? "desktop.png" : "hmd.png")).string();
@@ -475,16 +481,20 @@ StepResult DemoSession::step() {
     const bool last = s.frames > 0 && s.k + 1 == s.frames;
     const bool shots = last && !s.o.screenshot_dir.empty();
     const bool two = s.display->twoWindows();
+    const auto screenshot = [&](bool desktop) {
+        if (auto ok = s.writeScreenshots(desktop); !ok) s.error = ok.error().message;
+    };
     if (two) {  // the HMD view first: the desktop window never delays its swap
-        if (shots) (void)s.writeScreenshots(false);
+        if (shots) screenshot(false);
         s.display->presentHmd();
     }
     ui::UiActions actions;
     if (s.display->uiDue(now_s, shots)) {
         actions = s.drawUi();
-        if (shots) (void)s.writeScreenshots(two);
+        if (shots) screenshot(two);
         s.display->presentDesktop();
     }
+    if (!s.error.empty()) return StepResult::kFailed;
     s.handleKeys(actions);
     s.applyActions(actions);
     if (!two) s.display->presentHmd();
