@@ -29,17 +29,9 @@ endif()
 
 riftlab_add_fuzzer(fuzz_imu_log ENTRY fuzzImuLog SOURCES fuzz_imu_log.cpp LIBS riftlab_log ZLIB::ZLIB)
 
-# The config reader: its own small library when the app has one, else its one source file (so the fuzz build
-# does not compile the whole application).
-if(TARGET riftlab_app_config)
-    riftlab_add_fuzzer(fuzz_config ENTRY fuzzConfig SOURCES fuzz_config.cpp LIBS riftlab_app_config)
-elseif(EXISTS ${PROJECT_SOURCE_DIR}/app/config.cpp)
-    find_package(nlohmann_json 3 REQUIRED)
-    riftlab_add_fuzzer(fuzz_config ENTRY fuzzConfig SOURCES fuzz_config.cpp ${PROJECT_SOURCE_DIR}/app/config.cpp
-                       LIBS riftlab_tracker nlohmann_json::nlohmann_json)
-else()
-    message(STATUS "riftlab fuzz: no app/config.cpp yet: fuzz_config left out")
-endif()
+# The config reader: its own small library (app/CMakeLists.txt), so the fuzz build does not compile the whole
+# application for it.
+riftlab_add_fuzzer(fuzz_config ENTRY fuzzConfig SOURCES fuzz_config.cpp LIBS riftlab_app_config)
 
 # The targets above instrument only the parsers' libraries; riftlab_fuzz_light builds them (the short CI stage).
 set(RIFTLAB_FUZZ_LIGHT_TARGETS ${RIFTLAB_FUZZ_TARGETS})
