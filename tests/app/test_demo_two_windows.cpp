@@ -60,13 +60,16 @@ long imguiStylePixels(const riftlab::render::Image& img) {
     return n;
 }
 
-// The scene in both eyes: grid lines and cubes give contrast and coloured pixels (as checkDemoFrame).
+// The scene in both eyes' halves (lower middle: the floor grid, maybe cubes): contrast (grid lines; the head moves
+// in real time, so which cubes are in view varies) and brighter than the desktop window's clear colour (luma 20).
 std::string sceneInBothEyes(const riftlab::render::Image& img) {
     std::ostringstream why;
     const riftlab::test::RegionStats left = riftlab::test::regionStats(img, 400, 420, 636, 760);
     const riftlab::test::RegionStats right = riftlab::test::regionStats(img, 644, 420, 800, 760);
-    if (left.stddev_luma < 20 || left.saturated < 0.02) why << "no scene in the left eye ";
-    if (right.stddev_luma < 20 || right.saturated < 0.02) why << "no scene in the right eye ";
+    if (left.stddev_luma < 15 || left.mean_luma < 30)
+        why << "no scene in the left eye (" << left.mean_luma << ", " << left.stddev_luma << ") ";
+    if (right.stddev_luma < 15 || right.mean_luma < 30)
+        why << "no scene in the right eye (" << right.mean_luma << ", " << right.stddev_luma << ") ";
     return why.str();
 }
 
@@ -100,8 +103,10 @@ TEST_CASE(
 
     auto desktop = riftlab::render::readPng((dir / "shots" / "desktop.png").string());
     REQUIRE(desktop.ok());
-    // The panels and, between them, the mirror: the scene in both eyes' halves.
-    const std::string desktop_why = riftlab::test::checkDemoFrame(*desktop, true);
+    REQUIRE(desktop->width == 1280);
+    REQUIRE(desktop->height == 800);
+    // The mirror's scene between the panels, and the panels (ImGui's colours by the thousand).
+    const std::string desktop_why = sceneInBothEyes(*desktop);
     INFO("desktop.png: " << desktop_why);
     CHECK(desktop_why.empty());
     CHECK(imguiStylePixels(*desktop) > 1000);
