@@ -45,7 +45,8 @@ Run underTwoMonitors(const fs::path& dir, const std::string& script) {
 }
 
 // Pixels within 3 levels of ImGui's dark style's title bar (active), slider grab and check mark colours. The scene,
-// chromatic fringes included, has none of them (0 in a headless --no-ui frame); the demo's panels some thousands.
+// chromatic fringes included, has almost none (0 in a headless --no-ui frame, 1 or 2 in some HMD windows' frames);
+// the demo's panels some thousands (about 11000 in a 1280x800 frame).
 long imguiStylePixels(const riftlab::render::Image& img) {
     const int colours[3][3] = {{41, 74, 122}, {61, 133, 224}, {66, 150, 250}};
     long n = 0;
@@ -96,7 +97,7 @@ TEST_CASE(
     REQUIRE(hmd->height == 800);
     // The stereo scene in both eyes and no UI at all.
     CHECK(sceneInBothEyes(*hmd).empty());
-    CHECK(imguiStylePixels(*hmd) == 0);
+    CHECK(imguiStylePixels(*hmd) < 50);  // a few scene pixels may fall on those colours
     // Distorted: the corners outside the lenses are black.
     CHECK(riftlab::test::regionStats(*hmd, 0, 0, 24, 24).mean_luma < 5.0);
     CHECK(riftlab::test::regionStats(*hmd, 1256, 776, 1280, 800).mean_luma < 5.0);
