@@ -239,7 +239,7 @@ void TuningUi::drawPlots(float x, float y, float w, float h) {
             std::vector<PlotLine> lines;
             if (i == kError && comparison_ != nullptr) {
                 comparison_->setPlotWindowS(config_.app.plot_window_s);
-                std::snprintf(title, sizeof title, "prediction error, every predictor (thick: the one shown)");
+                std::snprintf(title, sizeof title, "prediction error (deg), thick: shown");
                 static const ImU32 kColors[] = {IM_COL32(160, 160, 160, 255), IM_COL32(90, 170, 250, 255),
                                                 IM_COL32(250, 170, 60, 255), IM_COL32(110, 220, 110, 255)};
                 const auto& cs = comparison_->predictors();
