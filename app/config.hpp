@@ -29,6 +29,7 @@ namespace riftlab::app {
 // Settings of the application itself (not of the tracker or the renderer).
 struct AppSettings {
     bool ui_visible = true;          // show the tuning overlay at start (toggle with F1 in a window)
+    bool hud_visible = true;         // show the in-headset HUD at start (toggle with H or the UI's checkbox)
     int headless_frames = 120;       // frames a headless demo renders when --frames is not given
     double frame_rate_hz = 60.0;     // Hz, frame rate of a headless run (the DK1 panel runs at 60 Hz)
     int window_width_px = 1280;      // px, desktop window width (the DK1 panel is 1280x800)

@@ -84,6 +84,8 @@ std::vector<ParamDescriptor> appRows() {
     return {
         // --- app ---
         RIFTLAB_BOOL("app.ui_visible", app.ui_visible, "show the tuning overlay at start (F1 toggles it)"),
+        RIFTLAB_BOOL("app.hud_visible", app.hud_visible,
+                     "show the in-headset HUD (predictor, horizon, error, sample age, fps) at start (H toggles it)"),
         RIFTLAB_INT("app.headless_frames", app.headless_frames, "frames", 1, 1000000,
                     "frames a headless demo renders when --frames is not given"),
         RIFTLAB_DOUBLE("app.frame_rate_hz", app.frame_rate_hz, "Hz", 1, 1000,

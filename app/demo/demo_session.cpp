@@ -253,6 +253,7 @@ Expected<std::unique_ptr<DemoSession>> DemoSession::open(const DemoOptions& opti
     s->startHud();
     s->tuning->status().source = s->opened.first_line;
     s->ui_visible = s->config.app.ui_visible && !options.no_ui;
+    s->tuning->setHudVisible(s->config.app.hud_visible);
     if (!options.replay.empty()) {
         if (auto ok = loadReplay(s->replay, options.replay, s->config, options.replay_bench); !ok) {
             return failure(ok.error(), "--replay: ");

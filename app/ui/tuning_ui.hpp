@@ -78,7 +78,8 @@ public:
     // "Replay" at the top between the settings panel and the plots; its toasts go to toasts().
     void setReplayPanel(ReplayPanel* panel);
     // The in-headset HUD's toggle (checkbox "HUD in the headset"; the loop's key flips it too). Config key wanted:
-    // app.hud_visible (owned by the config table; until then the default, true).
+    // Whether the HUD is drawn in the headset; starts at app.hud_visible (the session sets it), H and the checkbox flip
+    // it.
     bool hudVisible() const { return hud_visible_; }
     void setHudVisible(bool visible) { hud_visible_ = visible; }
 
