@@ -2,7 +2,8 @@
 // text, for gzip files (the BROAD trials by default) and for the same logs as plain text, with the inflate-only cost
 // of the same gzip files beside it: the reader's inflater (libdeflate) and zlib's (256 KiB blocks) for comparison.
 // Files are in the page cache after the first pass; each figure is the median over the passes of the per-pass total,
-// in this thread's CPU time (wall alongside).
+// in the process's CPU time (every thread's: the reader parses large texts on two threads), and the same in wall
+// time (the *_wall_* figures: what a caller waits).
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,9 +26,9 @@ namespace riftlab::bench {
 
 namespace {
 
-double threadCpuS() {
+double processCpuS() {
     timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
@@ -40,13 +41,13 @@ struct Cost {
 Cost measure(int passes, const std::vector<std::string>& files, const std::function<bool(const std::string&)>& one) {
     std::vector<double> cpu, wall;
     for (int p = 0; p < passes; ++p) {
-        const double c0 = threadCpuS();
+        const double c0 = processCpuS();
         const auto w0 = std::chrono::steady_clock::now();
         for (const std::string& f : files) {
             if (!one(f)) return {-1.0, -1.0};
         }
         wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count());
-        cpu.push_back(threadCpuS() - c0);
+        cpu.push_back(processCpuS() - c0);
     }
     std::sort(cpu.begin(), cpu.end());
     std::sort(wall.begin(), wall.end());
@@ -174,7 +175,7 @@ int benchIo(const std::vector<std::string>& args) {
         std::printf("%-34s %8.1f ms/file %7.3f us/line %6.2f ms/MB   (wall %.1f ms/file)\n", what, 1e3 * c.cpu_s / n,
                     1e6 * c.cpu_s / static_cast<double>(lines), 1e3 * c.cpu_s / text_mb, 1e3 * c.wall_s / n);
     };
-    std::printf("files: %zu, lines: %ld, text %.1f MB, gzip %.1f MB; median of %d passes, CPU time of one thread\n",
+    std::printf("files: %zu, lines: %ld, text %.1f MB, gzip %.1f MB; median of %d passes, CPU time of all threads\n",
                 files.size(), lines, text_mb, gz_mb, passes);
     row("gzip read (columns)", gz_read);
     row("gzip read (records, readImuLog)", gz_records);
@@ -182,8 +183,9 @@ int benchIo(const std::vector<std::string>& args) {
     row("gzip inflate only (zlib, blocks)", gz_inflate);
     row("plain read (columns)", pl_read);
     row("plain file bytes only", pl_bytes);
-    std::printf("gzip read / its inflate (libdeflate): %.2f; / zlib's inflate: %.2f%s\n",
-                gz_read.cpu_s / gz_inflate_reader.cpu_s, gz_read.cpu_s / gz_inflate.cpu_s, sink == 1 ? " " : "");
+    std::printf("gzip read / its inflate (libdeflate): %.2f CPU, %.2f wall; / zlib's inflate: %.2f CPU%s\n",
+                gz_read.cpu_s / gz_inflate_reader.cpu_s, gz_read.wall_s / gz_inflate_reader.wall_s,
+                gz_read.cpu_s / gz_inflate.cpu_s, sink == 1 ? " " : "");
     std::printf("io_gzip_zlib_inflate_ms_per_file=%.2f\n", 1e3 * gz_inflate.cpu_s / n);
     std::printf("io_plain_bytes_ms_per_mb=%.3f\n", 1e3 * pl_bytes.cpu_s / text_mb);
     std::printf("io_plain_read_us_per_line=%.3f\n", 1e6 * pl_read.cpu_s / static_cast<double>(lines));
@@ -194,6 +196,10 @@ int benchIo(const std::vector<std::string>& args) {
     std::printf("io_gzip_inflate_ms_per_file=%.2f\n", 1e3 * gz_inflate_reader.cpu_s / n);
     std::printf("io_gzip_read_ms_per_file=%.2f\n", 1e3 * gz_read.cpu_s / n);
     std::printf("io_gzip_read_over_inflate=%.3f\n", gz_read.cpu_s / gz_inflate_reader.cpu_s);
+    std::printf("io_plain_read_wall_us_per_line=%.3f\n", 1e6 * pl_read.wall_s / static_cast<double>(lines));
+    std::printf("io_gzip_inflate_wall_ms_per_file=%.2f\n", 1e3 * gz_inflate_reader.wall_s / n);
+    std::printf("io_gzip_read_wall_ms_per_file=%.2f\n", 1e3 * gz_read.wall_s / n);
+    std::printf("io_gzip_read_over_inflate_wall=%.3f\n", gz_read.wall_s / gz_inflate_reader.wall_s);
     return 0;
 }
 

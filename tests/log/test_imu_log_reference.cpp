@@ -1,8 +1,10 @@
 // The block reader against the reader it replaced (tests/log/reference_imu_log.cpp, commit b28426b): on generated
 // logs of both formats, plain and gzip, whole and mutated, it must give the same log to the last bit or the same
 // error (code and message); fed in blocks of any size, the parser must give what it gives on the whole text.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -245,4 +247,166 @@ TEST_CASE("the parser fed in blocks of any size gives what it gives on the whole
         INFO(text.substr(0, 300));
         REQUIRE(reference::firstDifference(whole, blocks) == "");
     }
+}
+
+namespace {
+
+// A large log with only data lines (what the reader parses in two parts and joins): fixed-width times, so that a
+// test can change one line's time without moving the others.
+std::string cleanLargeText(std::mt19937& rnd, int lines, bool broad) {
+    std::string s = broad
+                        ? "t_s,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z,mag_x,mag_y,mag_z,gt_qw,gt_qx,gt_qy,gt_qz,movement\n"
+                        : "# riftlab_log_version=1 mag_unit=gauss gt_frame=world\n" + riftlabCsvHeader() + "\n";
+    std::normal_distribution<double> n(0.0, 3.0);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    char buf[64];
+    auto add = [&](const std::string& f) { s += "," + f; };
+    for (int k = 0; k < lines; ++k) {
+        std::snprintf(buf, sizeof buf, "%012.6f", 0.0035 * k);
+        s += buf;
+        for (int i = 0; i < 6; ++i) add(number(rnd, n(rnd)));                                  // gyro, accel
+        for (int i = 0; i < 3; ++i) add(rnd() % 9 == 0 ? "nan" : number(rnd, 20.0 * n(rnd)));  // mag
+        if (!broad) {
+            add(rnd() % 9 == 0 ? "nan" : number(rnd, 30.0 + n(rnd)));  // temperature
+            add(rnd() % 2 ? "1" : "0");                                // mag_valid
+            add(number(rnd, 100.0 + 0.0035 * k));                      // host time
+        }
+        const Eigen::Quaterniond q = Eigen::Quaterniond(u(rnd), u(rnd), u(rnd), u(rnd)).normalized();
+        const bool gap = rnd() % 20 == 0;
+        for (int j : {3, 0, 1, 2}) add(gap ? "nan" : number(rnd, q.coeffs()[j]));
+        if (!broad) {
+            for (int i = 0; i < 3; ++i) add(gap ? "nan" : number(rnd, n(rnd)));
+        }
+        add(rnd() % 2 ? "1" : "0");
+        s += '\n';
+    }
+    return s;
+}
+
+// The reader's split (tracker/log/imu_log.cpp, feedWhole): the start of the second part's first line.
+std::size_t splitOf(const std::string& text) {
+    const std::size_t head = text.find('\n', std::min<std::size_t>(text.size() / 8, std::size_t{1} << 16)) + 1;
+    return text.find('\n', head + (text.size() - head) / 2) + 1;
+}
+
+// The text read in two parts (threshold 0) and in one (no threshold), records and columns, against each other.
+void requireSplitSame(const std::string& bytes, const std::string& name) {
+    constexpr std::size_t kNever = std::numeric_limits<std::size_t>::max();
+    INFO(bytes.substr(0, 300));
+    const auto one = readImuLogFromMemory(bytes, name, kNever);
+    REQUIRE(reference::firstDifference(one, readImuLogFromMemory(bytes, name, 0)) == "");
+    auto columns = readImuLogColumnsFromMemory(bytes, name, 0);
+    const Expected<ImuLog> from_columns =
+        columns ? Expected<ImuLog>(toImuLog(std::move(columns.value()))) : Expected<ImuLog>(columns.error());
+    REQUIRE(reference::firstDifference(one, from_columns) == "");
+}
+
+std::string withField(std::string text, std::size_t line_start, int field, const std::string& value) {
+    std::size_t a = line_start;
+    for (int i = 0; i < field; ++i) a = text.find(',', a) + 1;
+    const std::size_t b = text.find_first_of(",\n", a);
+    return text.replace(a, b - a, value);
+}
+
+std::size_t lineStart(const std::string& text, int line) {  // 1-based line number
+    std::size_t p = 0;
+    for (int i = 1; i < line; ++i) p = text.find('\n', p) + 1;
+    return p;
+}
+
+int lineAt(const std::string& text, std::size_t pos) {
+    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+}
+
+}  // namespace
+
+TEST_CASE("a large text parsed in two parts gives what one part gives, values and errors", "[log]") {
+    std::mt19937 rnd(1212);
+    for (const bool broad : {true, false}) {
+        const std::string text = cleanLargeText(rnd, 40000, broad);
+        REQUIRE(text.size() > 3'000'000);
+        requireSplitSame(text, "s.csv");
+        requireSplitSame(gzip(text), "s.csv.gz");
+        const auto before = reference::readImuLogFromMemory(text, "s.csv");
+        REQUIRE(reference::firstDifference(before, readImuLogFromMemory(text, "s.csv", 0)) == "");
+        REQUIRE(readImuLogFromMemory(text, "s.csv", 0)->records.size() == 40000);
+        // Without its last newline (the unterminated last line is read after the join).
+        requireSplitSame(text.substr(0, text.size() - 1), "s.csv");
+
+        const std::size_t split = splitOf(text);
+        const int split_line = lineAt(text, split);
+        REQUIRE(split_line > 15000);
+        REQUIRE(split_line < 25000);
+        const std::string name = broad ? "gyr_y" : "gyro_y";
+
+        // The error of a text with `value` in column 3 of `line`, read in two parts.
+        auto requireBadNumber = [&](const std::string& bad, int line, const std::string& value) {
+            requireSplitSame(bad, "e.csv");
+            const auto error = readImuLogFromMemory(bad, "e.csv", 0);
+            REQUIRE_FALSE(error.ok());
+            CHECK(error.error().message ==
+                  "e.csv:" + std::to_string(line) + ": column 3 (" + name + "): '" + value + "' is not a number");
+        };
+        // An error in the second part: its line counts the first part's lines.
+        const int late = split_line + 5000;
+        const std::string bad_late = withField(text, lineStart(text, late), 2, "x");
+        requireBadNumber(bad_late, late, "x");
+        // Errors in both parts: the first in file order.
+        const int early = split_line - 3000;
+        requireBadNumber(withField(bad_late, lineStart(bad_late, early), 2, "y"), early, "y");
+
+        // Time going back exactly at the split (each part alone is in order), and a comment in the second part.
+        const std::string back = withField(text, split, 0, "00000.000001");
+        REQUIRE(back.size() == text.size());
+        REQUIRE(splitOf(back) == split);
+        requireSplitSame(back, "e.csv");
+        const auto back_error = readImuLogFromMemory(back, "e.csv", 0);
+        REQUIRE_FALSE(back_error.ok());
+        CHECK(back_error.error().message.rfind(
+                  "e.csv:" + std::to_string(split_line) + ": column 1 (t_s): time goes backwards (00000.000001 after ",
+                  0) == 0);
+        std::string comment = text;
+        comment.insert(lineStart(text, late), "# mag_unit=uT later\n\n");
+        requireSplitSame(comment, "c.csv");
+        CHECK(readImuLogFromMemory(comment, "c.csv", 0)->mag_unit == "uT");
+    }
+    // Generated logs of every kind (comments, blank lines, CRLF) and their mutations, split wherever they fall.
+    for (int k = 0; k < 300; ++k) {
+        std::string text = generatedText(rnd, 1 + static_cast<int>(rnd() % 3000));
+        if (k % 2) text = mutated(rnd, text);
+        requireSplitSame(text, "g.csv");
+    }
+}
+
+TEST_CASE("ImuLogParser's two parts, joined, count the lines and give the samples of one part", "[log]") {
+    std::mt19937 rnd(77);
+    const std::string text = cleanLargeText(rnd, 3000, true);
+    const std::size_t split = splitOf(text);
+    ImuLogParser first("p.csv");
+    REQUIRE(first.feed(std::string_view(text).substr(0, 200)).ok());
+    REQUIRE_FALSE(first.readyForTail());  // a cut line is pending
+    REQUIRE(first.feed(std::string_view(text).substr(200, split - 200)).ok());
+    REQUIRE(first.readyForTail());
+    ImuLogParser second = first.tail();
+    const std::string_view tail_text = std::string_view(text).substr(split);
+    REQUIRE(second.feedTail(tail_text));
+    CHECK(second.lineCount() == lineAt(text, text.size()) - lineAt(text, split));
+    REQUIRE(first.feedAfter(std::move(second), true, tail_text).ok());
+    CHECK(first.lineCount() == 3001);
+    auto joined = first.finish();
+    REQUIRE(joined.ok());
+    REQUIRE(reference::firstDifference(readImuLogFromMemory(text, "p.csv"),
+                                       Expected<ImuLog>(toImuLog(std::move(joined.value())))) == "");
+    // A comment in the tail: feedTail refuses it, and feedAfter reads the tail itself.
+    ImuLogParser a("p.csv");
+    REQUIRE(a.feed(std::string_view(text).substr(0, split)).ok());
+    ImuLogParser b = a.tail();
+    const std::string with_comment = "# gt_frame=world\n" + std::string(tail_text);
+    CHECK_FALSE(b.feedTail(with_comment));
+    REQUIRE(a.feedAfter(std::move(b), false, with_comment).ok());
+    CHECK(a.lineCount() == 3002);
+    auto read = a.finish();
+    REQUIRE(read.ok());
+    CHECK(read->gt_frame == GroundTruthFrame::kWorld);
+    CHECK(read->size() == 3000);
 }

@@ -15,6 +15,9 @@
 #include <memory>
 #include <memory_resource>
 #include <mutex>
+#include <stop_token>
+#include <system_error>
+#include <thread>
 #include <tuple>
 #include <type_traits>
 #include <utility>
@@ -29,7 +32,7 @@ namespace {
 
 constexpr std::size_t kMaxInflatedBytes = std::size_t{1} << 31;   // 2 GiB: refuse gzip bombs
 constexpr std::size_t kInflateBlockBytes = std::size_t{1} << 18;  // 256 KiB: parsed while still in the cache
-constexpr std::size_t kReadBlockBytes = std::size_t{1} << 20;     // plain files are read and parsed 1 MiB at a time
+constexpr std::size_t kReadBlockBytes = std::size_t{1} << 20;  // smaller plain files: read and parsed 1 MiB at a time
 
 bool isGzip(std::string_view bytes) {
     return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
@@ -367,8 +370,64 @@ Expected<Result> finishAs(ImuLogParser& parser) {
         return parser.finish();
 }
 
+// The index just past the first '\n' at or after `pos` (npos: none).
+std::size_t lineEndFrom(std::string_view text, std::size_t pos) {
+    const std::size_t nl = text.find('\n', pos);
+    return nl == std::string_view::npos ? nl : nl + 1;
+}
+
+// Feeds a whole text in memory to `parser`. From split_min_bytes on, in two parts at once: the lines up to about an
+// eighth of the text (at most 64 KiB: the header and comments on top) first, then the rest split at the line end
+// nearest after its middle (a line ends at every '\n': the formats have no quoting), the first part read by `parser`
+// on this thread while the second is read by parser.tail() on another. feedAfter joins them, or, where the second
+// part holds anything but plain data lines (an error, a comment) or its time goes back at the split, reads it again
+// on this thread after the first: the results and the first error are those of one feed(text).
+Expected<void> feedWhole(ImuLogParser& parser, std::string_view text, std::size_t split_min_bytes) {
+    if (text.size() < split_min_bytes) return parser.feed(text);
+    const std::size_t head = lineEndFrom(text, std::min<std::size_t>(text.size() / 8, std::size_t{1} << 16));
+    if (head == std::string_view::npos) return parser.feed(text);
+    if (auto r = parser.feed(text.substr(0, head)); !r) return r;
+    const std::size_t split = lineEndFrom(text, head + (text.size() - head) / 2);
+    if (!parser.readyForTail() || split == std::string_view::npos) return parser.feed(text.substr(head));
+    const std::size_t tail_end = text.rfind('\n') + 1;  // the unterminated last line goes to `parser` at the end
+    const std::string_view tail_text = text.substr(split, tail_end - split);
+    ImuLogParser tail = parser.tail();
+    tail.expectTextBytes(tail_text.size());
+    bool tail_clean = false;
+    {
+        std::jthread worker;
+        try {
+            worker = std::jthread([&tail, &tail_clean, tail_text](std::stop_token stop) {
+                try {
+                    // In blocks, so that an error in the first part stops the second soon.
+                    constexpr std::size_t kBlock = std::size_t{1} << 18;
+                    bool clean = true;
+                    for (std::size_t at = 0; clean && at < tail_text.size();) {
+                        if (stop.stop_requested()) return;
+                        const std::size_t to = std::min(lineEndFrom(tail_text, at + kBlock), tail_text.size());
+                        clean = tail.feedTail(tail_text.substr(at, to - at));
+                        at = to;
+                    }
+                    tail_clean = clean;
+                } catch (...) {
+                    tail_clean = false;  // read again on the calling thread, which then meets the same failure
+                }
+            });
+        } catch (const std::system_error&) {
+            return parser.feed(text.substr(head));  // no thread to be had: one part
+        }
+        if (auto r = parser.feed(text.substr(head, split - head)); !r) {
+            worker.request_stop();
+            return r;  // the first error in file order (the jthread joins here)
+        }
+    }
+    if (auto r = parser.feedAfter(std::move(tail), tail_clean, tail_text); !r) return r;
+    return parser.feed(text.substr(tail_end));
+}
+
 template <class Result>
-Expected<Result> readFromMemory(std::string_view bytes, const std::string& name) {
+Expected<Result> readFromMemory(std::string_view bytes, const std::string& name,
+                                std::size_t split_min_bytes = kSplitParseMinBytes) {
     constexpr auto kOutput =
         std::is_same_v<Result, ImuLog> ? ImuLogParser::Output::kRecords : ImuLogParser::Output::kColumns;
     ImuLogParser parser(name, kOutput);
@@ -376,14 +435,14 @@ Expected<Result> readFromMemory(std::string_view bytes, const std::string& name)
     parser.useMemoryBlocks(hugePageBlock);
     if (!isGzip(bytes)) {
         parser.expectTextBytes(bytes.size());
-        if (auto r = parser.feed(bytes); !r) return r.error();
+        if (auto r = feedWhole(parser, bytes, split_min_bytes); !r) return r.error();
         return finishAs<Result>(parser);
     }
     {
         InflatedText text;
         if (inflateLibdeflate(bytes, text)) {
             parser.expectTextBytes(text.size);
-            if (auto r = parser.feed(text.view()); !r) return r.error();
+            if (auto r = feedWhole(parser, text.view(), split_min_bytes); !r) return r.error();
             text = {};  // the text's pages back before the log is handed on
             return finishAs<Result>(parser);
         }
@@ -408,13 +467,15 @@ Expected<Result> readFromFile(const std::string& path) {
     }
     in.seekg(0, std::ios::beg);
     const auto total = static_cast<std::size_t>(size);
-    // The first two bytes tell gzip (read whole, then inflated) from plain text (read and parsed a block at a time).
+    // The first two bytes tell gzip (read whole, then inflated) from plain text (read and parsed a block at a time
+    // below kSplitParseMinBytes).
     char head[2] = {0, 0};
     const std::size_t have = std::min<std::size_t>(total, 2);
     if (have > 0 && !in.read(head, static_cast<std::streamsize>(have))) {
         return makeError(ErrorCode::kIo, path + ": read failed");
     }
-    if (isGzip(std::string_view(head, have))) {
+    // gzip files, and plain files large enough to be parsed in two parts, are read whole.
+    if (isGzip(std::string_view(head, have)) || total >= kSplitParseMinBytes) {
         const auto block = hugePageBlock(total);
         char* whole = static_cast<char*>(block->allocate(total, 64));
         std::memcpy(whole, head, have);
@@ -449,12 +510,14 @@ Expected<Result> readFromFile(const std::string& path) {
 
 }  // namespace
 
-Expected<ImuLogColumns> readImuLogColumnsFromMemory(std::string_view bytes, const std::string& name) {
-    return readFromMemory<ImuLogColumns>(bytes, name);
+Expected<ImuLogColumns> readImuLogColumnsFromMemory(std::string_view bytes, const std::string& name,
+                                                    std::size_t split_parse_min_bytes) {
+    return readFromMemory<ImuLogColumns>(bytes, name, split_parse_min_bytes);
 }
 
-Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string& name) {
-    return readFromMemory<ImuLog>(bytes, name);
+Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string& name,
+                                      std::size_t split_parse_min_bytes) {
+    return readFromMemory<ImuLog>(bytes, name, split_parse_min_bytes);
 }
 
 Expected<ImuLogColumns> readImuLogColumns(const std::string& path) { return readFromFile<ImuLogColumns>(path); }

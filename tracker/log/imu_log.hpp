@@ -111,11 +111,16 @@ ImuLog toImuLog(ImuLogColumns&& columns);
 Expected<ImuLog> readImuLog(const std::string& path);
 
 // The same from bytes already in memory (plain text or gzip); `name` is used in error messages and as ImuLog::name.
-Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string& name);
+// Texts (plain or inflated) of at least split_parse_min_bytes are parsed in two parts on two threads, with the same
+// results and errors as one part (docs/log-format.md, "Reader"); the parameter is there for the tests.
+inline constexpr std::size_t kSplitParseMinBytes = std::size_t{1} << 20;
+Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string& name,
+                                      std::size_t split_parse_min_bytes = kSplitParseMinBytes);
 
 // The same logs as columns: the same errors, the same values to the last bit (docs/log-format.md, "Reader").
 Expected<ImuLogColumns> readImuLogColumns(const std::string& path);
-Expected<ImuLogColumns> readImuLogColumnsFromMemory(std::string_view bytes, const std::string& name);
+Expected<ImuLogColumns> readImuLogColumnsFromMemory(std::string_view bytes, const std::string& name,
+                                                    std::size_t split_parse_min_bytes = kSplitParseMinBytes);
 
 // Inflated text in a hugePageBlock.
 struct InflatedText {

@@ -476,6 +476,70 @@ Expected<void> ImuLogParser::feed(std::string_view text) {
     return {};
 }
 
+ImuLogParser ImuLogParser::tail() const {
+    ImuLogParser t(name_, output_);
+    t.advice_ = advice_;
+    t.block_ = block_;
+    t.have_header_ = have_header_;
+    t.broad_ = broad_;
+    t.riftlab_writer_ = riftlab_writer_;
+    t.unit_set_ = unit_set_;
+    t.frame_set_ = frame_set_;
+    t.col_field_ = col_field_;
+    t.field_col_ = field_col_;
+    t.header_names_ = header_names_;
+    t.log_.mag_unit = log_.mag_unit;
+    t.log_.gt_frame = log_.gt_frame;
+    return t;
+}
+
+bool ImuLogParser::feedTail(std::string_view text) {
+    if (!have_header_ || failed_ || text.empty() || text.back() != '\n') return false;
+    const char* p = text.data();
+    const char* const end = p + text.size();
+    while (p < end) {
+        ++line_no_;
+        const char* next = nullptr;
+        if (fastLine(p, end, next)) {
+            p = next;
+            continue;
+        }
+        while (isBlank(*p)) ++p;  // a blank line: nothing for slowLine to do either
+        if (*p != '\n') return false;
+        ++p;
+    }
+    return true;
+}
+
+Expected<void> ImuLogParser::feedAfter(ImuLogParser&& t, bool tail_clean, std::string_view tail_text) {
+    const bool records = output_ == Output::kRecords;
+    const std::size_t n = records ? t.records_.size() : t.log_.t_s.size();
+    const bool goes_back = n > 0 && (records ? t.records_.front().sample.t_s : t.log_.t_s.front()) < prev_t_;
+    if (!tail_clean || !readyForTail() || t.output_ != output_ || goes_back) return feed(tail_text);
+    line_no_ += t.line_no_;
+    if (n == 0) return {};
+    if (!reserved_) reserve(tail_text.size() / n);
+    if (records) {
+        records_.insert(records_.end(), t.records_.begin(), t.records_.end());
+    } else {
+        auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+        ImuLogColumns& l = log_;
+        const ImuLogColumns& m = t.log_;
+        append(l.t_s, m.t_s);
+        append(l.gyro, m.gyro);
+        append(l.accel, m.accel);
+        append(l.mag, m.mag);
+        append(l.mag_valid, m.mag_valid);
+        append(l.temperature_c, m.temperature_c);
+        append(l.host_t_s, m.host_t_s);
+        append(l.gt_q, m.gt_q);
+        append(l.gt_p, m.gt_p);
+        append(l.movement, m.movement);
+    }
+    prev_t_ = t.prev_t_;
+    return {};
+}
+
 Expected<ImuLogColumns> ImuLogParser::finish() {
     if (auto r = end(); !r) return r.error();
     return std::move(log_);

@@ -53,6 +53,19 @@ public:
 
     long lineCount() const { return line_no_; }
 
+    // Reading a text in two parts at once (the IO layer runs them on two threads; the parser itself has none).
+    // After a feed that ended at a line end with the header read (readyForTail()), tail() is a parser for the text
+    // that follows, with this parser's header. Its feedTail(text) (text ending in '\n', fed in order) takes only the
+    // data lines the fast path takes as they stand and blank lines; false at the first other line. Then
+    // feedAfter(tail, tail_clean, tail_text), once this parser has read everything before tail_text, gives what
+    // feed(tail_text) gives: it appends the tail's samples when the tail read all of tail_text (tail_clean) and its
+    // first time does not go back from this parser's last one, and otherwise reads tail_text itself (so any error,
+    // comment or header-like line of the tail is read, and reported, as by one parser reading the whole text).
+    bool readyForTail() const { return have_header_ && carry_.empty() && !failed_; }
+    ImuLogParser tail() const;
+    bool feedTail(std::string_view text);
+    Expected<void> feedAfter(ImuLogParser&& tail, bool tail_clean, std::string_view tail_text);
+
 private:
     enum class Step { kNext, kStop };
     Expected<Step> slowLine(std::string_view raw, bool terminated);
