@@ -418,8 +418,9 @@ Expected<void> feedWhole(ImuLogParser& parser, std::string_view text, std::size_
         }
         if (auto r = parser.feed(text.substr(head, split - head)); !r) {
             worker.request_stop();
-            return r;  // the first error in file order (the jthread joins here)
+            return r;  // the first error in file order (the jthread stops and joins here)
         }
+        worker.join();  // not the destructor's join, which would ask the tail to stop first
     }
     if (auto r = parser.feedAfter(std::move(tail), tail_clean, tail_text); !r) return r;
     return parser.feed(text.substr(tail_end));
