@@ -479,7 +479,8 @@ Expected<void> ImuLogParser::feed(std::string_view text) {
 ImuLogParser ImuLogParser::tail() const {
     ImuLogParser t(name_, output_);
     t.advice_ = advice_;
-    t.block_ = block_;
+    // The tail's columns stay on the heap (block_ not passed on): a fourth block per file pushed the others out of
+    // the IO layer's cache of freed blocks, and the page faults of fresh ones cost more than the second thread saves.
     t.have_header_ = have_header_;
     t.broad_ = broad_;
     t.riftlab_writer_ = riftlab_writer_;
