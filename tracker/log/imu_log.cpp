@@ -456,7 +456,7 @@ Expected<Result> readFromMemory(std::string_view bytes, const std::string& name,
 }
 
 template <class Result>
-Expected<Result> readFromFile(const std::string& path) {
+Expected<Result> readFromFile(const std::string& path, std::size_t split_min_bytes) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return makeError(ErrorCode::kNotFound, path + ": cannot open the file (does it exist and is it readable?)");
@@ -469,21 +469,21 @@ Expected<Result> readFromFile(const std::string& path) {
     in.seekg(0, std::ios::beg);
     const auto total = static_cast<std::size_t>(size);
     // The first two bytes tell gzip (read whole, then inflated) from plain text (read and parsed a block at a time
-    // below kSplitParseMinBytes).
+    // below the split threshold and 1 MiB).
     char head[2] = {0, 0};
     const std::size_t have = std::min<std::size_t>(total, 2);
     if (have > 0 && !in.read(head, static_cast<std::streamsize>(have))) {
         return makeError(ErrorCode::kIo, path + ": read failed");
     }
     // gzip files, and plain files large enough to be parsed in two parts, are read whole.
-    if (isGzip(std::string_view(head, have)) || total >= kSplitParseMinBytes) {
+    if (isGzip(std::string_view(head, have)) || total >= std::max(split_min_bytes, kReadBlockBytes)) {
         const auto block = hugePageBlock(total);
         char* whole = static_cast<char*>(block->allocate(total, 64));
         std::memcpy(whole, head, have);
         if (total > have && !in.read(whole + have, static_cast<std::streamsize>(total - have))) {
             return makeError(ErrorCode::kIo, path + ": read failed");
         }
-        return readFromMemory<Result>(std::string_view(whole, total), path);
+        return readFromMemory<Result>(std::string_view(whole, total), path, split_min_bytes);
     }
     std::string bytes(head, have);
     bytes.resize(std::min(total, kReadBlockBytes));
@@ -521,9 +521,13 @@ Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string&
     return readFromMemory<ImuLog>(bytes, name, split_parse_min_bytes);
 }
 
-Expected<ImuLogColumns> readImuLogColumns(const std::string& path) { return readFromFile<ImuLogColumns>(path); }
+Expected<ImuLogColumns> readImuLogColumns(const std::string& path, std::size_t split_parse_min_bytes) {
+    return readFromFile<ImuLogColumns>(path, split_parse_min_bytes);
+}
 
-Expected<ImuLog> readImuLog(const std::string& path) { return readFromFile<ImuLog>(path); }
+Expected<ImuLog> readImuLog(const std::string& path, std::size_t split_parse_min_bytes) {
+    return readFromFile<ImuLog>(path, split_parse_min_bytes);
+}
 
 Expected<InflatedText> inflateGzip(std::string_view gzip, const std::string& name) {
     InflatedText text;

@@ -108,17 +108,19 @@ ImuLog toImuLog(ImuLogColumns&& columns);
 // Reads a riftlab CSV or a BROAD file (plain or gzip, detected from the content). Errors name the file, line and
 // column: missing column, non-numeric value, non-finite sensor value, wrong field count, time going backwards,
 // truncated or corrupt gzip, empty file. Never crashes on any input.
-Expected<ImuLog> readImuLog(const std::string& path);
+// Texts (plain or inflated) of at least split_parse_min_bytes are parsed in two parts on two threads, with the same
+// results and errors as one part (docs/log-format.md, "Reader"); callers that already read
+// several files at once (one per core) may pass a larger threshold (std::size_t(-1): never), tests a smaller one.
+inline constexpr std::size_t kSplitParseMinBytes = std::size_t{1} << 20;
+Expected<ImuLog> readImuLog(const std::string& path, std::size_t split_parse_min_bytes = kSplitParseMinBytes);
 
 // The same from bytes already in memory (plain text or gzip); `name` is used in error messages and as ImuLog::name.
-// Texts (plain or inflated) of at least split_parse_min_bytes are parsed in two parts on two threads, with the same
-// results and errors as one part (docs/log-format.md, "Reader"); the parameter is there for the tests.
-inline constexpr std::size_t kSplitParseMinBytes = std::size_t{1} << 20;
 Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string& name,
                                       std::size_t split_parse_min_bytes = kSplitParseMinBytes);
 
 // The same logs as columns: the same errors, the same values to the last bit (docs/log-format.md, "Reader").
-Expected<ImuLogColumns> readImuLogColumns(const std::string& path);
+Expected<ImuLogColumns> readImuLogColumns(const std::string& path,
+                                          std::size_t split_parse_min_bytes = kSplitParseMinBytes);
 Expected<ImuLogColumns> readImuLogColumnsFromMemory(std::string_view bytes, const std::string& name,
                                                     std::size_t split_parse_min_bytes = kSplitParseMinBytes);
 
