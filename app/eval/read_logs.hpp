@@ -1,10 +1,12 @@
 // The eval commands' one way of reading their logs: each file through readCheckedLog (app/sources/replay_source.hpp:
 // the reader's errors, then the plausibility checks of the samples), on worker threads a file or two ahead of the
 // evaluation, which takes them in file order (OrderedPrefetch: the same results and the same first error as reading
-// the files one by one).
+// the files one by one). A file's text is parsed in two parts on two threads only when one file is read at a time
+// (one thread or one file): otherwise the files already keep the cores busy and the split only adds work.
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,8 +24,10 @@ template <class T>
 std::unique_ptr<OrderedPrefetch<T>> readLogs(const std::vector<std::string>& files,
                                              std::function<Expected<T>(tracker::log::ImuLog log)> then,
                                              unsigned threads = 0, std::size_t ahead = 2) {
-    auto job = [then = std::move(then)](const std::string& path) -> Expected<T> {
-        auto log = readCheckedLog(path);
+    const std::size_t split_min_bytes =
+        threads == 1 || files.size() == 1 ? tracker::log::kSplitParseMinBytes : std::numeric_limits<std::size_t>::max();
+    auto job = [then = std::move(then), split_min_bytes](const std::string& path) -> Expected<T> {
+        auto log = readCheckedLog(path, split_min_bytes);
         if (!log) return log.error();
         return then(std::move(*log));
     };

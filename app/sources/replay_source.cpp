@@ -33,9 +33,9 @@ Expected<void> checkLogSamples(const tracker::log::ImuLog& log, const std::strin
     return {};
 }
 
-Expected<tracker::log::ImuLog> readCheckedLog(const std::string& path) {
+Expected<tracker::log::ImuLog> readCheckedLog(const std::string& path, std::size_t split_parse_min_bytes) {
     if (auto ok = checkInputFile(path, "log"); !ok) return ok.error();
-    auto log = tracker::log::readImuLog(path);
+    auto log = tracker::log::readImuLog(path, split_parse_min_bytes);
     if (!log) return log.error();
     if (auto ok = checkLogSamples(*log, path); !ok) return ok.error();
     return log;
