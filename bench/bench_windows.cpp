@@ -2,10 +2,18 @@
 // demo_display.hpp) needs a display with the Rift's monitor besides another: run it under scripts/x-two-monitors.sh.
 // The HMD window's frame time (from one HMD swap's return to the next; the frame: the stereo scene, distortion and
 // swap with interval 1) in three setups, side by side, in alternating rounds of N frames each:
-//   hmd_only        one window, full screen on the Rift's monitor, nothing else drawn;
-//   desktop_capped  the HMD window plus the desktop window (tuning UI over the mirror, swap interval 0) redrawn as
-//                   the demo does: at most F times a second (default 30) and at most a quarter of the time;
-//   desktop_every   the desktop window redrawn after every HMD frame.
+//   hmd_only         one window, full screen on the Rift's monitor, nothing else drawn;
+//   desktop_capped   the HMD window plus the desktop window (tuning UI over the mirror, swap interval 0) drawn on
+//                    its own thread as the demo does: at most F times a second (default 30), at most a quarter of
+//                    the time, and only when the desktop thread is free;
+//   desktop_inline   the same, but the desktop window drawn and swapped on the loop's thread (the demo before the
+//                    desktop thread);
+//   desktop_every    the desktop thread given a new UI frame whenever it is free (no cap).
+// Also per setup: the desktop drawings (count, median time where they run: wait for the mirror, draw, swap) and the
+// time the loop itself is held per desktop redraw (the UI built, the eyes copied, the drawing handed over; inline:
+// drawn and swapped too). On a CPU renderer the two windows' contexts share Mesa's one rasterizer (llvmpipe keeps
+// one set of threads per process), so the desktop's pixels take rasterizer time from the HMD window's frames even
+// when the loop is never held; a GPU runs them side by side.
 // Prints median, p90, p99 and max (ms) per setup and name=value lines (frame_ms_median_<setup>, ...).
 #include <algorithm>
 #include <chrono>
@@ -34,14 +42,22 @@ struct Setup {
     const char* name;
     bool two_windows;
     double desktop_fps;  // 0: every frame
+    bool desktop_thread;
 };
 
-// One round of `frames` HMD frames in a fresh display; appends the frame times (ms), the first frame left out, and
-// the desktop redraws' times (ms, UI built, drawn and swapped).
-bool runRound(const Setup& setup, int frames, std::vector<double>& out, std::vector<double>& redraws) {
+struct Samples {
+    std::vector<double> frame_ms;   // the HMD window's frame times, the first frame of each round left out
+    std::vector<double> redraw_ms;  // the desktop drawings' times where they run (thread or loop)
+    std::vector<double> held_ms;    // the loop's time per desktop redraw (UI built, eyes copied, handed over or drawn)
+};
+
+// One round of `frames` HMD frames in a fresh display.
+bool runRound(const Setup& setup, int frames, Samples& out) {
     app::demo::DisplayOptions d;
     d.two_windows = setup.two_windows;
     d.desktop_fps = setup.desktop_fps > 0.0 ? setup.desktop_fps : 1e9;
+    d.desktop_thread = setup.desktop_thread;
+    if (setup.desktop_fps <= 0.0) d.desktop_share = 1.0;
     auto display = app::demo::DemoDisplay::open(d);
     if (!display) {
         std::cerr << "riftlab-bench windows: " << display.error().message << "\n";
@@ -76,19 +92,19 @@ bool runRound(const Setup& setup, int frames, std::vector<double>& out, std::vec
                                  w.hmdFramebuffer());
         w.presentHmd();
         const auto t = Clock::now();
-        if (k > 0) out.push_back(std::chrono::duration<double, std::milli>(t - last).count());
+        if (k > 0) out.frame_ms.push_back(std::chrono::duration<double, std::milli>(t - last).count());
         last = t;
-        if (setup.two_windows && w.uiDue(now, setup.desktop_fps <= 0.0)) {
+        if (setup.two_windows && w.uiDue(now, false)) {
             const auto u0 = Clock::now();
             w.beginUi(1.0f / 60.0f);
             w.mirror((*renderer)->eyeTexture(render::Eye::kLeft), (*renderer)->eyeTexture(render::Eye::kRight),
                      (*renderer)->eyeBufferSize().x / 2, (*renderer)->eyeBufferSize().y);
             ui.draw(w.uiWidth(), w.uiHeight());
             w.endUi();
-            w.presentDesktop();
-            redraws.push_back(std::chrono::duration<double, std::milli>(Clock::now() - u0).count());
+            out.held_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - u0).count());
         }
     }
+    for (const double c : w.takeDesktopCostsS()) out.redraw_ms.push_back(1e3 * c);
     w.beginHmd();
     renderer->reset();
     return true;
@@ -117,26 +133,30 @@ int benchWindows(const std::vector<std::string>& args) {
             return 2;
         }
     }
-    const Setup setups[] = {
-        {"hmd_only", false, 0.0}, {"desktop_capped", true, desktop_fps}, {"desktop_every", true, 0.0}};
-    std::map<std::string, std::vector<double>> times, redraws;
+    const Setup setups[] = {{"hmd_only", false, 0.0, true},
+                            {"desktop_capped", true, desktop_fps, true},
+                            {"desktop_inline", true, desktop_fps, false},
+                            {"desktop_every", true, 0.0, true}};
+    std::map<std::string, Samples> samples;
     for (int r = 0; r < rounds; ++r) {
         for (const Setup& s : setups) {
-            if (!runRound(s, frames, times[s.name], redraws[s.name])) return 1;
+            if (!runRound(s, frames, samples[s.name])) return 1;
         }
     }
     std::printf("HMD window frame time, ms (%d rounds of %d frames per setup, alternating; desktop cap %.0f Hz)\n",
                 rounds, frames, desktop_fps);
-    std::printf("%-16s %8s %8s %8s %8s   %s\n", "setup", "median", "p90", "p99", "max",
-                "desktop redraws (count, median ms)");
+    std::printf("%-16s %8s %8s %8s %8s   %-24s %s\n", "setup", "median", "p90", "p99", "max", "desktop redraws (n, ms)",
+                "loop held per redraw (median, max ms)");
     for (const Setup& s : setups) {
-        const std::vector<double>& v = times[s.name];
-        std::printf("%-16s %8.2f %8.2f %8.2f %8.2f   %zu, %.2f\n", s.name, quantile(v, 0.5), quantile(v, 0.9),
-                    quantile(v, 0.99), quantile(v, 1.0), redraws[s.name].size(), quantile(redraws[s.name], 0.5));
+        const Samples& v = samples[s.name];
+        std::printf("%-16s %8.2f %8.2f %8.2f %8.2f   %5zu, %-16.2f %.2f, %.2f\n", s.name, quantile(v.frame_ms, 0.5),
+                    quantile(v.frame_ms, 0.9), quantile(v.frame_ms, 0.99), quantile(v.frame_ms, 1.0),
+                    v.redraw_ms.size(), quantile(v.redraw_ms, 0.5), quantile(v.held_ms, 0.5), quantile(v.held_ms, 1.0));
     }
     for (const Setup& s : setups) {
-        std::printf("frame_ms_median_%s=%.3f\nframe_ms_p99_%s=%.3f\n", s.name, quantile(times[s.name], 0.5), s.name,
-                    quantile(times[s.name], 0.99));
+        const Samples& v = samples[s.name];
+        std::printf("frame_ms_median_%s=%.3f\nframe_ms_p99_%s=%.3f\nheld_ms_median_%s=%.3f\n", s.name,
+                    quantile(v.frame_ms, 0.5), s.name, quantile(v.frame_ms, 0.99), s.name, quantile(v.held_ms, 0.5));
     }
     return 0;
 }

@@ -3,8 +3,8 @@
 #include <imgui.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdint>
+#include <utility>
 
 #include "app/platform/window.hpp"
 #include "render/gl.hpp"
@@ -31,6 +31,8 @@ Expected<std::unique_ptr<DemoDisplay>> DemoDisplay::open(const DisplayOptions& o
     std::unique_ptr<DemoDisplay> d(new DemoDisplay());
     d->headless_ = o.headless || !platform::displayAvailable();
     d->desktop_period_s_ = o.desktop_fps > 0.0 ? 1.0 / o.desktop_fps : 0.0;
+    d->desktop_threaded_ = o.desktop_thread;
+    d->desktop_share_ = std::clamp(o.desktop_share, 0.01, 1.0);
     if (!d->headless_) {
         if (auto ok = d->openWindows(o); !ok) {
             if (ok.error().code == ErrorCode::kInvalidArgument) return ok.error();
@@ -90,7 +92,7 @@ Expected<void> DemoDisplay::openWindows(const DisplayOptions& o) {
                      size(desktop_->width(), desktop_->height()) + " (tuning UI, mirror and plots, swap interval 0, " +
                      "redrawn at most " +
                      std::to_string(static_cast<int>(1.0 / std::max(1e-9, desktop_period_s_) + 0.5)) +
-                     " times a second)");
+                     " times a second, " + (desktop_threaded_ ? "on its own thread)" : "on the loop's thread)"));
     hmd_->makeCurrent();
     return {};
 }
@@ -110,7 +112,7 @@ Expected<void> DemoDisplay::openHeadless(const DisplayOptions& o) {
 }
 
 Expected<void> DemoDisplay::startUi() {
-    ui_->makeCurrent();
+    beginHmd();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini next to the user's files
     ImGui::StyleColorsDark();
@@ -118,21 +120,25 @@ Expected<void> DemoDisplay::startUi() {
     imgui_ = true;
     if (auto ok = backend_.init(); !ok) return ok;
     ui_->initUi();
-    beginHmd();
     if (desktop_) {
-        hmd_backend_ = std::make_unique<platform::ImGuiGlBackend>();
-        if (auto ok = hmd_backend_->init(); !ok) return ok;
+        auto thread = platform::DesktopThread::start(*desktop_, *hmd_, desktop_threaded_);
+        if (!thread) return thread.error();
+        desktop_thread_ = std::move(*thread);
+        GLuint id = 0;
+        glGenFramebuffers(1, &id);
+        mirror_read_ = render::GlFramebuffer(id);
     }
     return {};
 }
 
 DemoDisplay::~DemoDisplay() {
-    if (hmd_backend_) {
-        hmd_->makeCurrent();
-        hmd_backend_->shutdown();
-    }
+    desktop_thread_.reset();  // its drawing done, the desktop window current nowhere
+    if (hmd_) hmd_->makeCurrent();
+    if (mirror_ready_ != nullptr) glDeleteSync(mirror_ready_);
+    mirror_[0].reset();
+    mirror_[1].reset();
+    mirror_read_.reset();
     if (imgui_) {
-        ui_->makeCurrent();
         ui_->shutdownUi();
         backend_.shutdown();
         ImGui::DestroyContext();
@@ -159,18 +165,21 @@ void DemoDisplay::takeKeys(std::vector<platform::KeyEvent>& out) {
 }
 
 bool DemoDisplay::uiDue(double now_s, bool force) {
-    if (!desktop_) return true;
-    // At most desktop_fps, and at most kDesktopShare of the loop's time: a desktop redraw that costs more (a CPU
-    // renderer) comes less often, so the HMD window keeps most of its frames.
-    const double gap_s = std::max(desktop_period_s_, desktop_cost_s_ / kDesktopShare);
-    if (!force && now_s - last_desktop_s_ < gap_s) return false;
+    if (!desktop_thread_) return true;
+    // When the desktop thread is free, at most desktop_fps, and at most desktop_share of the time: a drawing that
+    // costs more (a CPU renderer shares the cores with the HMD window's) comes less often.
+    if (force) {
+        desktop_thread_->waitIdle();
+    } else {
+        const double gap_s = std::max(desktop_period_s_, desktop_thread_->lastCostS() / desktop_share_);
+        if (!desktop_thread_->idle() || now_s - last_desktop_s_ < gap_s) return false;
+    }
     last_desktop_s_ = now_s;
     return true;
 }
 
 void DemoDisplay::beginUi(float delta_s) {
-    ui_start_ = std::chrono::steady_clock::now();
-    ui_->makeCurrent();
+    beginHmd();
     backend_.newFrame();
     ui_->uiNewFrame(delta_s);
     ImGui::NewFrame();
@@ -179,10 +188,43 @@ void DemoDisplay::beginUi(float delta_s) {
 float DemoDisplay::uiWidth() const { return ImGui::GetIO().DisplaySize.x; }
 float DemoDisplay::uiHeight() const { return ImGui::GetIO().DisplaySize.y; }
 
+// The eye textures copied into the mirror's own (the HMD window renders the next frame's eyes while the desktop
+// thread draws): on the GPU, after the desktop's last drawing has read the copies; then a fence for the next drawing.
+void DemoDisplay::copyEyes(const GLuint (&eyes)[2]) {
+    if (GLsync done = desktop_thread_->takeDoneFence()) {
+        glWaitSync(done, 0, GL_TIMEOUT_IGNORED);
+        glDeleteSync(done);
+    }
+    for (int e = 0; e < 2; ++e) {
+        GLint w = 0, h = 0;
+        glBindTexture(GL_TEXTURE_2D, eyes[e]);
+        glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_WIDTH, &w);
+        glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_HEIGHT, &h);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        if (w <= 0 || h <= 0) continue;
+        if (!mirror_[e] || mirror_[e]->width != w || mirror_[e]->height != h) {
+            auto target = render::makeRenderTarget(w, h, false);
+            if (!target) continue;
+            mirror_[e] = std::move(*target);
+        }
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, mirror_read_.id());
+        glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, eyes[e], 0);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, mirror_[e]->framebuffer.id());
+        glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, mirror_read_.id());
+    glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, 0, 0);
+    glBindFramebuffer(GL_FRAMEBUFFER, hmdFramebuffer());
+    if (mirror_ready_ != nullptr) glDeleteSync(mirror_ready_);
+    mirror_ready_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    glFlush();  // the fence must reach the GPU for the desktop context's wait to end
+}
+
 void DemoDisplay::mirror(GLuint left, GLuint right, int eye_w, int eye_h) {
-    if (!desktop_ || eye_w <= 0 || eye_h <= 0) return;
-    // Both eyes side by side, as large as the window allows at the eye buffers' aspect, centred. The textures hold
-    // the picture inside a 1-px ring, rows bottom first.
+    if (!desktop_thread_ || eye_w <= 0 || eye_h <= 0) return;
+    copyEyes({left, right});
+    // Both eyes side by side, as large as the window allows at the eye buffers' aspect, centred. The textures (copies
+    // of the eye buffers) hold the picture inside a 1-px ring, rows bottom first.
     const float W = uiWidth(), H = uiHeight();
     const float scale = std::min(W / (2.0f * eye_w), H / static_cast<float>(eye_h));
     const float w = eye_w * scale, h = eye_h * scale;
@@ -190,40 +232,38 @@ void DemoDisplay::mirror(GLuint left, GLuint right, int eye_w, int eye_h) {
     const float tw = eye_w + 2.0f, th = eye_h + 2.0f;
     const ImVec2 uv0(1.0f / tw, (eye_h + 1.0f) / th), uv1((eye_w + 1.0f) / tw, 1.0f / th);
     ImDrawList* dl = ImGui::GetBackgroundDrawList();
-    const GLuint tex[2] = {left, right};
     for (int e = 0; e < 2; ++e) {
+        if (!mirror_[e]) continue;
         const float x = x0 + e * w;
-        dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(tex[e])), ImVec2(x, y0),
+        dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(mirror_[e]->color.id())), ImVec2(x, y0),
                      ImVec2(x + w, y0 + h), uv0, uv1);
     }
 }
 
-void DemoDisplay::endUi() {
+void DemoDisplay::endUi(bool read_back) {
     ImGui::Render();
-    if (desktop_) {
-        glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        glViewport(0, 0, desktop_->width(), desktop_->height());
-        glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
-        glClear(GL_COLOR_BUFFER_BIT);
-    } else {
-        glBindFramebuffer(GL_FRAMEBUFFER, hmdFramebuffer());
+    if (desktop_thread_) {
+        desktop_thread_->submit(*ImGui::GetDrawData(), desktop_->width(), desktop_->height(),
+                                std::exchange(mirror_ready_, nullptr), read_back);
+        return;
     }
+    glBindFramebuffer(GL_FRAMEBUFFER, hmdFramebuffer());
     backend_.render(ImGui::GetDrawData());
+}
+
+std::vector<double> DemoDisplay::takeDesktopCostsS() {
+    return desktop_thread_ ? desktop_thread_->takeCostsS() : std::vector<double>{};
 }
 
 void DemoDisplay::prepareHmdOverlay() {
     beginHmd();
-    (hmd_backend_ ? *hmd_backend_ : backend_).newFrame();
+    // A rebuilt atlas replaces the font texture: not while the desktop thread may be drawing with the old one.
+    if (desktop_thread_ && !ImGui::GetIO().Fonts->IsBuilt()) desktop_thread_->waitIdle();
+    backend_.newFrame();
 }
 
 void DemoDisplay::drawHmdOverlay(const ImDrawData* draw_data, int x_px, int y_px) {
-    (hmd_backend_ ? *hmd_backend_ : backend_).render(draw_data, x_px, y_px);
-}
-
-void DemoDisplay::presentDesktop() {
-    if (!desktop_) return;
-    desktop_->present();
-    desktop_cost_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - ui_start_).count();
+    backend_.render(draw_data, x_px, y_px);
 }
 
 render::Image DemoDisplay::readHmd() {
@@ -232,9 +272,8 @@ render::Image DemoDisplay::readHmd() {
 }
 
 render::Image DemoDisplay::readDesktop() {
-    if (!desktop_) return readHmd();
-    desktop_->makeCurrent();
-    return render::readPixels(0, desktop_->width(), desktop_->height());
+    if (!desktop_thread_) return readHmd();
+    return desktop_thread_->readBack();
 }
 
 }  // namespace riftlab::app::demo

@@ -3,15 +3,17 @@
 // two windows when the Rift's monitor is there besides another: the HMD window full screen on the Rift's monitor
 // (swap interval 1: synced to its refresh) with only the distorted stereo view, and a desktop window (GL shared with
 // the HMD window's, swap interval 0, redrawn at most desktop_fps times a second) with the tuning UI over an
-// undistorted mirror of the two eye buffers. ImGui lives in the window that shows the UI.
+// undistorted mirror of the two eye buffers. ImGui runs on the loop's thread; with two windows the desktop window is
+// drawn and swapped on a thread of its own (app/platform/desktop_thread.hpp), so its drawing never holds back the HMD
+// window's frames: the loop only builds the UI (when the desktop thread is free) and copies the eyes for the mirror.
 #pragma once
 
-#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "app/platform/desktop_thread.hpp"
 #include "app/platform/gl_context.hpp"
 #include "app/platform/imgui_gl_backend.hpp"
 #include "render/gl_objects.hpp"
@@ -29,6 +31,8 @@ struct DisplayOptions {
     double panel_width_mm = 149.76, panel_height_mm = 93.6;
     double desktop_fps = 30.0;  // two windows: the desktop window's redraw rate cap, Hz
     bool two_windows = true;    // false: one window even when the Rift's monitor is there
+    bool desktop_thread = true;   // two windows: the desktop window drawn on its own thread (false: on the loop's)
+    double desktop_share = 0.25;  // two windows: the desktop drawing's share of the time, at most (1: no limit)
 };
 
 class DemoDisplay {
@@ -58,28 +62,30 @@ public:
     bool poll();
     void takeKeys(std::vector<platform::KeyEvent>& out);
 
-    // The UI. Two windows: due at most desktop_fps times a second of now_s and at most a quarter of the time (the
-    // last redraw's cost x 4 apart; force: now, e.g. for a screenshot);
-    // one window or headless: every frame. beginUi makes the UI's context current and starts an ImGui frame of the
-    // UI window's size; with two windows, mirror(...) draws the eye textures undistorted behind the panels; endUi
-    // draws the UI into its framebuffer (over the HMD view with one window); presentDesktop swaps the desktop window
-    // (nothing with one window: presentHmd shows both).
+    // The UI. Two windows: due when the desktop thread is free, at most desktop_fps times a second of now_s and at
+    // most desktop_share of the time (a quarter: the last drawing's cost x 4 apart); force: now, once the drawing in
+    // progress is done (e.g. for a screenshot). One window or headless: every frame. beginUi starts an ImGui frame of
+    // the UI window's size (the HMD context current); with two windows, mirror(...) copies the eye textures (on the
+    // GPU) and draws the copies undistorted behind the panels; endUi draws the UI: over the HMD view with one window
+    // (presentHmd shows both), else hands it to the desktop thread, which draws and swaps the desktop window
+    // (read_back: its picture kept for readDesktop).
     bool uiDue(double now_s, bool force);
     void beginUi(float delta_s);
     float uiWidth() const;
     float uiHeight() const;
     void mirror(GLuint left_eye_texture, GLuint right_eye_texture, int eye_width_px, int eye_height_px);
-    void endUi();
-    void presentDesktop();
+    void endUi(bool read_back = false);
+    // Two windows: s, the desktop drawings' times on their thread since the last call (empty otherwise).
+    std::vector<double> takeDesktopCostsS();
 
     // Overlays drawn into the HMD view (the HUD, per eye, inside renderFrame): call prepareHmdOverlay before
     // renderFrame (it rebuilds the font texture when the atlas changed), drawHmdOverlay with each eye's draw data and
-    // picture offset. Two windows: a second ImGui renderer backend in the HMD window's context (vertex arrays are
-    // not shared between contexts); one window: the UI's.
+    // picture offset. The ImGui renderer for these and for one window's UI lives in the HMD context.
     void prepareHmdOverlay();
     void drawHmdOverlay(const ImDrawData* draw_data, int x_px, int y_px);
 
-    // The HMD view's and the desktop window's current back buffers (call before their present), RGB, top row first.
+    // RGB, top row first: the HMD view's current back buffer (call before presentHmd); the desktop window's picture
+    // of the last endUi(true) (two windows; waits for it), else the HMD view's.
     render::Image readHmd();
     render::Image readDesktop();
 
@@ -88,20 +94,23 @@ private:
     Expected<void> openWindows(const DisplayOptions& o);
     Expected<void> openHeadless(const DisplayOptions& o);
     Expected<void> startUi();
+    void copyEyes(const GLuint (&eye_textures)[2]);
 
     bool headless_ = false;
     std::unique_ptr<platform::GlContext> hmd_;
     std::unique_ptr<platform::GlContext> desktop_;   // two windows only
     std::optional<render::RenderTarget> offscreen_;  // headless only
-    platform::GlContext* ui_ = nullptr;              // where ImGui draws: desktop_ or hmd_
-    platform::ImGuiGlBackend backend_;
-    std::unique_ptr<platform::ImGuiGlBackend> hmd_backend_;  // two windows only
+    platform::GlContext* ui_ = nullptr;              // whose input and size ImGui takes: desktop_ or hmd_
+    platform::ImGuiGlBackend backend_;               // the HMD context's (font atlas, HUD, one window's UI)
+    std::unique_ptr<platform::DesktopThread> desktop_thread_;  // two windows only
+    std::optional<render::RenderTarget> mirror_[2];  // two windows: copies of the eye textures the desktop draws
+    render::GlFramebuffer mirror_read_;              // the eye texture being copied, attached for reading
+    GLsync mirror_ready_ = nullptr;                  // after the copies, for the desktop thread to wait for
     bool imgui_ = false;
+    bool desktop_threaded_ = true;
     double desktop_period_s_ = 0.0;
     double last_desktop_s_ = -1e300;
-    double desktop_cost_s_ = 0.0;  // s, the last desktop redraw (UI built, drawn, swapped)
-    std::chrono::steady_clock::time_point ui_start_;
-    static constexpr double kDesktopShare = 0.25;  // of the loop's time, at most, for the desktop window
+    double desktop_share_ = 0.25;
     std::vector<std::string> lines_;
 };
 

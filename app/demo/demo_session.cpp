@@ -147,7 +147,7 @@ struct DemoSession::State {
     void telemetry(const FrameRow& row, double now_s);
     void startHud();
     void setHudFigures();
-    ui::UiActions drawUi();
+    ui::UiActions drawUi(bool read_back);
     void handleKeys(ui::UiActions& actions);
     void applyActions(const ui::UiActions& actions);
     Expected<void> writeScreenshots(bool desktop);
@@ -386,13 +386,13 @@ void DemoSession::State::telemetry(const FrameRow& row, double now_s) {
 }
 
 // The tuning UI: over the HMD view with one window, over the eyes' mirror in the desktop window with two.
-ui::UiActions DemoSession::State::drawUi() {
+ui::UiActions DemoSession::State::drawUi(bool read_back) {
     ui::UiActions actions;
     display->beginUi(static_cast<float>(period_s));
     display->mirror(renderer->eyeTexture(render::Eye::kLeft), renderer->eyeTexture(render::Eye::kRight),
                     renderer->eyeBufferSize().x / 2, renderer->eyeBufferSize().y);
     if (ui_visible) actions = tuning->draw(display->uiWidth(), display->uiHeight());
-    display->endUi();
+    display->endUi(read_back);
     return actions;
 }
 
@@ -485,15 +485,14 @@ StepResult DemoSession::step() {
     const auto screenshot = [&](bool desktop) {
         if (auto ok = s.writeScreenshots(desktop); !ok) s.error = ok.error().message;
     };
-    if (two) {  // the HMD view first: the desktop window never delays its swap
+    if (two) {  // the HMD view first; the desktop window is drawn and swapped on its own thread
         if (shots) screenshot(false);
         s.display->presentHmd();
     }
     ui::UiActions actions;
     if (s.display->uiDue(now_s, shots)) {
-        actions = s.drawUi();
+        actions = s.drawUi(shots && two);
         if (shots) screenshot(two);
-        s.display->presentDesktop();
     }
     if (!s.error.empty()) return StepResult::kFailed;
     s.handleKeys(actions);

@@ -1,11 +1,11 @@
 # riftlab_platform: where the GL context comes from (OSMesa headless, GLFW window) and the ImGui renderer backend on
-# riftlab's glad loader. riftlab_render never includes anything from here.
+# riftlab's glad loader, and the desktop window's drawing thread. riftlab_render never includes anything from here.
 pkg_check_modules(RIFTLAB_PLATFORM_OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(RIFTLAB_PLATFORM_IMGUI REQUIRED IMPORTED_TARGET imgui)
 
-add_library(riftlab_platform STATIC osmesa_context.cpp window.cpp imgui_gl_backend.cpp overlay_demo.cpp)
+add_library(riftlab_platform STATIC osmesa_context.cpp window.cpp imgui_gl_backend.cpp overlay_demo.cpp desktop_thread.cpp)
 target_include_directories(riftlab_platform PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(riftlab_platform PUBLIC riftlab_render PkgConfig::RIFTLAB_PLATFORM_IMGUI
+target_link_libraries(riftlab_platform PUBLIC riftlab_render PkgConfig::RIFTLAB_PLATFORM_IMGUI Threads::Threads
                       PRIVATE PkgConfig::RIFTLAB_PLATFORM_OSMESA riftlab_warnings)
 if(RIFTLAB_WITH_GLFW)
     find_package(glfw3 3.3 REQUIRED)

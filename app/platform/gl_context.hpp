@@ -1,7 +1,9 @@
 // The GL contexts riftlab draws into: an OSMesa buffer (headless: no GPU, no display) or a window (app/platform/
 // window.hpp). Both load the GL functions through riftlab_render's glad loader, so riftlab_render and the ImGui
 // backend work the same in either. Nothing outside app/platform sees GLFW: a window's keys, its ImGui platform frame
-// and its swap interval are reached through this interface. Thread: a context is used by the thread that created it.
+// and its swap interval are reached through this interface. Threads: a context is current on one thread at a time; a
+// window's events, size, keys and ImGui platform frame belong to the thread that created it (GLFW's main thread),
+// while makeCurrent, doneCurrent and present may run on another thread (the desktop window's drawing thread).
 #pragma once
 
 #include <memory>
@@ -34,6 +36,8 @@ public:
     virtual bool poll() = 0;
     // Makes this context current on the calling thread (two windows share one thread).
     virtual void makeCurrent() {}
+    // Leaves the calling thread with no current context (before another thread makes this one current).
+    virtual void doneCurrent() {}
     // Swaps wait for this many vertical blanks (0: never wait). Makes the context current. OSMesa: ignored.
     virtual void setSwapInterval(int) {}
     // Moves the key presses queued since the last call to `out` (appended, oldest first). OSMesa: none.

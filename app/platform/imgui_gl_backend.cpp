@@ -39,6 +39,24 @@ Expected<void> ImGuiGlBackend::init() {
     if (ImGui::GetCurrentContext() == nullptr) {
         return makeError(ErrorCode::kInvalidArgument, "ImGuiGlBackend::init: call ImGui::CreateContext() first");
     }
+    if (auto ok = initGl(); !ok) return ok;
+    ImGuiIO& io = ImGui::GetIO();
+    io.BackendRendererName = "riftlab_glad_gl33";
+    io.BackendFlags |= ImGuiBackendFlags_RendererHasVtxOffset;  // glDrawElementsBaseVertex (GL 3.2+)
+    createFontTexture();
+    owns_font_ = true;
+    initialized_ = true;
+    return {};
+}
+
+Expected<void> ImGuiGlBackend::initDrawOnly() {
+    if (auto ok = initGl(); !ok) return ok;
+    owns_font_ = false;
+    initialized_ = true;
+    return {};
+}
+
+Expected<void> ImGuiGlBackend::initGl() {
     auto program = render::buildProgram(kVertexShader, "imgui.vert (built in)", kFragmentShader,
                                         "imgui.frag (built in)");
     if (!program) return program.error();
@@ -63,12 +81,6 @@ Expected<void> ImGuiGlBackend::init() {
                           reinterpret_cast<const void*>(offsetof(ImDrawVert, col)));
     glBindVertexArray(0);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
-
-    ImGuiIO& io = ImGui::GetIO();
-    io.BackendRendererName = "riftlab_glad_gl33";
-    io.BackendFlags |= ImGuiBackendFlags_RendererHasVtxOffset;  // glDrawElementsBaseVertex (GL 3.2+)
-    createFontTexture();
-    initialized_ = true;
     return {};
 }
 
@@ -90,7 +102,7 @@ void ImGuiGlBackend::createFontTexture() {
 }
 
 void ImGuiGlBackend::newFrame() {
-    if (!initialized_) return;
+    if (!initialized_ || !owns_font_) return;
     ImGuiIO& io = ImGui::GetIO();
     if (!io.Fonts->IsBuilt()) createFontTexture();
 }
@@ -190,7 +202,7 @@ void ImGuiGlBackend::render(const ImDrawData* d, int vx, int vy) {
 
 void ImGuiGlBackend::shutdown() {
     if (!initialized_) return;
-    if (ImGui::GetCurrentContext() != nullptr) {
+    if (owns_font_ && ImGui::GetCurrentContext() != nullptr) {
         ImGuiIO& io = ImGui::GetIO();
         io.Fonts->SetTexID(nullptr);
         io.BackendRendererName = nullptr;

@@ -23,6 +23,10 @@ public:
     // Compiles the (built-in) shaders, makes the buffers and the font atlas texture for the current ImGui context.
     // Errors: kParse (shader), kInvalidArgument (no ImGui context).
     Expected<void> init();
+    // Only the shaders and buffers, for drawing copies of another context's draw data on another thread (the
+    // textures the commands name, the font atlas's included, belong to a context sharing this one's objects): never
+    // touches the ImGui context, here or in render and shutdown. Errors: kParse (shader).
+    Expected<void> initDrawOnly();
     // Rebuilds the font texture if the atlas changed (fonts added after init).
     void newFrame();
     // Draws into the bound framebuffer (size from draw_data's DisplaySize * FramebufferScale), its top left corner
@@ -34,6 +38,7 @@ public:
 
 private:
     void createFontTexture();
+    Expected<void> initGl();
     void setupState(const ImDrawData* draw_data, int x, int y, int fb_w, int fb_h);
 
     render::GlProgram program_;
@@ -44,6 +49,7 @@ private:
     GLint loc_projection_ = -1;
     GLint loc_texture_ = -1;
     bool initialized_ = false;
+    bool owns_font_ = false;  // init(): the atlas's texture and io's backend fields are this backend's
 };
 
 // For headless frames (no platform backend): sets the display size, framebuffer scale 1 and the frame's time step.

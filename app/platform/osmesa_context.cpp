@@ -25,6 +25,12 @@ public:
     int height() const override { return height_; }
     void present() override { glFinish(); }
     bool poll() override { return true; }
+    void makeCurrent() override {
+        if (OSMesaGetCurrentContext() != ctx_) bind();
+    }
+    void doneCurrent() override {
+        if (OSMesaGetCurrentContext() == ctx_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    }
 
 private:
     OSMesaContext ctx_;

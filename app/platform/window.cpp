@@ -125,6 +125,9 @@ public:
     void makeCurrent() override {
         if (glfwGetCurrentContext() != window_) glfwMakeContextCurrent(window_);
     }
+    void doneCurrent() override {
+        if (glfwGetCurrentContext() == window_) glfwMakeContextCurrent(nullptr);
+    }
     void setSwapInterval(int interval) override {
         makeCurrent();
         glfwSwapInterval(interval);

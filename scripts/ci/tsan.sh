@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # CI stage: ThreadSanitizer over the threaded code only: the device reader thread and its queue (tracker/hid,
-# driven by the DK1 emulator through the emulated hidapi) and the reliability tests that start threads. The render
-# loop gets its line here once a threaded render-loop test exists (none did when this was written). Build: the `tsan`
+# driven by the DK1 emulator through the emulated hidapi), the reliability tests that start threads, and the demo's
+# desktop window drawing thread (app/platform/desktop_thread.hpp, on two OSMesa contexts). Build: the `tsan`
 # preset (build-tsan, -O1 -g1, assertions on); only the test executables listed below are built, and each is run
 # whole (its test cases are emulator-driven), so the stage stays a few minutes.
 # Usage: bash scripts/ci/tsan.sh
@@ -9,13 +9,14 @@ set -euo pipefail
 source "$(dirname "$0")/common.sh"
 stage_begin tsan
 
-export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
+export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$(cd "$(dirname "$0")" && pwd)/tsan.supp}"
 
 # Test executable (CMake target) and the Catch2 test spec to run in it ("" = all of its test cases).
 # A target that does not exist yet (its area has not landed) is skipped with a message.
 tsan_tests=(
     "riftlab_device_tests|"
     "riftlab_reliability_device_tests|"
+    "riftlab_desktop_thread_tests|"
 )
 
 step cmake --preset tsan

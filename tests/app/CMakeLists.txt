@@ -67,6 +67,10 @@ target_compile_definitions(riftlab_app_gl_tests PRIVATE
     RIFTLAB_APP_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     RIFTLAB_APP_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
 
+# The desktop window's drawing thread on two OSMesa contexts (no display needed); small, so that the TSan stage
+# (scripts/ci/tsan.sh) builds it alone.
+riftlab_add_tests(riftlab_desktop_thread_tests LABELS "gl" SOURCES test_desktop_thread.cpp LIBS riftlab_platform)
+
 # Two monitors (issue 21): scripts/x-two-monitors.sh starts Xorg with the dummy driver (which needs root here) and
 # stops it after; xdotool taps keys through it. The HMD and desktop windows' screenshots, and key taps that all act.
 find_program(RIFTLAB_XORG Xorg)
