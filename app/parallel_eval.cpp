@@ -15,11 +15,10 @@ void returnFreedBuffers() {
     std::call_once(once, [] { mallopt(M_MMAP_THRESHOLD, 1 << 20); });  // a fixed threshold: no dynamic raising
 }
 
-tracker::eval::OrientationTrack filterLog(tracker::log::ImuLog log, const tracker::FusionParams& params) {
-    const auto& records = log.records;
+tracker::eval::OrientationTrack filterLog(tracker::log::ImuLogColumns log, const tracker::FusionParams& params) {
     return tracker::eval::runFilterOver(
-        log.name, records.size(), [&](std::size_t i) -> const tracker::ImuSample& { return records[i].sample; },
-        [&](std::size_t i) { return records[i].movement; }, params);
+        log.name, log.size(), [&](std::size_t i) { return log.sample(i); },
+        [&](std::size_t i) { return log.movementAt(i); }, params);
 }
 
 ParallelPredictionEvaluator::ParallelPredictionEvaluator(const std::vector<tracker::eval::PredictorConfig>& predictors,

@@ -52,9 +52,9 @@ private:
 };
 
 // The filter's track of a log (eval prediction's input): its samples and movement flags through
-// tracker::eval::runFilterOver, read from the records in place (no copy of the samples). Takes the log by value: its
-// records are freed on return.
-tracker::eval::OrientationTrack filterLog(tracker::log::ImuLog log, const tracker::FusionParams& params);
+// tracker::eval::runFilterOver, read from the columns in place (no copy of the samples). Takes the log by value: its
+// columns are freed on return.
+tracker::eval::OrientationTrack filterLog(tracker::log::ImuLogColumns log, const tracker::FusionParams& params);
 
 // Makes the C library hand large freed buffers (1 MiB and up) straight back to the system instead of keeping them for
 // later in a worker thread's heap: with files read on several threads, what is resident is then what is in use.

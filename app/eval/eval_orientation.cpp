@@ -32,6 +32,36 @@ void printRow(const std::string& name, const tracker::eval::OrientationErrors& e
                 e.total_heading_aligned_deg, e.samples);
 }
 
+struct FileScore {
+    std::string name;
+    tracker::eval::OrientationErrors errors;
+};
+
+// One log filtered and scored (on the thread that read it); an error naming the file where there is nothing to
+// compare with, nothing scored (a multi-file mean would turn NaN) or a non-finite error.
+Expected<FileScore> scoreLog(const tracker::log::ImuLogColumns& log, const std::string& path,
+                             const tracker::FusionParams& params) {
+    using tracker::log::GroundTruthFrame;
+    Eigen::Quaterniond enu_from_gt = Eigen::Quaterniond::Identity();
+    if (log.gt_frame == GroundTruthFrame::kWorld) {
+        enu_from_gt = tracker::enuFromWorld();
+    } else if (log.gt_frame == GroundTruthFrame::kNone) {
+        return makeError(ErrorCode::kInvalidArgument,
+                         path + ": no ground-truth orientation (gt_qw..gt_qz columns) to compare with");
+    }
+    const tracker::eval::OrientationRun r = tracker::eval::runOrientationEval(log.records(), params, enu_from_gt);
+    if (r.errors.samples == 0) {
+        return makeError(ErrorCode::kInvalidArgument, path + ": no movement samples with ground truth to score (" +
+                                                          std::to_string(log.size()) + " samples in the log)");
+    }
+    if (!std::isfinite(r.errors.total_deg) || !std::isfinite(r.errors.heading_deg) ||
+        !std::isfinite(r.errors.inclination_deg)) {
+        return makeError(ErrorCode::kInvalidArgument,
+                         path + ": the error is not finite (the log holds values the filter cannot use)");
+    }
+    return FileScore{log.name, r.errors};
+}
+
 }  // namespace
 
 int runEvalOrientation(const EvalOrientationOptions& o) {
@@ -68,37 +98,18 @@ int runEvalOrientation(const EvalOrientationOptions& o) {
     std::vector<std::string> names;
     Progress progress("eval orientation", static_cast<std::int64_t>(o.files.size()),
                       {.quiet = o.quiet || o.files.size() < 2, .unit = "files"});
-    const auto logs = readLogs(o.files);  // read on every core, taken in order
+    // Read, filtered and scored on every core, taken in order (the first error is that of the first bad file).
+    const auto scores = readLogs<FileScore>(
+        o.files,
+        [&params](tracker::log::ImuLogColumns log, const std::string& path) { return scoreLog(log, path, params); });
     for (std::size_t i = 0; i < o.files.size(); ++i) {
-        const std::string& path = o.files[i];
-        auto log = logs->next();
-        if (!log) {
-            std::cerr << "riftlab eval orientation: " << log.error().message << "\n";
+        auto score = scores->next();
+        if (!score) {
+            std::cerr << "riftlab eval orientation: " << score.error().message << "\n";
             return kExitFailure;
         }
-        Eigen::Quaterniond enu_from_gt = Eigen::Quaterniond::Identity();
-        if (log->gt_frame == log::GroundTruthFrame::kWorld) {
-            enu_from_gt = enuFromWorld();
-        } else if (log->gt_frame == log::GroundTruthFrame::kNone) {
-            std::cerr << "riftlab eval orientation: " << path
-                      << ": no ground-truth orientation (gt_qw..gt_qz columns) to compare with\n";
-            return kExitFailure;
-        }
-        const eval::OrientationRun r = eval::runOrientationEval(log->records, params, enu_from_gt);
-        // A file with nothing scored would turn the mean into NaN: an error naming the file.
-        if (r.errors.samples == 0) {
-            std::cerr << "riftlab eval orientation: " << path << ": no movement samples with ground truth to score ("
-                      << log->records.size() << " samples in the log)\n";
-            return kExitFailure;
-        }
-        if (!std::isfinite(r.errors.total_deg) || !std::isfinite(r.errors.heading_deg) ||
-            !std::isfinite(r.errors.inclination_deg)) {
-            std::cerr << "riftlab eval orientation: " << path << ": the error is not finite (the log holds values "
-                      << "the filter cannot use)\n";
-            return kExitFailure;
-        }
-        per_file.push_back(r.errors);
-        names.push_back(log->name);
+        per_file.push_back(score->errors);
+        names.push_back(score->name);
         progress.add();
     }
     const eval::OrientationErrors mean = eval::meanErrors(per_file);

@@ -31,13 +31,13 @@ int scoreFiles(const EvalPositionOptions& o, std::vector<eval::PositionEvalResul
             std::cerr << "riftlab eval position: " << log.error().message << "\n";
             return kExitFailure;
         }
-        std::vector<tracker::ImuSample> samples;
+        const std::vector<tracker::ImuSample> samples = log->samples();
         std::vector<std::optional<Eigen::Vector3d>> gt;
+        gt.reserve(log->size());
         bool any_gt = false;
-        for (const auto& r : log->records) {
-            samples.push_back(r.sample);
-            gt.push_back(r.gt_position_m);
-            any_gt = any_gt || r.gt_position_m.has_value();
+        for (std::size_t i = 0; i < log->size(); ++i) {
+            gt.push_back(log->gtPosition(i));
+            any_gt = any_gt || gt.back().has_value();
         }
         if (!any_gt) {
             std::cerr << "riftlab eval position: " << f

@@ -111,7 +111,7 @@ std::optional<Pass> runPass(const EvalPredictionOptions& o, const Setup& s, cons
                       {.quiet = nfiles < 2 || !first_pass, .unit = "files"});
     const auto filtered = readLogs<eval::OrientationTrack>(
         o.files,
-        [](tracker::log::ImuLog log) -> Expected<eval::OrientationTrack> {
+        [](tracker::log::ImuLogColumns log, const std::string&) -> Expected<eval::OrientationTrack> {
             return filterLog(std::move(log), tracker::FusionParams{});
         },
         1);

@@ -14,6 +14,7 @@
 #include "app/config.hpp"
 #include "app/plot/png_plot.hpp"
 #include "app/progress.hpp"
+#include "app/sources/replay_source.hpp"
 #include "tracker/eval/stability_eval.hpp"
 #include "tracker/log/imu_log.hpp"
 #include "tracker/sim/imu_model.hpp"
@@ -59,13 +60,9 @@ Expected<Input> simulate(const std::string& spec, const EvalStabilityOptions& o)
 
 Expected<Input> readInput(const std::string& spec, const EvalStabilityOptions& o) {
     if (spec.rfind("sim:", 0) == 0) return simulate(spec, o);
-    auto log = tracker::log::readImuLog(spec);
+    auto log = readCheckedLogColumns(spec);
     if (!log) return makeError(log.error().code, log.error().message);
-    Input in;
-    in.name = log->name;
-    in.samples.reserve(log->records.size());
-    for (const auto& r : log->records) in.samples.push_back(r.sample);
-    return in;
+    return Input{log->name, log->samples()};
 }
 
 nlohmann::json toJson(const eval::StabilityResult& r) {

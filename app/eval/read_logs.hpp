@@ -1,5 +1,6 @@
-// The eval commands' one way of reading their logs: each file through readCheckedLog (app/sources/replay_source.hpp:
-// the reader's errors, then the plausibility checks of the samples), on worker threads a file or two ahead of the
+// The eval commands' one way of reading their logs: each file through readCheckedLogColumns
+// (app/sources/replay_source.hpp: the reader's errors, then the plausibility checks of the samples) into the column
+// form (tracker::log::ImuLogColumns: no per-sample objects), on worker threads a file or two ahead of the
 // evaluation, which takes them in file order (OrderedPrefetch: the same results and the same first error as reading
 // the files one by one). A file's text is parsed in two parts on two threads only when one file is read at a time
 // (one thread or one file): otherwise the files already keep the cores busy and the split only adds work.
@@ -18,27 +19,32 @@
 
 namespace riftlab::app {
 
-// Logs read and then turned into T by `then` (on the worker thread: filtering a log there overlaps with the
-// evaluation); threads = 0: one per core.
+// Logs read and then turned into T by then(log, path) (on the worker thread: filtering or scoring a log there
+// overlaps with the evaluation, and the log is freed there); threads = 0: one per core.
 template <class T>
-std::unique_ptr<OrderedPrefetch<T>> readLogs(const std::vector<std::string>& files,
-                                             std::function<Expected<T>(tracker::log::ImuLog log)> then,
-                                             unsigned threads = 0, std::size_t ahead = 2) {
+std::unique_ptr<OrderedPrefetch<T>> readLogs(
+    const std::vector<std::string>& files,
+    std::function<Expected<T>(tracker::log::ImuLogColumns log, const std::string& path)> then, unsigned threads = 0,
+    std::size_t ahead = 2) {
     const std::size_t split_min_bytes =
         threads == 1 || files.size() == 1 ? tracker::log::kSplitParseMinBytes : std::numeric_limits<std::size_t>::max();
     auto job = [then = std::move(then), split_min_bytes](const std::string& path) -> Expected<T> {
-        auto log = readCheckedLog(path, split_min_bytes);
+        auto log = readCheckedLogColumns(path, split_min_bytes);
         if (!log) return log.error();
-        return then(std::move(*log));
+        return then(std::move(*log), path);
     };
     return std::make_unique<OrderedPrefetch<T>>(files, std::move(job), threads, ahead);
 }
 
 // The logs themselves.
-inline std::unique_ptr<OrderedPrefetch<tracker::log::ImuLog>> readLogs(const std::vector<std::string>& files,
-                                                                       unsigned threads = 0) {
-    return readLogs<tracker::log::ImuLog>(
-        files, [](tracker::log::ImuLog log) -> Expected<tracker::log::ImuLog> { return log; }, threads);
+inline std::unique_ptr<OrderedPrefetch<tracker::log::ImuLogColumns>> readLogs(const std::vector<std::string>& files,
+                                                                              unsigned threads = 0) {
+    return readLogs<tracker::log::ImuLogColumns>(
+        files,
+        [](tracker::log::ImuLogColumns log, const std::string&) -> Expected<tracker::log::ImuLogColumns> {
+            return log;
+        },
+        threads);
 }
 
 }  // namespace riftlab::app

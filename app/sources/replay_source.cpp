@@ -8,34 +8,64 @@
 
 namespace riftlab::app {
 
-Expected<void> checkLogSamples(const tracker::log::ImuLog& log, const std::string& path) {
+namespace {
+
+// The checks of checkLogSamples over any indexed log: sample(i) gives sample i (an ImuSample) for i < count.
+template <class SampleAt>
+Expected<void> checkSamples(std::size_t count, SampleAt&& sample, const std::string& mag_unit,
+                            const std::string& path) {
     char text[200];
-    const auto bad = [&](std::size_t i, const char* what, double value, double limit, const char* unit) {
-        std::snprintf(text, sizeof text, ": sample %zu (t = %.6g s): %s %.6g %s is beyond any head-worn sensor (limit %g)",
-                      i + 1, log.records[i].sample.t_s, what, value, unit, limit);
+    const auto bad = [&](std::size_t i, double t_s, const char* what, double value, double limit, const char* unit) {
+        std::snprintf(text, sizeof text,
+                      ": sample %zu (t = %.6g s): %s %.6g %s is beyond any head-worn sensor (limit %g)", i + 1, t_s,
+                      what, value, unit, limit);
         return makeError(ErrorCode::kParse, path + text);
     };
-    for (std::size_t i = 0; i < log.records.size(); ++i) {
-        const tracker::ImuSample& s = log.records[i].sample;
-        if (!(std::abs(s.t_s) <= kMaxPlausibleTimeS)) return bad(i, "time", s.t_s, kMaxPlausibleTimeS, "s");
+    double previous_t_s = 0.0;
+    for (std::size_t i = 0; i < count; ++i) {
+        const auto& s = sample(i);  // a reference into the records, or a sample built from the columns
+        if (!(std::abs(s.t_s) <= kMaxPlausibleTimeS)) return bad(i, s.t_s, "time", s.t_s, kMaxPlausibleTimeS, "s");
         const double g = s.gyro_imu.cwiseAbs().maxCoeff(), a = s.accel_imu.cwiseAbs().maxCoeff();
-        if (!(g <= kMaxPlausibleGyroRadS)) return bad(i, "gyro", g, kMaxPlausibleGyroRadS, "rad/s");
-        if (!(a <= kMaxPlausibleAccelMS2)) return bad(i, "accel", a, kMaxPlausibleAccelMS2, "m/s^2");
+        if (!(g <= kMaxPlausibleGyroRadS)) return bad(i, s.t_s, "gyro", g, kMaxPlausibleGyroRadS, "rad/s");
+        if (!(a <= kMaxPlausibleAccelMS2)) return bad(i, s.t_s, "accel", a, kMaxPlausibleAccelMS2, "m/s^2");
         if (s.mag_valid) {
             const double m = s.mag_imu.cwiseAbs().maxCoeff();
-            if (!(m <= kMaxPlausibleMag)) return bad(i, "magnetometer", m, kMaxPlausibleMag, log.mag_unit.c_str());
+            if (!(m <= kMaxPlausibleMag)) return bad(i, s.t_s, "magnetometer", m, kMaxPlausibleMag, mag_unit.c_str());
         }
         if (i > 0) {
-            const double gap = s.t_s - log.records[i - 1].sample.t_s;
-            if (!(gap <= kMaxLogGapS)) return bad(i, "time gap", gap, kMaxLogGapS, "s");
+            const double gap = s.t_s - previous_t_s;
+            if (!(gap <= kMaxLogGapS)) return bad(i, s.t_s, "time gap", gap, kMaxLogGapS, "s");
         }
+        previous_t_s = s.t_s;
     }
     return {};
+}
+
+}  // namespace
+
+Expected<void> checkLogSamples(const tracker::log::ImuLog& log, const std::string& path) {
+    return checkSamples(
+        log.records.size(), [&](std::size_t i) -> const tracker::ImuSample& { return log.records[i].sample; },
+        log.mag_unit, path);
+}
+
+Expected<void> checkLogSamples(const tracker::log::ImuLogColumns& log, const std::string& path) {
+    return checkSamples(
+        log.size(), [&](std::size_t i) { return log.sample(i); }, log.mag_unit, path);
 }
 
 Expected<tracker::log::ImuLog> readCheckedLog(const std::string& path, std::size_t split_parse_min_bytes) {
     if (auto ok = checkInputFile(path, "log"); !ok) return ok.error();
     auto log = tracker::log::readImuLog(path, split_parse_min_bytes);
+    if (!log) return log.error();
+    if (auto ok = checkLogSamples(*log, path); !ok) return ok.error();
+    return log;
+}
+
+Expected<tracker::log::ImuLogColumns> readCheckedLogColumns(const std::string& path,
+                                                            std::size_t split_parse_min_bytes) {
+    if (auto ok = checkInputFile(path, "log"); !ok) return ok.error();
+    auto log = tracker::log::readImuLogColumns(path, split_parse_min_bytes);
     if (!log) return log.error();
     if (auto ok = checkLogSamples(*log, path); !ok) return ok.error();
     return log;

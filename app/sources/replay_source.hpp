@@ -27,10 +27,15 @@ inline constexpr double kMaxPlausibleMag = 1e5;           // gauss or uT (log's 
 inline constexpr double kMaxPlausibleTimeS = 1e10;        // s, |t| (Unix times are 1.7e9)
 inline constexpr double kMaxLogGapS = 3600.0;             // s between two samples
 Expected<void> checkLogSamples(const tracker::log::ImuLog& log, const std::string& path);
+// The same checks over the column form: the same first error, with the same message, as over toImuLog(log).
+Expected<void> checkLogSamples(const tracker::log::ImuLogColumns& log, const std::string& path);
 // What every command that reads a log uses: a regular file (app/atomic_file.hpp), readImuLog, checkLogSamples.
 // split_parse_min_bytes: as readImuLog's (callers reading several files at once pass std::size_t(-1)).
 Expected<tracker::log::ImuLog> readCheckedLog(const std::string& path,
                                               std::size_t split_parse_min_bytes = tracker::log::kSplitParseMinBytes);
+// The same as columns (readImuLogColumns): the same errors; what the eval commands read (app/eval/read_logs.hpp).
+Expected<tracker::log::ImuLogColumns> readCheckedLogColumns(
+    const std::string& path, std::size_t split_parse_min_bytes = tracker::log::kSplitParseMinBytes);
 
 struct ReplayOptions {
     double speed = 1.0;         // replay speed factor (2 = twice as fast), > 0; default 1
