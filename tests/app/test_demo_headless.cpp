@@ -1,17 +1,18 @@
 // `riftlab demo` as a user runs it on a machine with no Rift and no display: headless on the simulated head,
 // frames and the per-frame CSV written, their place printed; bad config values stop it with exit code 2.
-#include <catch2/catch.hpp>
+#include <sys/wait.h>
 
 #include <Eigen/Geometry>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 #include <vector>
 
 #include "render/image.hpp"
+#include "run_command.hpp"
 #include "screenshot_checks.hpp"
 
 using Catch::Matchers::Contains;
@@ -19,25 +20,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-    int exit_code = -1;
-    std::string output;
-};
+using riftlab::test::Run;
 
-// Runs a shell command with an empty config home and no display; captures stdout and stderr.
+// Runs riftlab with an empty config home and no display; captures stdout and stderr.
 Run run(const std::string& args, const fs::path& home) {
     fs::create_directories(home);
-    const std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY XDG_CONFIG_HOME='" + home.string() + "' '" +
-                            RIFTLAB_BIN + "' " + args + " 2>&1";
-    Run r;
-    FILE* p = ::popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    char buf[4096];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    const int status = ::pclose(p);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
+    return riftlab::test::runShell("env -u DISPLAY -u WAYLAND_DISPLAY XDG_CONFIG_HOME='" + home.string() + "' '" +
+                                   RIFTLAB_BIN + "' " + args);
 }
 
 fs::path outDir(const std::string& name) {

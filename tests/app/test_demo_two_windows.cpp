@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "render/image.hpp"
+#include "run_command.hpp"
 #include "screenshot_checks.hpp"
 
 using Catch::Matchers::Contains;
@@ -19,28 +20,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-    int exit_code = -1;
-    std::string output;
-};
+using riftlab::test::Run;
 
-// Runs `script` (sh) under the two-monitor X server with an empty config home; output of the script in `log`.
+// Runs `script` (sh) under the two-monitor X server with an empty config home.
 Run underTwoMonitors(const fs::path& dir, const std::string& script) {
     fs::create_directories(dir / "config");
-    const fs::path script_path = dir / "run.sh", log = dir / "run.log";
+    const fs::path script_path = dir / "run.sh";
     {
         std::ofstream f(script_path);
         f << "export XDG_CONFIG_HOME='" << (dir / "config").string() << "'\n" << script << "\n";
     }
-    const std::string cmd = std::string("'") + RIFTLAB_X_TWO_MONITORS + "' -- sh '" + script_path.string() + "' > '" +
-                            log.string() + "' 2>&1";
-    Run r;
-    const int status = std::system(cmd.c_str());
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(log);
-    std::stringstream out;
-    out << in.rdbuf();
-    r.output = "command: " + cmd + "\n" + out.str();
+    const std::string cmd = std::string("'") + RIFTLAB_X_TWO_MONITORS + "' -- sh '" + script_path.string() + "'";
+    Run r = riftlab::test::runShell(cmd);
+    r.output = "command: " + cmd + "\n" + r.output;
     return r;
 }
 

@@ -50,33 +50,26 @@ ChangedBox changed(const render::Image& a, const render::Image& b, int from, int
 TEST_CASE("Golden: the HUD in both eyes before distortion, headless", "[app][ui][hud][golden]") {
     constexpr int w = 1280, h = 800;
     test::GoldenScene scene(w, h);
-    auto& renderer = scene.renderer;
-    auto& target = scene.target;
-    const render::HeadPose pose = scene.pose;
-
-    ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;
     app::ui::Hud hud;  // adds its font before the backend builds the atlas texture
     app::platform::ImGuiGlBackend backend;
     REQUIRE(backend.init().ok());
     hud.setFigures({"adaptive", 40.0, 0.42, 1.3, 60.0, ""});
     int built = 0;
-    (*renderer)->setEyeOverlay([&](const render::EyeOverlayTarget& t) {
+    (*scene.renderer)->setEyeOverlay([&](const render::EyeOverlayTarget& t) {
         const ImDrawData* d = hud.build(app::ui::HudEyeView{static_cast<int>(t.eye), t.viewport_px.z, t.viewport_px.w,
                                                             t.clip_from_view, t.head_from_eye});
         if (d == nullptr) return;
         ++built;
         backend.render(d, t.viewport_px.x, t.viewport_px.y);
     });
-    (*renderer)->renderFrame(render::fixedPose(pose), render::frameTiming({}, 0.0), target->framebuffer.id());
+    scene.renderFrame();
     CHECK(render::glErrors().empty());
-    const render::Image image = render::readPixels(target->framebuffer.id(), w, h);
+    const render::Image image = scene.read();
     CHECK(built == 2);
-    (*renderer)->setEyeOverlay({});
-    (*renderer)->renderFrame(render::fixedPose(pose), render::frameTiming({}, 0.0), target->framebuffer.id());
-    const render::Image plain = render::readPixels(target->framebuffer.id(), w, h);
+    (*scene.renderer)->setEyeOverlay({});
+    scene.renderFrame();
+    const render::Image plain = scene.read();
     backend.shutdown();
-    ImGui::DestroyContext();
 
     // In each eye, a block below the eye's centre (10 deg down), a few degrees wide, nothing elsewhere.
     for (int eye = 0; eye < 2; ++eye) {

@@ -29,12 +29,6 @@ using namespace riftlab;
 TEST_CASE("Golden: the tuning UI over the stereo scene, headless", "[app][ui][golden]") {
     constexpr int w = 1280, h = 800;
     test::GoldenScene scene(w, h);
-    auto& renderer = scene.renderer;
-    auto& target = scene.target;
-    const render::HeadPose pose = scene.pose;
-
-    ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;
     ImGui::StyleColorsDark();
     ImGui::GetStyle().WindowRounding = 4.0f;
     app::platform::ImGuiGlBackend backend;
@@ -75,8 +69,8 @@ TEST_CASE("Golden: the tuning UI over the stereo scene, headless", "[app][ui][go
     render::Image image;
     // Two UI frames: ImGui lays out auto-sized items in the first.
     for (int frame = 0; frame < 2; ++frame) {
-        (*renderer)->renderFrame(render::fixedPose(pose), render::frameTiming({}, 0.0), target->framebuffer.id());
-        glBindFramebuffer(GL_FRAMEBUFFER, target->framebuffer.id());
+        scene.renderFrame();
+        glBindFramebuffer(GL_FRAMEBUFFER, scene.target->framebuffer.id());
         backend.newFrame();
         app::platform::headlessNewFrame(static_cast<float>(w), static_cast<float>(h), 1.0f / 60.0f);
         ImGui::NewFrame();
@@ -84,10 +78,9 @@ TEST_CASE("Golden: the tuning UI over the stereo scene, headless", "[app][ui][go
         ImGui::Render();
         backend.render(ImGui::GetDrawData());
         CHECK(render::glErrors().empty());
-        image = render::readPixels(target->framebuffer.id(), w, h);
+        image = scene.read();
     }
     backend.shutdown();
-    ImGui::DestroyContext();
 
     const std::string why = test::checkDemoFrame(image, true);
     INFO(why);

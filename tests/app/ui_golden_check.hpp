@@ -5,8 +5,9 @@
 // RIFTLAB_APP_TEST_OUT_DIR.
 #pragma once
 
-#include <catch2/catch.hpp>
+#include <imgui.h>
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -19,7 +20,7 @@
 namespace riftlab::test {
 
 // What both goldens draw: an OSMesa context, the stereo renderer at w x h, a target and the head at yaw 10, pitch
-// -15 deg at the scene's eye height.
+// -15 deg at the scene's eye height; and an ImGui context (no imgui.ini) for the scene's lifetime.
 struct GoldenScene {
     Expected<std::unique_ptr<app::platform::GlContext>> ctx;
     Expected<std::unique_ptr<render::StereoRenderer>> renderer = makeError(ErrorCode::kUnsupported, "not made");
@@ -37,7 +38,18 @@ struct GoldenScene {
         REQUIRE(target.ok());
         pose.world_from_head = render::orientationFromYawPitchRollDeg(10.0, -15.0, 0.0);
         pose.head_world.y = (*renderer)->scene().description().eye_height_m;
+        ImGui::CreateContext();
+        ImGui::GetIO().IniFilename = nullptr;
     }
+    ~GoldenScene() { ImGui::DestroyContext(); }
+    GoldenScene(const GoldenScene&) = delete;
+    GoldenScene& operator=(const GoldenScene&) = delete;
+
+    // The scene for `pose` into the target; the target read back.
+    void renderFrame() {
+        (*renderer)->renderFrame(render::fixedPose(pose), render::frameTiming({}, 0.0), target->framebuffer.id());
+    }
+    render::Image read() const { return render::readPixels(target->framebuffer.id(), target->width, target->height); }
 };
 
 inline void checkAppGolden(const render::Image& image, const std::string& name) {
