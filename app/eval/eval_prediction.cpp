@@ -114,7 +114,7 @@ std::optional<Pass> runPass(const EvalPredictionOptions& o, const Setup& s, cons
         [](tracker::log::ImuLogColumns log, const std::string&) -> Expected<eval::OrientationTrack> {
             return filterLog(std::move(log), tracker::FusionParams{});
         },
-        1);
+        1, 2, true);
     for (std::size_t i = 0; i < nfiles; ++i) {
         auto track = filtered->next();
         if (!track) {
