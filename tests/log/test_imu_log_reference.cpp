@@ -3,6 +3,8 @@
 // error (code and message); fed in blocks of any size, the parser must give what it gives on the whole text.
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -190,6 +192,97 @@ TEST_CASE("the writer's logs read exactly as before, with every value kind", "[l
     requireSame(text, "writer.csv");
     requireSame(gzip(text), "writer.csv.gz");
     for (std::size_t cut : {text.size() - 1, text.size() - 7, text.size() / 2}) requireSame(text.substr(0, cut), "cut");
+}
+
+namespace {
+
+// A decimal as the reader's plain-decimal path meets it or must leave it to from_chars: 1 to 20 characters, leading
+// zeros, signs, a dot anywhere or none, mantissas around 2^53, exponents, and malformed ones ("1.", ".5", "1.2.3").
+std::string decimalForm(std::mt19937& rnd) {
+    static const char* kEdges[] = {"0",
+                                   "-0",
+                                   "0.0",
+                                   "-0.0",
+                                   "00000000000000001",
+                                   "1.",
+                                   ".5",
+                                   "-.5",
+                                   "+1.5",
+                                   "1.2.3",
+                                   "--1",
+                                   "1-2",
+                                   "-",
+                                   ".",
+                                   "9007199254740992",
+                                   "9007199254740993",
+                                   "900719925474099.3",
+                                   "90071992547409.93",
+                                   "0.9007199254740993",
+                                   "1e5",
+                                   "1.5E-3",
+                                   "12345678901234567890",
+                                   "0.0000000000000001",
+                                   "-9.999999999999999",
+                                   "1234567.8",
+                                   "12345678.9",
+                                   "123456789012345.6",
+                                   "nan",
+                                   "inf",
+                                   "0x10",
+                                   " 1.5",
+                                   "1.5 ",
+                                   "+-1"};
+    if (rnd() % 8 == 0) return kEdges[rnd() % std::size(kEdges)];
+    std::string s = rnd() % 2 ? "-" : "";
+    if (rnd() % 4 == 0) {  // 15 or 16 digits and a dot: mantissas beyond 2^53, where one rounding must be all
+        const int digits = 15 + static_cast<int>(rnd() % 2);
+        const int dot = 1 + static_cast<int>(rnd() % static_cast<unsigned>(digits - 1));
+        s = "9";
+        for (int i = 1; i < digits; ++i)
+            s += (i == dot ? "." : "") + std::string(1, static_cast<char>('0' + rnd() % 10));
+        return s;
+    }
+    const int int_digits = 1 + static_cast<int>(rnd() % (rnd() % 4 ? 3 : 10));
+    for (int i = 0; i < int_digits; ++i) s += static_cast<char>('0' + rnd() % 10);
+    if (rnd() % 5 != 0) {
+        s += '.';
+        const int frac_digits = 1 + static_cast<int>(rnd() % (rnd() % 3 ? 12 : 18));
+        for (int i = 0; i < frac_digits; ++i) s += static_cast<char>('0' + (rnd() % 3 ? rnd() % 10 : 0));
+    }
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("plain decimals of every length read exactly as from_chars reads them", "[log]") {
+    std::mt19937 rnd(53);
+    int ok = 0;
+    for (int k = 0; k < 200; ++k) {
+        std::string text = "t_s,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z,mag_x,mag_y,mag_z\n";
+        const bool malformed = k % 4 == 3;  // one file in four may hold values that are errors
+        for (int line = 0; line < 300; ++line) {
+            char t[32];
+            std::snprintf(t, sizeof t, "%.4f", 0.001 * line);
+            text += t;
+            for (int i = 0; i < 9; ++i) {
+                std::string f = decimalForm(rnd);
+                if (!malformed) {
+                    double x;
+                    const char* b = f.data() + (f[0] == '+');
+                    const auto r = std::from_chars(b, f.data() + f.size(), x);
+                    if (f[0] == ' ' || f.back() == ' ' || r.ec != std::errc() || r.ptr != f.data() + f.size() ||
+                        !std::isfinite(x))
+                        f = "1.25";
+                }
+                text += "," + f;
+            }
+            text += '\n';
+        }
+        requireSame(text, "d.csv");
+        requireSame(gzip(text), "d.csv.gz");
+        ok += readImuLogFromMemory(text, "d.csv").ok();
+    }
+    CHECK(ok >= 150);  // the valid files read (their values compared), the others fail as before
 }
 
 TEST_CASE("mutated logs, plain and gzip, fail or read exactly as before", "[log]") {

@@ -1,10 +1,17 @@
 #include "tracker/log/imu_log_parser.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <utility>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace riftlab::tracker::log {
 
@@ -59,6 +66,90 @@ bool parseDouble(std::string_view s, double& out) {
     const char* end = s.data() + s.size();
     const auto r = std::from_chars(s.data(), end, out);
     return r.ec == std::errc() && r.ptr == end;
+}
+
+// ---- The bulk path's pieces ----
+
+#if defined(__SSE2__)
+// 16-byte masks: field[n] the last n bytes, before[k] the bytes before index k.
+struct Masks16 {
+    alignas(16) unsigned char field[17][16];
+    alignas(16) unsigned char before[17][16];
+};
+constexpr Masks16 kMasks16 = [] {
+    Masks16 m{};
+    for (int n = 0; n <= 16; ++n) {
+        for (int i = 0; i < 16; ++i) {
+            m.field[n][i] = i >= 16 - n ? 0xFF : 0;
+            m.before[n][i] = i < n ? 0xFF : 0;
+        }
+    }
+    return m;
+}();
+// The divisor of sseDecimal's joined digits by the dot's index: 10^(16 - k), 1 without a dot (k = 16).
+constexpr double kScale[17] = {1e16, 1e15, 1e14, 1e13, 1e12, 1e11, 1e10, 1e9, 1e8,
+                               1e7,  1e6,  1e5,  1e4,  1e3,  1e2,  1e1,  1e0};
+
+__m128i load16(const unsigned char* p) { return _mm_load_si128(reinterpret_cast<const __m128i*>(p)); }
+
+// The field [s, sep) when it is a plain decimal `-?D+(.D+)?` of at most 16 bytes: its digits, as an integer of at
+// most 2^53, and 10^j (j <= 15) are exact doubles, so their correctly rounded quotient is the correctly rounded value
+// of the decimal, what std::from_chars gives; false for anything else (from_chars reads it then). The field
+// is read in one 16-byte load ending at sep (sep - 16 must be readable), all at once: the parse of one field does not
+// wait for the previous one, and nothing in it branches on the digits (signs, zeros and lengths vary from line to
+// line, and mispredicted branches are most of what a per-character parse costs).
+bool sseDecimal(const char* s, const char* sep, double& out) {
+    const long len = sep - s;
+    if (len < 1 || len > 16) return false;
+    const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sep - 16));
+    const __m128i d = _mm_sub_epi8(x, _mm_set1_epi8('0'));
+    const __m128i is_digit = _mm_cmpeq_epi8(_mm_min_epu8(d, _mm_set1_epi8(9)), d);
+    const unsigned field = (0xFFFFu << (16 - len)) & 0xFFFFu;
+    const unsigned digits = static_cast<unsigned>(_mm_movemask_epi8(is_digit)) & field;
+    const unsigned dot = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(x, _mm_set1_epi8('.')))) & field;
+    const unsigned first = 1u << (16 - len);
+    const unsigned minus = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(x, _mm_set1_epi8('-')))) & first;
+    const unsigned first_digit = first << (minus != 0);
+    // Every byte a digit, but one dot and a leading minus; a digit first after the sign, and one after the dot.
+    const bool plain = (digits | dot | minus) == field && (dot & (dot - 1)) == 0 && (digits & first_digit) != 0 &&
+                       (dot & 0x8000u) == 0;
+    if (!plain) return false;
+    const int k = std::countr_zero(dot | 0x10000u);  // the dot's index (16: none)
+    const __m128i value = _mm_and_si128(_mm_and_si128(d, is_digit), load16(kMasks16.field[len]));
+    // The fraction moved one place over the dot: the digits as one 16-digit number, 10 times the mantissa where
+    // there is a dot (its last byte then 0), the mantissa where there is none.
+    const __m128i int_part = _mm_and_si128(value, load16(kMasks16.before[k]));
+    const __m128i joined = _mm_or_si128(int_part, _mm_srli_si128(_mm_xor_si128(value, int_part), 1));
+    // Digits (byte 0 most significant) to pairs, fours, eights: two 8-digit halves.
+    const __m128i pairs = _mm_add_epi16(
+        _mm_mullo_epi16(_mm_and_si128(joined, _mm_set1_epi16(0xFF)), _mm_set1_epi16(10)), _mm_srli_epi16(joined, 8));
+    const __m128i fours = _mm_madd_epi16(pairs, _mm_set_epi16(1, 100, 1, 100, 1, 100, 1, 100));
+    const __m128i fours16 = _mm_packs_epi32(fours, fours);
+    const __m128i eights = _mm_madd_epi16(fours16, _mm_set_epi16(1, 10000, 1, 10000, 1, 10000, 1, 10000));
+    const std::uint64_t high = static_cast<std::uint32_t>(_mm_cvtsi128_si32(eights));
+    const std::uint64_t low = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_srli_si128(eights, 4)));
+    const std::uint64_t joined_value = high * 100000000u + low;
+    if (joined_value > (std::uint64_t{1} << 53)) return false;
+    const double v = static_cast<double>(static_cast<std::int64_t>(joined_value)) / kScale[k];
+    out = std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | std::uint64_t{minus != 0} << 63);  // -0 stays -0
+    return true;
+}
+#endif
+
+// Bit i set where p[i] is ',' or '\n' (64 bytes from p).
+std::uint64_t separatorMask(const char* p) {
+    std::uint64_t mask = 0;
+#if defined(__SSE2__)
+    const __m128i comma = _mm_set1_epi8(','), nl = _mm_set1_epi8('\n');
+    for (int k = 0; k < 4; ++k) {
+        const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * k));
+        const int bits = _mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(x, comma), _mm_cmpeq_epi8(x, nl)));
+        mask |= static_cast<std::uint64_t>(static_cast<unsigned>(bits)) << (16 * k);
+    }
+#else
+    for (int i = 0; i < 64; ++i) mask |= static_cast<std::uint64_t>(p[i] == ',' || p[i] == '\n') << i;
+#endif
+    return mask;
 }
 
 // Parses one `# key=value key=value` line into log.metadata and applies the known keys.
@@ -174,6 +265,8 @@ Expected<void> ImuLogParser::header(const std::vector<std::string_view>& fields)
     if (np != 0 && np != 3) {
         return makeError(ErrorCode::kParse, where + ": the header has only some of gt_px, gt_py, gt_pz");
     }
+    bulk_ = std::endian::native == std::endian::little &&
+            std::all_of(field_col_.begin(), field_col_.end(), [](int c) { return c >= 0; });
     if (!unit_set_) log_.mag_unit = broad_ ? "uT" : "gauss";
     if (!frame_set_) {
         log_.gt_frame = (nq == 4 || np == 3) ? (broad_ ? GroundTruthFrame::kEnu : GroundTruthFrame::kWorld)
@@ -191,6 +284,16 @@ bool ImuLogParser::rowAcceptable(const double* v) const {
     if (v[kT] < prev_t_) return false;
     if (col_field_[kQw] >= 0 && !std::isnan(v[kQw]) && !std::isnan(v[kQx]) && !std::isnan(v[kQy]) &&
         !std::isnan(v[kQz])) {
+        const double n = Eigen::Quaterniond(v[kQw], v[kQx], v[kQy], v[kQz]).norm();
+        if (!(n > 0.5 && n < 2.0)) return false;
+    }
+    return true;
+}
+
+// rowAcceptable where every value is finite (sseDecimal's).
+bool ImuLogParser::plainRowAcceptable(const double* v) const {
+    if (v[kT] < prev_t_) return false;
+    if (col_field_[kQw] >= 0) {
         const double n = Eigen::Quaterniond(v[kQw], v[kQx], v[kQy], v[kQz]).norm();
         if (!(n > 0.5 && n < 2.0)) return false;
     }
@@ -296,6 +399,64 @@ void ImuLogParser::emit(const double* v) {
     if (col_field_[kPx] >= 0) l.gt_p.emplace_back(v[kPx], v[kPy], v[kPz]);
     if (col_field_[kMovement] >= 0) l.movement.push_back(v[kMovement] != 0.0 && !std::isnan(v[kMovement]) ? 1 : 0);
     prev_t_ = v[kT];
+}
+
+// The bulk path, in front of fastLine: the separators of 64 bytes at a time found first (so that the fields of a line
+// parse independently of each other, not each after the previous one's end), each field an sseDecimal or, failing
+// that, read as fastLine reads it. Takes data lines while it accepts them (fastLine's conditions exactly: the same
+// lines, the same values) and stops at the first line it does not take, or within 64 bytes of `end`, leaving p at
+// that line's start.
+void ImuLogParser::bulkLines(const char*& p, const char* end) {
+    if (!bulk_ || end - p < 128) return;
+    const char* const lo = p;                  // sseDecimal reads the 16 bytes before a field's end from here on
+    const char* const chunk_limit = end - 64;  // a 64-byte chunk starts before it
+    const std::size_t n = field_col_.size();
+    const int* const cols = field_col_.data();
+    double* const v = v_.data();
+    const char* base = p;
+    std::uint64_t mask = separatorMask(base);
+    while (p < chunk_limit) {
+        const char* start = p;
+        bool plain = true;
+        std::size_t i = 0;
+        for (; i < n; ++i) {
+            while (mask == 0) {
+                base += 64;
+                if (base >= chunk_limit) return;
+                mask = separatorMask(base);
+            }
+            const char* sep = base + std::countr_zero(mask);
+            mask &= mask - 1;
+            if (*sep != (i + 1 < n ? ',' : '\n')) break;
+            double& x = v[cols[i]];
+#if defined(__SSE2__)
+            const bool decimal = sep - lo >= 16 && sseDecimal(start, sep, x);
+#else
+            const bool decimal = false;
+#endif
+            if (!decimal) {
+                // fastLine's reading of the field: blanks, an optional '+', from_chars, blanks.
+                const char* q = start;
+                while (isBlank(*q)) ++q;
+                if (*q == '+') ++q;
+                const auto r = std::from_chars(q, sep, x);
+                if (r.ec != std::errc()) break;
+                q = r.ptr;
+                while (isBlank(*q)) ++q;
+                if (q != sep) break;
+                plain = false;
+            }
+            start = sep + 1;
+        }
+        if (i < n || !(plain ? plainRowAcceptable(v) : rowAcceptable(v))) {
+            if (++bulk_misses_ > kBulkMissLimit) bulk_ = false;
+            return;
+        }
+        ++line_no_;
+        if (!reserved_) reserve(static_cast<std::size_t>(start - p));
+        emit(v);
+        p = start;
+    }
 }
 
 // The fast path: a data line of numbers, commas and blanks around them, ending in '\n' before `end`. False (nothing
@@ -433,6 +594,10 @@ Expected<ImuLogParser::Step> ImuLogParser::slowLine(std::string_view raw, bool t
 Expected<void> ImuLogParser::completeLines(const char* begin, const char* end) {
     const char* p = begin;
     while (p < end) {
+        if (have_header_) {
+            bulkLines(p, end);
+            if (p >= end) break;
+        }
         ++line_no_;
         const char* next = nullptr;
         if (have_header_ && fastLine(p, end, next)) {
@@ -484,6 +649,7 @@ ImuLogParser ImuLogParser::tail() const {
     t.have_header_ = have_header_;
     t.broad_ = broad_;
     t.riftlab_writer_ = riftlab_writer_;
+    t.bulk_ = bulk_;
     t.unit_set_ = unit_set_;
     t.frame_set_ = frame_set_;
     t.col_field_ = col_field_;
@@ -499,6 +665,8 @@ bool ImuLogParser::feedTail(std::string_view text) {
     const char* p = text.data();
     const char* const end = p + text.size();
     while (p < end) {
+        bulkLines(p, end);
+        if (p >= end) break;
         ++line_no_;
         const char* next = nullptr;
         if (fastLine(p, end, next)) {

@@ -70,9 +70,11 @@ private:
     enum class Step { kNext, kStop };
     Expected<Step> slowLine(std::string_view raw, bool terminated);
     Expected<void> completeLines(const char* begin, const char* end);  // [begin, end) ends with '\n'
+    void bulkLines(const char*& p, const char* end);
     bool fastLine(const char* p, const char* end, const char*& next);
     Expected<void> header(const std::vector<std::string_view>& fields);
     bool rowAcceptable(const double* v) const;
+    bool plainRowAcceptable(const double* v) const;
     void emit(const double* v);
     void emitRecord(const double* v);
     Expected<void> end();
@@ -94,6 +96,9 @@ private:
     bool broad_ = false;
     bool riftlab_writer_ = false;
     bool failed_ = false;
+    bool bulk_ = false;     // every field a known column (set by the header); off after kBulkMissLimit misses
+    long bulk_misses_ = 0;  // lines the bulk path met and left to fastLine
+    static constexpr long kBulkMissLimit = 64;
     double prev_t_;
     std::array<int, 21> col_field_{};  // field index of each known column, -1 when absent
     std::vector<int> field_col_;       // column id of each field, -1 for ignored columns
