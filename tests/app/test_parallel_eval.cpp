@@ -95,3 +95,26 @@ TEST_CASE("the one-track-at-a-time evaluator keeping only the upper tail gives e
     }
     CHECK(second_passes > 0);  // the fallback was exercised, not only the easy case
 }
+
+TEST_CASE("a track's column samples give back what was pushed", "[app][eval]") {
+    tracker::eval::OrientationSamples s;
+    for (int i = 0; i < 5; ++i) {
+        tracker::eval::OrientationSample o;
+        o.t_s = 0.1 * i + 1e-13;
+        o.world_from_head = tracker::quatFromAxisAngle(Eigen::Vector3d::UnitZ(), 0.3 * i);
+        o.omega_head = Eigen::Vector3d(i, -0.5 * i, 1e-9 * i);
+        o.movement = i % 2 == 0;
+        s.push_back(o);
+    }
+    REQUIRE(s.size() == 5);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const tracker::eval::OrientationSample o = s[i];
+        CHECK(o.t_s == 0.1 * static_cast<double>(i) + 1e-13);
+        CHECK(o.world_from_head.coeffs() ==
+              tracker::quatFromAxisAngle(Eigen::Vector3d::UnitZ(), 0.3 * static_cast<double>(i)).coeffs());
+        CHECK(o.omega_head == Eigen::Vector3d(double(i), -0.5 * double(i), 1e-9 * double(i)));
+        CHECK(o.movement == (i % 2 == 0));
+    }
+    CHECK(s.front().t_s == s[0].t_s);
+    CHECK(s.back().t_s == s[4].t_s);
+}

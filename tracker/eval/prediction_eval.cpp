@@ -31,12 +31,11 @@ inline double angleUnit(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b
 // Walks an index forward so that samples[j - 1].t_s < target <= samples[j].t_s, and interpolates there.
 struct TruthCursor {
     std::size_t j = 1;
-    Eigen::Quaterniond at(const std::vector<OrientationSample>& s, double target) {
-        while (j < s.size() && s[j].t_s < target) ++j;
-        const OrientationSample& b = s[j];
-        const OrientationSample& a = s[j - 1];
-        const double u = (target - a.t_s) / (b.t_s - a.t_s);
-        return nlerp(a.world_from_head, b.world_from_head, std::clamp(u, 0.0, 1.0));
+    Eigen::Quaterniond at(const OrientationSamples& s, double target) {
+        const std::vector<double>& t = s.t_s;
+        while (j < t.size() && t[j] < target) ++j;
+        const double u = (target - t[j - 1]) / (t[j] - t[j - 1]);
+        return nlerp(s.world_from_head[j - 1], s.world_from_head[j], std::clamp(u, 0.0, 1.0));
     }
 };
 
@@ -120,16 +119,16 @@ std::vector<bool> stillMask(const OrientationTrack& track, double rest_speed_rad
     std::vector<double> last_moving(n), next_moving(n);
     double lm = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < n; ++i) {
-        if (s[i].omega_head.norm() >= rest_speed_rad_s) lm = s[i].t_s;
+        if (s.omega_head[i].norm() >= rest_speed_rad_s) lm = s.t_s[i];
         last_moving[i] = lm;
     }
     double nm = std::numeric_limits<double>::infinity();
     for (std::size_t k = n; k-- > 0;) {
-        if (s[k].omega_head.norm() >= rest_speed_rad_s) nm = s[k].t_s;
+        if (s.omega_head[k].norm() >= rest_speed_rad_s) nm = s.t_s[k];
         next_moving[k] = nm;
     }
     for (std::size_t i = 0; i < n; ++i) {
-        still[i] = s[i].t_s - last_moving[i] > half && next_moving[i] - s[i].t_s > half;
+        still[i] = s.t_s[i] - last_moving[i] > half && next_moving[i] - s.t_s[i] > half;
     }
     return still;
 }
@@ -214,10 +213,10 @@ void PredictionEvaluator::add(const OrientationTrack& track) {
     const std::vector<bool> still = stillMask(track, params.rest_speed_rad_s, params.rest_window_s);
     for (const PredictorConfig& c : predictors_) pred.emplace_back(c.params);
     std::vector<TruthCursor> cursor(nh);
-    const double t_end = s.back().t_s;
-    const double t_score = s.front().t_s + params.skip_start_s;
+    const double t_end = s.t_s.back();
+    const double t_score = s.t_s.front() + params.skip_start_s;
     for (std::size_t i = 0; i < s.size(); ++i) {
-        const OrientationSample& now = s[i];
+        const OrientationSample now = s[i];
         for (std::size_t k = 0; k < np; ++k) {
             if (!is_none_[k]) pred[k].addSample(now.t_s, now.omega_head);
         }
@@ -315,8 +314,9 @@ PredictionSeries predictionErrorSeries(const OrientationTrack& track, const std:
     std::vector<Predictor> pred;
     for (const PredictorConfig& c : predictors) pred.emplace_back(c.params);
     TruthCursor cursor;
-    const double t_end = s.back().t_s;
-    for (const OrientationSample& now : s) {
+    const double t_end = s.t_s.back();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const OrientationSample now = s[i];
         for (Predictor& p : pred) p.addSample(now.t_s, now.omega_head);
         ser.t_s.push_back(now.t_s);
         const double target = now.t_s + horizon_s;

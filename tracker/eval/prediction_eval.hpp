@@ -24,9 +24,39 @@ struct OrientationSample {
     bool movement = true;  // BROAD's movement flag (true elsewhere); used only with movement_only
 };
 
+// A track's samples as columns (65 bytes per sample against 80 for an OrientationSample, padded for the quaternion's
+// alignment): operator[], front() and back() give the OrientationSample pushed there.
+class OrientationSamples {
+public:
+    std::size_t size() const { return t_s.size(); }
+    bool empty() const { return t_s.empty(); }
+    void reserve(std::size_t n) {
+        t_s.reserve(n);
+        world_from_head.reserve(n);
+        omega_head.reserve(n);
+        movement.reserve(n);
+    }
+    void push_back(const OrientationSample& s) {
+        t_s.push_back(s.t_s);
+        world_from_head.push_back(s.world_from_head);
+        omega_head.push_back(s.omega_head);
+        movement.push_back(s.movement ? 1 : 0);
+    }
+    OrientationSample operator[](std::size_t i) const {
+        return {t_s[i], world_from_head[i], omega_head[i], movement[i] != 0};
+    }
+    OrientationSample front() const { return (*this)[0]; }
+    OrientationSample back() const { return (*this)[size() - 1]; }
+
+    std::vector<double> t_s;                          // s
+    std::vector<Eigen::Quaterniond> world_from_head;  // the display orientation
+    std::vector<Eigen::Vector3d> omega_head;          // rad/s
+    std::vector<std::uint8_t> movement;               // 0/1
+};
+
 struct OrientationTrack {
     std::string name;
-    std::vector<OrientationSample> samples;  // strictly increasing t_s
+    OrientationSamples samples;  // strictly increasing t_s
 };
 
 // Runs the filter and the display orientation over the samples, as the tracker does, and records the display
