@@ -96,6 +96,9 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# Loaded with dlopen (app/platform/osmesa_context.cpp), so dpkg-shlibdeps does not see it: named here, merged with
+# the computed dependencies.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libosmesa6")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS udev)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_SOURCE_DIR}/cmake/debian/postinst
     ${PROJECT_SOURCE_DIR}/cmake/debian/postrm)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # CI stage: the Debian package, installed the way a user gets it, renders the golden image.
 #   1. scripts/package.sh on the Release build (reused: only packaging work here), lintian without errors;
-#   2. dpkg-deb -c (the listing), dpkg -x into a temporary root, which is then moved elsewhere (nothing may depend on
+#   2. dpkg-deb -c (the listing), Depends names libosmesa6 (opened at run time), dpkg -x into a temporary root, which is then moved elsewhere (nothing may depend on
 #      where it was unpacked), RIFTLAB_DATA_DIR unset;
 #   3. from an unrelated empty folder: the unpacked riftlab must report its data dir inside the unpacked tree (not
 #      the checkout), `render --headless --pose yaw=30,pitch=-10,roll=5` at the golden size (320x200) must match
@@ -19,6 +19,10 @@ compare="$RIFTLAB_ROOT/$build/bin/riftlab_golden_compare"
 deb="$(bash scripts/package.sh "$build" | tee /dev/stderr | tail -1)"
 echo "--- dpkg-deb -c $deb"
 dpkg-deb -c "$deb"
+depends="$(dpkg-deb -f "$deb" Depends)"
+echo "Depends: $depends"
+# libOSMesa is opened at run time, so the package must name it (dpkg-shlibdeps cannot see it).
+grep -q "libosmesa6" <<<"$depends" || { echo "package: Depends lacks libosmesa6"; exit 1; }
 
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"; stage_end_trap $?' EXIT
