@@ -60,26 +60,35 @@ Section "Screen"
 EndSection
 CONF
 
-# A free display number: no lock file and no socket.
-n=90
-while [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ]; do
-    n=$((n + 1))
-    [ $n -lt 200 ] || { echo "$0: no free display number in :90-:199" >&2; exit 3; }
+# A free display number in :20-:89 (xvfb-run -a takes :99 and up, so the two never race for one), and a server that
+# is ours: when another server takes the number between the check and Xorg's own lock, Xorg exits and the next
+# number is tried; xrandr counts only while our Xorg is alive (else it may be talking to that other server).
+server=""
+for n in $(seq 20 89); do
+    [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ] && continue
+    Xorg ":$n" -config "$work/xorg.conf" -logfile "$work/Xorg.log" -noreset -nolisten tcp >"$work/Xorg.out" 2>&1 &
+    server=$!
+    export DISPLAY=":$n"
+    i=0
+    until kill -0 "$server" 2>/dev/null && xrandr >/dev/null 2>&1 && kill -0 "$server" 2>/dev/null; do
+        kill -0 "$server" 2>/dev/null || break
+        if [ $i -ge 100 ]; then
+            echo "$0: Xorg did not answer on :$n in 10 s; its log:" >&2
+            tail -n 20 "$work/Xorg.log" "$work/Xorg.out" >&2 2>/dev/null
+            exit 3
+        fi
+        sleep 0.1
+        i=$((i + 1))
+    done
+    kill -0 "$server" 2>/dev/null && break
+    wait "$server" 2>/dev/null
+    server=""
 done
-
-Xorg ":$n" -config "$work/xorg.conf" -logfile "$work/Xorg.log" -noreset -nolisten tcp >"$work/Xorg.out" 2>&1 &
-server=$!
-export DISPLAY=":$n"
-i=0
-until xrandr >/dev/null 2>&1; do
-    if ! kill -0 "$server" 2>/dev/null || [ $i -ge 100 ]; then
-        echo "$0: Xorg did not start on :$n; its log:" >&2
-        tail -n 20 "$work/Xorg.log" "$work/Xorg.out" >&2 2>/dev/null
-        exit 3
-    fi
-    sleep 0.1
-    i=$((i + 1))
-done
+if [ -z "$server" ]; then
+    echo "$0: Xorg could not start on any display in :20-:89; the last log:" >&2
+    tail -n 20 "$work/Xorg.log" "$work/Xorg.out" >&2 2>/dev/null
+    exit 3
+fi
 
 xrandr --newmode 1280x800_60 83.50 1280 1352 1480 1680 800 803 809 831 -hsync +vsync &&
     xrandr --addmode DUMMY1 1280x800_60 &&

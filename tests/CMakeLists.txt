@@ -13,12 +13,17 @@ target_compile_definitions(riftlab_tests_main PUBLIC
     RIFTLAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     RIFTLAB_BROAD_DIR="${RIFTLAB_BROAD_DIR}")
 
-# riftlab_add_tests(NAME LABELS "unit;..." SOURCES ... LIBS ...): one Catch2 executable, each TEST_CASE a ctest test.
+# riftlab_add_tests(NAME LABELS "unit;..." SOURCES ... LIBS ... [RESOURCE_LOCK name]): one Catch2 executable, each
+# TEST_CASE a ctest test; tests with the same RESOURCE_LOCK never run at the same time (ctest -j).
 function(riftlab_add_tests name)
-    cmake_parse_arguments(T "" "" "LABELS;SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(T "" "RESOURCE_LOCK" "LABELS;SOURCES;LIBS" ${ARGN})
     add_executable(${name} ${T_SOURCES})
     target_link_libraries(${name} PRIVATE riftlab_tests_main riftlab_warnings ${T_LIBS})
-    catch_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+    set(lock)
+    if(T_RESOURCE_LOCK)
+        set(lock RESOURCE_LOCK ${T_RESOURCE_LOCK})
+    endif()
+    catch_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" ${lock} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 foreach(area fusion log predict device render render_gl app reliability)

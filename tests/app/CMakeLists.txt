@@ -56,7 +56,8 @@ else()
     message(STATUS "riftlab: xvfb-run or import (imagemagick) missing: the windowed demo test is left out "
                    "(scripts/setup.sh installs both)")
 endif()
-riftlab_add_tests(riftlab_app_gl_tests LABELS "gl"
+# x_server: the tests that start an X server (xvfb-run here, scripts/x-two-monitors.sh below) take turns.
+riftlab_add_tests(riftlab_app_gl_tests LABELS "gl" RESOURCE_LOCK x_server
     SOURCES ${app_gl_sources}
     LIBS riftlab_app_lib)
 add_dependencies(riftlab_app_gl_tests riftlab)
@@ -77,7 +78,7 @@ find_program(RIFTLAB_XORG Xorg)
 find_program(RIFTLAB_XDOTOOL xdotool)
 execute_process(COMMAND id -u OUTPUT_VARIABLE riftlab_uid OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(RIFTLAB_XORG AND RIFTLAB_XDOTOOL AND riftlab_uid STREQUAL "0")
-    riftlab_add_tests(riftlab_app_two_windows_tests LABELS "gl"
+    riftlab_add_tests(riftlab_app_two_windows_tests LABELS "gl" RESOURCE_LOCK x_server
         SOURCES test_demo_two_windows.cpp screenshot_checks.cpp LIBS riftlab_app_lib)
     add_dependencies(riftlab_app_two_windows_tests riftlab)
     target_compile_definitions(riftlab_app_two_windows_tests PRIVATE
