@@ -503,3 +503,47 @@ TEST_CASE("ImuLogParser's two parts, joined, count the lines and give the sample
     CHECK(read->gt_frame == GroundTruthFrame::kWorld);
     CHECK(read->size() == 3000);
 }
+
+TEST_CASE("rows written in place: the tail's rows land after the first part's, or the tail is read again", "[log]") {
+    std::mt19937 rnd(31);
+    const std::string text = cleanLargeText(rnd, 20000, true);
+    const std::size_t split = splitOf(text);
+    const int split_line = lineAt(text, split);
+    const std::size_t early = lineStart(text, split_line - 2000);
+    // Lines maxDataLines counts as data that are none (blank with spaces, CR alone), or does not count, in the first
+    // part: the first part then ends off the tail's first row and the tail is read again.
+    for (const std::string extra : {"   \n", "\r\n", "\n", "# note=1\n", "  # note=2\n"}) {
+        std::string t = text;
+        t.insert(early, extra);
+        requireSplitSame(t, "b.csv");
+    }
+    // The first data line much longer than the rest: the columns reserved from it are too small for either part,
+    // and both go past the capacity.
+    const std::size_t first_data = text.find('\n') + 1;
+    std::string long_first = text;
+    long_first.insert(first_data, std::string(400, '0'));
+    requireSplitSame(long_first, "l.csv");
+    // The parser directly: placed, the tail started at the right row joins without reading the tail again; started
+    // one row late (a gap), feedAfter reads the tail itself; both as one part.
+    const std::string_view all(text);
+    for (const std::size_t skew : {std::size_t{0}, std::size_t{1}}) {
+        ImuLogParser first("p.csv");
+        first.expectTextBytes(text.size());
+        REQUIRE(first.feed(all.substr(0, early)).ok());
+        REQUIRE(first.placeRows());
+        const std::size_t rows = first.rows();
+        ImuLogParser second = first.tail();
+        second.startRow(rows + ImuLogParser::maxDataLines(all.substr(early, split - early)) + skew);
+        REQUIRE(second.feedTail(all.substr(split)));
+        REQUIRE(first.feed(all.substr(early, split - early)).ok());
+        CHECK(first.rows() == rows + ImuLogParser::maxDataLines(all.substr(early, split - early)));
+        REQUIRE(first.feedAfter(std::move(second), true, all.substr(split)).ok());
+        CHECK(first.rows() == 20000);
+        auto joined = first.finish();
+        REQUIRE(joined.ok());
+        CHECK(joined->size() == 20000);
+        CHECK(joined->t_s.capacity() >= 20000);
+        REQUIRE(reference::firstDifference(readImuLogFromMemory(text, "p.csv"),
+                                           Expected<ImuLog>(toImuLog(std::move(joined.value())))) == "");
+    }
+}

@@ -391,32 +391,38 @@ Expected<void> feedWhole(ImuLogParser& parser, std::string_view text, std::size_
     if (!parser.readyForTail() || split == std::string_view::npos) return parser.feed(text.substr(head));
     const std::size_t tail_end = text.rfind('\n') + 1;  // the unterminated last line goes to `parser` at the end
     const std::string_view tail_text = text.substr(split, tail_end - split);
+    // Columns: the rows written in place, the tail's from the first row after the first part's (no join copy).
+    const bool placed = parser.placeRows();
+    const std::size_t rows_at_head = parser.rows();
+    const std::string_view first_text = text.substr(head, split - head);
     ImuLogParser tail = parser.tail();
-    tail.expectTextBytes(tail_text.size());
+    if (!placed) tail.expectTextBytes(tail_text.size());
     bool tail_clean = false;
     {
         std::jthread worker;
         try {
-            worker = std::jthread([&tail, &tail_clean, tail_text](std::stop_token stop) {
-                try {
-                    // In blocks, so that an error in the first part stops the second soon.
-                    constexpr std::size_t kBlock = std::size_t{1} << 18;
-                    bool clean = true;
-                    for (std::size_t at = 0; clean && at < tail_text.size();) {
-                        if (stop.stop_requested()) return;
-                        const std::size_t to = std::min(lineEndFrom(tail_text, at + kBlock), tail_text.size());
-                        clean = tail.feedTail(tail_text.substr(at, to - at));
-                        at = to;
+            worker =
+                std::jthread([&tail, &tail_clean, tail_text, placed, rows_at_head, first_text](std::stop_token stop) {
+                    try {
+                        if (placed) tail.startRow(rows_at_head + ImuLogParser::maxDataLines(first_text));
+                        // In blocks, so that an error in the first part stops the second soon.
+                        constexpr std::size_t kBlock = std::size_t{1} << 18;
+                        bool clean = true;
+                        for (std::size_t at = 0; clean && at < tail_text.size();) {
+                            if (stop.stop_requested()) return;
+                            const std::size_t to = std::min(lineEndFrom(tail_text, at + kBlock), tail_text.size());
+                            clean = tail.feedTail(tail_text.substr(at, to - at));
+                            at = to;
+                        }
+                        tail_clean = clean;
+                    } catch (...) {
+                        tail_clean = false;  // read again on the calling thread, which then meets the same failure
                     }
-                    tail_clean = clean;
-                } catch (...) {
-                    tail_clean = false;  // read again on the calling thread, which then meets the same failure
-                }
-            });
+                });
         } catch (const std::system_error&) {
             return parser.feed(text.substr(head));  // no thread to be had: one part
         }
-        if (auto r = parser.feed(text.substr(head, split - head)); !r) {
+        if (auto r = parser.feed(first_text); !r) {
             worker.request_stop();
             return r;  // the first error in file order (the jthread stops and joins here)
         }

@@ -371,21 +371,39 @@ void ImuLogParser::emit(const double* v) {
         emitRecord(v);
         return;
     }
-    ImuLogColumns& l = log_;
-    l.t_s.push_back(v[kT]);
-    l.gyro.emplace_back(v[kGx], v[kGy], v[kGz]);
-    l.accel.emplace_back(v[kAx], v[kAy], v[kAz]);
+    if (placed_ && row_ >= cap_rows_) {
+        if (out_ != &log_) {  // a tail: never past the capacity (feedTail then reports it not clean)
+            overflow_ = true;
+            return;
+        }
+        unplace();
+    }
+    if (placed_) {
+        if (row_ == first_row_) first_t_ = v[kT];
+        emitWith(v, *out_, [i = row_](auto& col, const auto& x) { col[i] = x; });
+        ++row_;
+        return;
+    }
+    emitWith(v, log_, [](auto& col, const auto& x) { col.push_back(x); });
+}
+
+// One row's values into the columns of `l`, each through put(column, value).
+template <class Put>
+void ImuLogParser::emitWith(const double* v, ImuLogColumns& l, Put put) {
+    put(l.t_s, v[kT]);
+    put(l.gyro, Eigen::Vector3d(v[kGx], v[kGy], v[kGz]));
+    put(l.accel, Eigen::Vector3d(v[kAx], v[kAy], v[kAz]));
     bool mag_valid = false;
     if (col_field_[kMx] >= 0) {
         Eigen::Vector3d m(v[kMx], v[kMy], v[kMz]);
         mag_valid = m.allFinite();
         if (!mag_valid) m.setZero();
-        l.mag.push_back(m);
+        put(l.mag, m);
     }
     if (col_field_[kMagValid] >= 0 && !(v[kMagValid] != 0.0 && !std::isnan(v[kMagValid]))) mag_valid = false;
-    l.mag_valid.push_back(mag_valid ? 1 : 0);
-    if (col_field_[kTemp] >= 0) l.temperature_c.push_back(v[kTemp]);
-    if (col_field_[kHostT] >= 0) l.host_t_s.push_back(v[kHostT]);
+    put(l.mag_valid, std::uint8_t{mag_valid ? std::uint8_t{1} : std::uint8_t{0}});
+    if (col_field_[kTemp] >= 0) put(l.temperature_c, v[kTemp]);
+    if (col_field_[kHostT] >= 0) put(l.host_t_s, v[kHostT]);
     if (col_field_[kQw] >= 0) {
         const double nan = std::numeric_limits<double>::quiet_NaN();
         Eigen::Quaterniond q(nan, nan, nan, nan);
@@ -394,11 +412,63 @@ void ImuLogParser::emit(const double* v) {
             const double n = q.norm();
             if (std::abs(n - 1.0) > 1e-9) q = q.normalized();  // within 1e-9 of unit: kept bit-exact
         }
-        l.gt_q.push_back(q);
+        put(l.gt_q, q);
     }
-    if (col_field_[kPx] >= 0) l.gt_p.emplace_back(v[kPx], v[kPy], v[kPz]);
-    if (col_field_[kMovement] >= 0) l.movement.push_back(v[kMovement] != 0.0 && !std::isnan(v[kMovement]) ? 1 : 0);
+    if (col_field_[kPx] >= 0) put(l.gt_p, Eigen::Vector3d(v[kPx], v[kPy], v[kPz]));
+    if (col_field_[kMovement] >= 0)
+        put(l.movement,
+            std::uint8_t{v[kMovement] != 0.0 && !std::isnan(v[kMovement]) ? std::uint8_t{1} : std::uint8_t{0}});
     prev_t_ = v[kT];
+}
+
+// f(column) for every column of `l` this header fills.
+template <class F>
+void ImuLogParser::forEachColumn(ImuLogColumns& l, F&& f) {
+    f(l.t_s);
+    f(l.gyro);
+    f(l.accel);
+    f(l.mag_valid);
+    if (col_field_[kMx] >= 0) f(l.mag);
+    if (col_field_[kTemp] >= 0) f(l.temperature_c);
+    if (col_field_[kHostT] >= 0) f(l.host_t_s);
+    if (col_field_[kQw] >= 0) f(l.gt_q);
+    if (col_field_[kPx] >= 0) f(l.gt_p);
+    if (col_field_[kMovement] >= 0) f(l.movement);
+}
+
+bool ImuLogParser::placeRows() {
+    if (output_ != Output::kColumns || placed_ || !have_header_ || !reserved_) return false;
+    ImuLogColumns& l = log_;
+    std::size_t cap = l.t_s.capacity();
+    forEachColumn(l, [&](auto& col) { cap = std::min(cap, col.capacity()); });
+    if (cap <= l.t_s.size()) return false;
+    row_ = l.t_s.size();
+    forEachColumn(l, [&](auto& col) { col.resize(cap); });  // within the capacity: no reallocation
+    placed_ = true;
+    out_ = &l;
+    cap_rows_ = cap;
+    first_row_ = cap;  // no first-time bookkeeping for this parser
+    return true;
+}
+
+// Back to appending: the columns trimmed to the rows written (no reallocation, no copy).
+void ImuLogParser::unplace() {
+    if (!placed_) return;
+    forEachColumn(log_, [&](auto& col) { col.resize(row_); });
+    placed_ = false;
+}
+
+std::size_t ImuLogParser::maxDataLines(std::string_view text) {
+    std::size_t n = 0;
+    const char* p = text.data();
+    const char* const end = p + text.size();
+    while (p < end) {
+        const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+        if (!nl) nl = end;
+        if (nl != p && *p != '#') ++n;
+        p = nl + 1;
+    }
+    return n;
 }
 
 // The bulk path, in front of fastLine: the separators of 64 bytes at a time found first (so that the fields of a line
@@ -657,6 +727,12 @@ ImuLogParser ImuLogParser::tail() const {
     t.header_names_ = header_names_;
     t.log_.mag_unit = log_.mag_unit;
     t.log_.gt_frame = log_.gt_frame;
+    if (placed_) {
+        t.placed_ = true;
+        t.out_ = out_;
+        t.cap_rows_ = cap_rows_;
+        t.startRow(cap_rows_);  // nothing written until startRow
+    }
     return t;
 }
 
@@ -677,10 +753,22 @@ bool ImuLogParser::feedTail(std::string_view text) {
         if (*p != '\n') return false;
         ++p;
     }
-    return true;
+    return !overflow_;
 }
 
 Expected<void> ImuLogParser::feedAfter(ImuLogParser&& t, bool tail_clean, std::string_view tail_text) {
+    if (placed_ || t.placed_) {
+        // The tail wrote its rows into these columns from its first row: joined when that is where this part ends.
+        const std::size_t n = t.row_ - t.first_row_;
+        const bool goes_back = n > 0 && t.first_t_ < prev_t_;
+        if (!tail_clean || !readyForTail() || !placed_ || !t.placed_ || t.out_ != out_ || t.first_row_ != row_ ||
+            goes_back)
+            return feed(tail_text);  // over whatever the tail wrote
+        line_no_ += t.line_no_;
+        row_ = t.row_;
+        if (n > 0) prev_t_ = t.prev_t_;
+        return {};
+    }
     const bool records = output_ == Output::kRecords;
     const std::size_t n = records ? t.records_.size() : t.log_.t_s.size();
     const bool goes_back = n > 0 && (records ? t.records_.front().sample.t_s : t.log_.t_s.front()) < prev_t_;
@@ -711,6 +799,7 @@ Expected<void> ImuLogParser::feedAfter(ImuLogParser&& t, bool tail_clean, std::s
 
 Expected<ImuLogColumns> ImuLogParser::finish() {
     if (auto r = end(); !r) return r.error();
+    unplace();
     return std::move(log_);
 }
 

@@ -66,6 +66,19 @@ public:
     bool feedTail(std::string_view text);
     Expected<void> feedAfter(ImuLogParser&& tail, bool tail_clean, std::string_view tail_text);
 
+    // Rows in place (Output::kColumns): placeRows(), before tail(), sizes the reserved columns to their capacity and
+    // from then on writes row i at index i instead of appending (false, nothing changed: no reserved columns). The
+    // tail() of a placed parser writes into this parser's columns, from the row given to its startRow() (before its
+    // first feedTail: this parser's rows so far plus an upper bound of the data lines before the tail text,
+    // maxDataLines), so feedAfter joins without copying; a tail that would pass the capacity is not clean. finish()
+    // trims the columns to the rows written.
+    bool placeRows();
+    void startRow(std::size_t row) { row_ = first_row_ = row; }
+    std::size_t rows() const {
+        return output_ == Output::kRecords ? records_.size() : placed_ ? row_ : log_.t_s.size();
+    }
+    static std::size_t maxDataLines(std::string_view text);  // lines not empty and not starting with '#'
+
 private:
     enum class Step { kNext, kStop };
     Expected<Step> slowLine(std::string_view raw, bool terminated);
@@ -79,6 +92,11 @@ private:
     void emitRecord(const double* v);
     Expected<void> end();
     void reserve(std::size_t line_bytes);
+    template <class Put>
+    void emitWith(const double* v, ImuLogColumns& l, Put put);
+    void unplace();
+    template <class F>
+    void forEachColumn(ImuLogColumns& l, F&& f);
 
     std::string name_;
     Output output_;
@@ -105,6 +123,13 @@ private:
     std::vector<std::string> header_names_;
     std::vector<std::string_view> fields_;
     std::array<double, 21> v_{};
+    bool placed_ = false;           // rows written at row_ into *out_ (placeRows)
+    bool overflow_ = false;         // a placed tail met the capacity
+    ImuLogColumns* out_ = nullptr;  // the placed columns: log_, or the parser's that made this tail
+    std::size_t row_ = 0;           // next row written (placed)
+    std::size_t first_row_ = 0;     // a tail's first row
+    std::size_t cap_rows_ = 0;      // the placed columns' size
+    double first_t_ = 0.0;          // a placed tail's first time
 };
 
 }  // namespace riftlab::tracker::log
