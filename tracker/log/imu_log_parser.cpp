@@ -421,19 +421,19 @@ void ImuLogParser::emitWith(const double* v, ImuLogColumns& l, Put put) {
     prev_t_ = v[kT];
 }
 
-// f(column) for every column of `l` this header fills.
-template <class F>
-void ImuLogParser::forEachColumn(ImuLogColumns& l, F&& f) {
-    f(l.t_s);
-    f(l.gyro);
-    f(l.accel);
-    f(l.mag_valid);
-    if (col_field_[kMx] >= 0) f(l.mag);
-    if (col_field_[kTemp] >= 0) f(l.temperature_c);
-    if (col_field_[kHostT] >= 0) f(l.host_t_s);
-    if (col_field_[kQw] >= 0) f(l.gt_q);
-    if (col_field_[kPx] >= 0) f(l.gt_p);
-    if (col_field_[kMovement] >= 0) f(l.movement);
+// f(column, the same column of each of `more`...) for every column of `l` this header fills.
+template <class F, class... More>
+void ImuLogParser::forEachColumn(ImuLogColumns& l, F&& f, More&... more) {
+    f(l.t_s, more.t_s...);
+    f(l.gyro, more.gyro...);
+    f(l.accel, more.accel...);
+    f(l.mag_valid, more.mag_valid...);
+    if (col_field_[kMx] >= 0) f(l.mag, more.mag...);
+    if (col_field_[kTemp] >= 0) f(l.temperature_c, more.temperature_c...);
+    if (col_field_[kHostT] >= 0) f(l.host_t_s, more.host_t_s...);
+    if (col_field_[kQw] >= 0) f(l.gt_q, more.gt_q...);
+    if (col_field_[kPx] >= 0) f(l.gt_p, more.gt_p...);
+    if (col_field_[kMovement] >= 0) f(l.movement, more.movement...);
 }
 
 bool ImuLogParser::placeRows() {
@@ -779,19 +779,9 @@ Expected<void> ImuLogParser::feedAfter(ImuLogParser&& t, bool tail_clean, std::s
     if (records) {
         records_.insert(records_.end(), t.records_.begin(), t.records_.end());
     } else {
-        auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
-        ImuLogColumns& l = log_;
         const ImuLogColumns& m = t.log_;
-        append(l.t_s, m.t_s);
-        append(l.gyro, m.gyro);
-        append(l.accel, m.accel);
-        append(l.mag, m.mag);
-        append(l.mag_valid, m.mag_valid);
-        append(l.temperature_c, m.temperature_c);
-        append(l.host_t_s, m.host_t_s);
-        append(l.gt_q, m.gt_q);
-        append(l.gt_p, m.gt_p);
-        append(l.movement, m.movement);
+        forEachColumn(
+            log_, [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); }, m);
     }
     prev_t_ = t.prev_t_;
     return {};

@@ -95,8 +95,8 @@ private:
     template <class Put>
     void emitWith(const double* v, ImuLogColumns& l, Put put);
     void unplace();
-    template <class F>
-    void forEachColumn(ImuLogColumns& l, F&& f);
+    template <class F, class... More>
+    void forEachColumn(ImuLogColumns& l, F&& f, More&... more);
 
     std::string name_;
     Output output_;
