@@ -77,9 +77,8 @@ public:
     // Replay mode: a panel with its own log and evaluation (optional; nullptr hides it), drawn as its own window
     // "Replay" at the top between the settings panel and the plots; its toasts go to toasts().
     void setReplayPanel(ReplayPanel* panel);
-    // The in-headset HUD's toggle (checkbox "HUD in the headset"; the loop's key flips it too). Config key wanted:
-    // Whether the HUD is drawn in the headset; starts at app.hud_visible (the session sets it), H and the checkbox flip
-    // it.
+    // Whether the HUD is drawn in the headset (checkbox "HUD in the headset"): starts at app.hud_visible (the session
+    // sets it); H and the checkbox flip it.
     bool hudVisible() const { return hud_visible_; }
     void setHudVisible(bool visible) { hud_visible_ = visible; }
 

@@ -91,13 +91,10 @@ TEST_CASE("desktop thread: one drawing at a time, each drawing's cost recorded, 
     CHECK(thread.threaded());
     CHECK(thread.idle());
     constexpr int kFrames = 40;
-    int submitted = 0, skipped = 0;
+    int submitted = 0;
     for (int k = 0; k < kFrames; ++k) {
         // The loop's rule: hand a frame over only when the thread is free (the first one always).
-        if (!thread.idle() && k + 1 < kFrames) {
-            ++skipped;
-            continue;
-        }
+        if (!thread.idle() && k + 1 < kFrames) continue;
         thread.submit(ui.build(static_cast<float>(k % 40)), kW, kH, nullptr, k + 1 == kFrames);
         ++submitted;
     }
@@ -112,8 +109,6 @@ TEST_CASE("desktop thread: one drawing at a time, each drawing's cost recorded, 
     REQUIRE(last.width == kW);
     CHECK(channel(last, 49, 16) == 0);
     CHECK(channel(last, 20, 16) >= 19);
-    INFO("submitted " << submitted << ", skipped while busy " << skipped);
-    CHECK(submitted + skipped == kFrames);
 }
 
 TEST_CASE("desktop thread: stopped, its context is current nowhere and usable on this thread", "[desktop_thread]") {
