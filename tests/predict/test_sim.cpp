@@ -136,3 +136,62 @@ TEST_CASE("seated scenario: the head moves like the two-link model", "[sim]") {
     CHECK(max_dist > 0.1);   // the torso does lean
     CHECK(max_dist < 2.0 * (0.55 + std::hypot(0.15, 0.09)));
 }
+
+TEST_CASE("slow pan: steady 1-2 deg/s yaw pans of 10-20 s, still rests between, moving within 1 s", "[sim]") {
+    // Sampled every 10 ms over 300 s: the yaw rate is the world-up part of the head's angular velocity.
+    constexpr double dt = 0.01, seconds = 300.0;
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+        INFO("seed " << seed);
+        const HeadMotion m = *makeScenario("slow_pan", seconds, seed);
+        const HeadMotion again = *makeScenario("slow_pan", seconds, seed);
+        double first_move_s = -1.0, max_speed = 0.0;
+        int pans = 0, rests = 0, positive = 0, negative = 0;
+        double segment_start = 0.0, steady = 0.0, moving = 0.0;
+        bool was_moving = false;
+        for (int i = 0; i * dt < seconds; ++i) {
+            const double t = i * dt;
+            CHECK(angleBetween(m.worldFromHead(t), again.worldFromHead(t)) == 0.0);  // deterministic
+            const Eigen::Vector3d w_world =
+                rotationVectorFromQuat(m.worldFromHead(t + dt) * m.worldFromHead(t).conjugate()) / dt;
+            const double speed = w_world.norm() * kRadToDeg, yaw_rate = w_world.y() * kRadToDeg;
+            max_speed = std::max(max_speed, speed);
+            const bool is_moving = speed > 1e-6;
+            if (is_moving && first_move_s < 0) first_move_s = t;
+            if (is_moving) {
+                moving += dt;
+                if (std::abs(yaw_rate) >= 1.0 && std::abs(yaw_rate) <= 2.0 + 1e-9) steady += dt;
+                (yaw_rate > 0 ? positive : negative) += 1;
+            }
+            if (is_moving != was_moving && t > 0) {
+                const double length = t - segment_start;
+                if (was_moving) {
+                    ++pans;
+                    INFO("pan ending at " << t << " s, " << length << " s long");
+                    CHECK(length >= 10.0 - 2 * dt);
+                    CHECK(length <= 20.0 + 2 * dt);
+                } else if (segment_start > 0) {  // a rest between two pans: the head perfectly still
+                    ++rests;
+                    INFO("rest ending at " << t << " s, " << length << " s long");
+                    CHECK(length >= 2.0 - 2 * dt);
+                    CHECK(length <= 5.0 + 2 * dt);
+                    CHECK(angleBetween(m.worldFromHead(segment_start + dt), m.worldFromHead(t - dt)) < 1e-12);
+                }
+                segment_start = t;
+            }
+            was_moving = is_moving;
+        }
+        INFO("first movement " << first_move_s << " s, " << pans << " pans, " << rests << " rests, max speed "
+                               << max_speed << " deg/s, steady " << steady << " of " << moving << " s moving");
+        CHECK(first_move_s >= 0.0);
+        CHECK(first_move_s < 1.0);
+        CHECK(pans >= 10);  // 300 s of pans of at most 25 s with their rests
+        CHECK(rests >= pans - 1);
+        CHECK(max_speed < 2.2);        // yaw at most 2 deg/s, pitch and roll drifting below 0.3 deg/s
+        CHECK(steady > 0.9 * moving);  // the yaw rate within 1-2 deg/s but for the 0.5 s ramps of each pan
+        CHECK(positive > 0);           // both directions
+        CHECK(negative > 0);
+    }
+    // Another seed, other pans.
+    CHECK(angleBetween(makeScenario("slow_pan", 60.0, 1, 0.0)->worldFromHead(30.0),
+                       makeScenario("slow_pan", 60.0, 2, 0.0)->worldFromHead(30.0)) > 1e-3);
+}

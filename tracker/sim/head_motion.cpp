@@ -9,9 +9,9 @@
 
 namespace riftlab::tracker::sim {
 
-void MinJerkTrack::add(double t_s, double value) {
+void MinJerkTrack::add(double t_s, double value, double rate) {
     if (!keys_.empty() && t_s <= keys_.back().t) t_s = keys_.back().t + 1e-6;  // keep strictly increasing
-    keys_.push_back({t_s, value});
+    keys_.push_back({t_s, value, rate});
 }
 
 double MinJerkTrack::value(double t) const {
@@ -23,7 +23,14 @@ double MinJerkTrack::value(double t) const {
     const Key& a = *(it - 1);
     const double s = (t - a.t) / (b.t - a.t);
     const double s3 = s * s * s;
-    return a.v + (b.v - a.v) * s3 * (10.0 - 15.0 * s + 6.0 * s * s);
+    const double x = a.v + (b.v - a.v) * s3 * (10.0 - 15.0 * s + 6.0 * s * s);
+    if (a.rate == 0.0 && b.rate == 0.0) return x;  // minimum jerk (the same bits as before rates existed)
+    // Quintic Hermite with zero acceleration at both keys: the rate terms s - 6 s^3 + 8 s^4 - 3 s^5 (a's) and
+    // -4 s^3 + 7 s^4 - 3 s^5 (b's), scaled by the segment's length.
+    const double T = b.t - a.t;
+    const double ga = s - s3 * (6.0 - 8.0 * s + 3.0 * s * s);
+    const double gb = -s3 * (4.0 - 7.0 * s + 3.0 * s * s);
+    return x + T * (a.rate * ga + b.rate * gb);
 }
 
 namespace {
@@ -47,6 +54,17 @@ void restFor(MinJerkTrack& tr, double dwell_s) {
 }
 
 constexpr double kDeg = kDegToRad;
+
+// Appends a steady pan at `rate` (units/s, signed) lasting pan_s, its rate eased in and out over ramp_s at either
+// end (the smooth step; ramp_s <= pan_s / 2): it moves rate (pan_s - ramp_s).
+void panFor(MinJerkTrack& tr, double rate, double pan_s, double ramp_s) {
+    if (tr.empty()) tr.add(0.0, 0.0);
+    const double t0 = tr.lastTimeS(), x0 = tr.lastValue();
+    const double ramp_d = 0.5 * rate * ramp_s;
+    tr.add(t0 + ramp_s, x0 + ramp_d, rate);
+    tr.add(t0 + pan_s - ramp_s, x0 + ramp_d + rate * (pan_s - 2.0 * ramp_s), rate);
+    tr.add(t0 + pan_s, x0 + rate * (pan_s - ramp_s));
+}
 
 // Turns to random targets in [lo, hi] rad with a speed-limited duration: T = max(min_s, 1.875 |D| / peak_rate).
 void lookAround(MinJerkTrack& tr, Rng& rng, double duration, double lo, double hi, double peak_rate, double min_s,
@@ -164,6 +182,33 @@ HeadMotion walkingScenario(double duration, Rng& rng) {
     return m;
 }
 
+// Slow steady yaw pans (the case a gyro-only rest detector takes for rest): after 0.2-0.5 s still, pans of 1-2 deg/s
+// lasting 10-20 s (rate, length and direction drawn; back toward the centre beyond 30 deg), the rate eased in and
+// out over 0.5 s, each followed by 2-5 s perfectly still. Pitch and roll drift by at most 1.5 / 1 deg over each pan
+// (minimum jerk over the whole pan: below 0.3 deg/s) and hold still through the rests.
+HeadMotion slowPanScenario(double duration, Rng& rng) {
+    HeadMotion m;
+    constexpr double kRampS = 0.5;
+    const double start = rng.uniform(0.2, 0.5);
+    for (MinJerkTrack* t : {&m.head_yaw, &m.head_pitch, &m.head_roll}) restFor(*t, start);
+    while (m.head_yaw.lastTimeS() < duration) {
+        const double y = m.head_yaw.lastValue();
+        const double rate = rng.uniform(1.0, 2.0) * kDeg;
+        const double pan_s = rng.uniform(10.0, 20.0);
+        const bool toward_centre = std::abs(y) > 30 * kDeg || rng.uniform01() < 0.5;
+        const double sign = toward_centre ? (y > 0 ? -1.0 : 1.0) : (y > 0 ? 1.0 : -1.0);
+        const double t0 = m.head_yaw.lastTimeS();
+        panFor(m.head_yaw, sign * rate, pan_s, kRampS);
+        const double pitch = std::clamp(m.head_pitch.lastValue() + rng.uniform(-1.5, 1.5) * kDeg, -4 * kDeg, 4 * kDeg);
+        const double roll = std::clamp(m.head_roll.lastValue() + rng.uniform(-1.0, 1.0) * kDeg, -3 * kDeg, 3 * kDeg);
+        m.head_pitch.add(t0 + pan_s, pitch);  // the three tracks end together, at t0 (after the rest)
+        m.head_roll.add(t0 + pan_s, roll);
+        const double rest = rng.uniform(2.0, 5.0);
+        for (MinJerkTrack* t : {&m.head_yaw, &m.head_pitch, &m.head_roll}) restFor(*t, rest);
+    }
+    return m;
+}
+
 }  // namespace
 
 Eigen::Quaterniond HeadMotion::worldFromTorso(double t) const {
@@ -209,7 +254,8 @@ Eigen::Vector3d HeadMotion::linearAccelerationWorld(double t) const {
 }
 
 std::vector<std::string> scenarioNames() {
-    return {"rest", "look_around", "nod", "fast_back_and_forth", "slow_typical", "seated", "walking", "magnet_pass"};
+    return {"rest",    "look_around", "nod",     "fast_back_and_forth", "slow_typical", "seated",
+            "walking", "magnet_pass", "slow_pan"};
 }
 
 std::string scenarioDescription(const std::string& name) {
@@ -222,6 +268,7 @@ std::string scenarioDescription(const std::string& name) {
     if (name == "seated") return "seated user: torso leans and turns (two-link model, Fig. 10), head looks around";
     if (name == "walking") return "stand 2 s, walk 2.4 m in 3 s (2 cm bob, 1.5 cm sway), look around";
     if (name == "magnet_pass") return "look_around while a magnet passes the head (closest at 10 s, ~4 s disturbed)";
+    if (name == "slow_pan") return "slow steady yaw pans: 1-2 deg/s for 10-20 s, 2-5 s still between, small pitch/roll";
     return "";
 }
 
@@ -249,6 +296,7 @@ Expected<HeadMotion> makeScenario(const std::string& name, double duration_s, st
     if (name == "slow_typical") return made(slowTypicalScenario(d, rng));
     if (name == "seated") return made(seatedScenario(d, rng));
     if (name == "walking") return made(walkingScenario(d, rng));
+    if (name == "slow_pan") return made(slowPanScenario(d, rng));
     if (name == "magnet_pass") {
         HeadMotion m = lookAroundScenario(d, rng);
         m.magnet_time_s = std::min(10.0, 0.5 * duration_s);

@@ -1,7 +1,8 @@
 // Simulated head motion with ground truth (paper secs. 7-8): minimum-jerk turns, nodding, the paper's fast
-// back-and-forth experiment, slow typical motion, rests, a seated user whose torso leans and turns (the two-link
-// model of Fig. 10) and a few walking steps. Frames: world (+Y up, -Z forward at start), world_from_head,
-// world_from_torso. Units: s, rad, m. Deterministic: the motion depends on (scenario, seed, duration) only.
+// back-and-forth experiment, slow typical motion, slow steady yaw pans, rests, a seated user whose torso leans and
+// turns (the two-link model of Fig. 10) and a few walking steps. Frames: world (+Y up, -Z forward at start),
+// world_from_head, world_from_torso. Units: s, rad, m. Deterministic: the motion depends on (scenario, seed, duration)
+// only.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -17,16 +18,23 @@ namespace riftlab::tracker::sim {
 
 // A scalar moved between keyframes by minimum-jerk segments (zero velocity and acceleration at every keyframe):
 // x(s) = x0 + (x1 - x0) (10 s^3 - 15 s^4 + 6 s^5). Peak rate 1.875 D/T, peak acceleration 5.774 D/T^2.
+// A keyframe may carry a rate instead of zero (a steady pan): the segments next to it are then quintic Hermite
+// segments with zero acceleration at both keys (between two keys of the same rate r, D = r T, exactly linear; from
+// rest to rate r with D = r T / 2, the rate is the smooth step r (3 s^2 - 2 s^3)).
 class MinJerkTrack {
 public:
-    void add(double t_s, double value);  // keyframes in increasing time; a repeated value is a rest
+    // Keyframes in increasing time; a repeated value is a rest. rate: units/s at the key (default 0).
+    void add(double t_s, double value, double rate = 0.0);
     double value(double t_s) const;
     double lastTimeS() const { return keys_.empty() ? 0.0 : keys_.back().t; }
     double lastValue() const { return keys_.empty() ? 0.0 : keys_.back().v; }
+    double lastRate() const { return keys_.empty() ? 0.0 : keys_.back().rate; }
     bool empty() const { return keys_.empty(); }
 
 private:
-    struct Key { double t, v; };
+    struct Key {
+        double t, v, rate;
+    };
     std::vector<Key> keys_;
 };
 
@@ -73,7 +81,7 @@ private:
     double walkEnvelope(double t_s) const;
 };
 
-// Scenario names: rest, look_around, nod, fast_back_and_forth, slow_typical, seated, walking, magnet_pass.
+// Scenario names: rest, look_around, nod, fast_back_and_forth, slow_typical, seated, walking, magnet_pass, slow_pan.
 std::vector<std::string> scenarioNames();
 // One line describing the scenario, for `riftlab sim --list`.
 std::string scenarioDescription(const std::string& name);
