@@ -1,8 +1,11 @@
 #include "app/run_sim.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "app/atomic_file.hpp"
@@ -15,6 +18,52 @@
 
 namespace riftlab::app {
 
+Expected<SimGap> parseSimGap(std::string_view text) {
+    const std::string t(text);
+    auto bad = [&t](const std::string& why) {
+        return makeError(ErrorCode::kInvalidArgument,
+                         "'" + t + "': " + why + " (T:D, start and length in s, e.g. 20:2)");
+    };
+    const std::size_t colon = t.find(':');
+    if (colon == std::string::npos) return bad("no ':'");
+    SimGap g;
+    if (!CLI::detail::lexical_cast(t.substr(0, colon), g.start_s) || !std::isfinite(g.start_s)) {
+        return bad("the start is not a finite number");
+    }
+    if (!CLI::detail::lexical_cast(t.substr(colon + 1), g.length_s) || !std::isfinite(g.length_s)) {
+        return bad("the length is not a finite number");
+    }
+    if (g.start_s < 0.0) return bad("the start must be >= 0 s");
+    if (!(g.length_s > 0.0)) return bad("the length must be > 0 s");
+    return g;
+}
+
+Expected<std::vector<SimGap>> parseSimGaps(const std::vector<std::string>& texts, double seconds) {
+    std::vector<SimGap> gaps;
+    for (const std::string& text : texts) {
+        auto g = parseSimGap(text);
+        if (!g) return makeError(g.error().code, "--gap " + g.error().message);
+        if (!(g->start_s + g->length_s < seconds)) {
+            std::ostringstream why;
+            why << "--gap '" << text << "': the gap must end before the run does (--seconds " << seconds
+                << "), so that samples come back after it";
+            return makeError(ErrorCode::kInvalidArgument, why.str());
+        }
+        gaps.push_back(*g);
+    }
+    std::sort(gaps.begin(), gaps.end(), [](const SimGap& a, const SimGap& b) { return a.start_s < b.start_s; });
+    for (std::size_t i = 1; i < gaps.size(); ++i) {
+        const SimGap& a = gaps[i - 1];
+        if (gaps[i].start_s < a.start_s + a.length_s) {
+            std::ostringstream why;
+            why << "--gap " << a.start_s << ":" << a.length_s << " and --gap " << gaps[i].start_s << ":"
+                << gaps[i].length_s << " overlap";
+            return makeError(ErrorCode::kInvalidArgument, why.str());
+        }
+    }
+    return gaps;
+}
+
 int runSim(const SimOptions& o) {
     namespace sim = tracker::sim;
     if (o.list) {
@@ -23,6 +72,11 @@ int runSim(const SimOptions& o) {
     }
     if (o.out.empty()) {
         std::cerr << "riftlab sim: --out FILE.csv is required (or --list)\n";
+        return kExitUsage;
+    }
+    const Expected<std::vector<SimGap>> gaps = parseSimGaps(o.gaps, o.seconds);
+    if (!gaps) {
+        std::cerr << "riftlab sim: " << gaps.error().message << "\n";
         return kExitUsage;
     }
     std::optional<double> heading_rad;
@@ -44,10 +98,16 @@ int runSim(const SimOptions& o) {
     }
     const long n = static_cast<long>(std::llround(o.seconds / imu.periodS()));
     Progress progress("sim", n, {.unit = "samples"});
+    long left_out = 0;
     for (long i = 0; i < n; ++i) {
         if (i % 1000 == 0) progress.set(i);
         tracker::log::LogRecord rec;
-        rec.sample = imu.next();
+        rec.sample = imu.next();  // in a gap too: the sensors and the head go on
+        const double t = rec.sample.t_s;
+        if (std::any_of(gaps->begin(), gaps->end(), [t](const SimGap& g) { return g.covers(t); })) {
+            ++left_out;
+            continue;
+        }
         rec.gt_orientation = imu.truth().world_from_head * tracker::kHeadFromImu;  // world_from_imu
         rec.gt_position_m = imu.truth().position_world;
         if (auto r = writer.append(rec); !r) {
@@ -63,9 +123,10 @@ int runSim(const SimOptions& o) {
         std::cerr << "riftlab sim: " << r.error().message << "\n";
         return kExitFailure;
     }
-    std::cerr << "riftlab sim: wrote " << n << " samples (" << o.seconds << " s, scenario " << o.scenario << ", seed "
-              << o.seed << ", start heading " << -imu.motion().start_heading_rad * kRadToDeg << " deg) to " << o.out
-              << "\n";
+    std::cerr << "riftlab sim: wrote " << n - left_out << " samples (" << o.seconds << " s, scenario " << o.scenario
+              << ", seed " << o.seed << ", start heading " << -imu.motion().start_heading_rad * kRadToDeg << " deg";
+    if (left_out > 0) std::cerr << "; " << left_out << " left out in " << gaps->size() << " gap(s)";
+    std::cerr << ") to " << o.out << "\n";
     return kExitOk;
 }
 

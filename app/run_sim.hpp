@@ -5,8 +5,26 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
+
+#include "tracker/expected.hpp"
 
 namespace riftlab::app {
+
+// `--gap T:D`: no samples are written from T for D seconds (an unplug and replug: the sensors and the head go on,
+// the samples of [T, T + D) are missing from the log).
+struct SimGap {
+    double start_s = 0.0;   // s, T >= 0
+    double length_s = 0.0;  // s, D > 0
+    bool covers(double t_s) const { return t_s >= start_s && t_s < start_s + length_s; }
+};
+
+// One T:D (both finite, T >= 0, D > 0); kInvalidArgument quoting the text otherwise.
+Expected<SimGap> parseSimGap(std::string_view text);
+// Every --gap, sorted by start; kInvalidArgument for a bad one, one that does not end before the run does
+// (seconds) or two that overlap.
+Expected<std::vector<SimGap>> parseSimGaps(const std::vector<std::string>& texts, double seconds);
 
 struct SimOptions {
     std::string scenario = "look_around";
@@ -17,6 +35,7 @@ struct SimOptions {
     bool ideal = false;
     bool magnet = false;
     std::optional<double> start_heading_deg;
+    std::vector<std::string> gaps;  // --gap T:D, repeatable (parseSimGaps)
 };
 
 // Writes the log (or lists the scenarios), messages on stderr; returns the exit code.

@@ -933,3 +933,93 @@ TEST_CASE("bad inputs: SIGINT / SIGTERM keep the data (item 10) and calibrate in
     };
     report(runCases("signals", {demo_int, demo_term, render_int, record_term, calibrate}));
 }
+
+TEST_CASE("sim --gap: nothing in the gap, the truth goes on, every reader takes the log, bad gaps refused",
+          "[reliability][bad-inputs]") {
+    makeFixtures();
+    // The same run with and without a 2 s gap (an unplug and replug at 3 s).
+    const std::vector<std::string> sim = {"sim", "--scenario", "look_around", "--seconds", "8", "--seed", "3"};
+    auto with = [&sim](std::vector<std::string> more) {
+        std::vector<std::string> a = sim;
+        a.insert(a.end(), more.begin(), more.end());
+        return a;
+    };
+    const fs::path g = suiteRoot() / "gap_fixtures";
+    fs::create_directories(g);
+    RunResult r = run(with({"--gap", "3:2", "--out", "gap.csv"}), g);
+    INFO(r.output);
+    REQUIRE(r.rc == 0);
+    CHECK(r.output.find("6000 samples") != std::string::npos);
+    CHECK(r.output.find("2000 left out in 1 gap") != std::string::npos);
+    REQUIRE(run(with({"--out", "whole.csv"}), g).rc == 0);
+    auto gap = riftlab::tracker::log::readImuLog((g / "gap.csv").string());
+    auto whole = riftlab::tracker::log::readImuLog((g / "whole.csv").string());
+    REQUIRE(gap.ok());
+    REQUIRE(whole.ok());
+    REQUIRE(whole->records.size() == 8000);
+    REQUIRE(gap->records.size() == 6000);
+    // The gap's log is the whole run's without the samples of [3, 5) s, each kept sample the same to the bit: the
+    // sensors (bias drift, noise stream, magnetometer ticks), the head and the truth went on through the gap.
+    std::size_t k = 0, before = 0;
+    for (const auto& w : whole->records) {
+        if (w.sample.t_s >= 3.0 && w.sample.t_s < 5.0) continue;
+        REQUIRE(k < gap->records.size());
+        const auto& s = gap->records[k++];
+        INFO("t " << w.sample.t_s);
+        REQUIRE(s.sample.t_s == w.sample.t_s);
+        REQUIRE(s.sample.gyro_imu == w.sample.gyro_imu);
+        REQUIRE(s.sample.mag_imu == w.sample.mag_imu);
+        REQUIRE(s.gt_orientation->coeffs() == w.gt_orientation->coeffs());
+        if (s.sample.t_s < 3.0) before = k;
+    }
+    CHECK(k == gap->records.size());
+    REQUIRE(before > 0);
+    const auto& last_before = gap->records[before - 1];
+    const auto& first_after = gap->records[before];
+    CHECK(last_before.sample.t_s == Approx(2.999));
+    CHECK(first_after.sample.t_s == Approx(5.0));
+    // The head turned during the gap (so the truth after it is not the truth before it).
+    CHECK(last_before.gt_orientation->angularDistance(*first_after.gt_orientation) > 0.05);
+
+    const std::string log = (g / "gap.csv").string();
+    // The demo's 330 frames at 60 Hz reach 5.5 s, past the gap.
+    std::vector<Case> cases = {
+        {"demo --headless --replay a log with a 2 s gap",
+         {"demo", "--headless", "--replay", log, "--frames", "330", "--png-every", "0", "--quiet", "--out", "dm"},
+         0,
+         "frames="},
+        {"eval stability of a log with a 2 s gap", {"eval", "stability", log, "--json"}, 0, "windows_over_bound"},
+        {"eval orientation of a log with a 2 s gap", {"eval", "orientation", log, "--json"}, 0, "total_deg"},
+    };
+    const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
+        {{"--gap", "3"}, "no ':'"},
+        {{"--gap", "-1:2"}, "the start must be >= 0 s"},
+        {{"--gap", "3:0"}, "the length must be > 0 s"},
+        {{"--gap", "3:-1"}, "the length must be > 0 s"},
+        {{"--gap", "nan:1"}, "the start is not a finite number"},
+        {{"--gap", "3:inf"}, "the length is not a finite number"},
+        {{"--gap", "3:x"}, "the length is not a finite number"},
+        {{"--gap", "6:2"}, "the gap must end before the run does"},
+        {{"--gap", "9:1"}, "the gap must end before the run does"},
+        {{"--gap", "1:2", "--gap", "2.5:1"}, "overlap"},
+        {{"--gap", "4:1", "--gap", "1:3.5"}, "overlap"},
+    };
+    for (const auto& [opts, fragment] : bad) {
+        Case c;
+        c.args = with(opts);
+        c.args.insert(c.args.end(), {"--out", "s.csv"});
+        c.name = "sim";
+        for (const auto& o : opts) c.name += " " + o;
+        c.want_rc = 2;
+        c.want_text = fragment;
+        c.check = exists("s.csv", false);
+        cases.push_back(c);
+    }
+    // Gaps that touch, or start at 0, are fine.
+    Case touching{"sim --gap 0:1 --gap 1:1 --gap 2:0.5",
+                  with({"--gap", "0:1", "--gap", "1:1", "--gap", "2:0.5", "--out", "s.csv"}), 0,
+                  "2499 left out in 3 gap(s)"};  // the first sample is at 1 ms
+    touching.check = exists("s.csv", true);
+    cases.push_back(touching);
+    report(runCases("gaps", cases));
+}
