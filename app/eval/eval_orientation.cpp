@@ -13,6 +13,7 @@
 #include "app/progress.hpp"
 #include "tracker/eval/orientation_eval.hpp"
 #include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_cut.hpp"
 
 namespace riftlab::app {
 
@@ -100,8 +101,14 @@ int runEvalOrientation(const EvalOrientationOptions& o) {
                       {.quiet = o.quiet || o.files.size() < 2, .unit = "files"});
     // Read, filtered and scored on every core, taken in order (the first error is that of the first bad file).
     const auto scores = readLogs<FileScore>(
-        o.files,
-        [&params](tracker::log::ImuLogColumns log, const std::string& path) { return scoreLog(log, path, params); });
+        o.files, [&params, &o](tracker::log::ImuLogColumns log, const std::string& path) -> Expected<FileScore> {
+            if (o.start_before_movement_s) {
+                if (auto cut = tracker::log::startBeforeFirstMovement(log, *o.start_before_movement_s); !cut) {
+                    return makeError(cut.error().code, path + ": --start-before-movement: " + cut.error().message);
+                }
+            }
+            return scoreLog(log, path, params);
+        });
     for (std::size_t i = 0; i < o.files.size(); ++i) {
         auto score = scores->next();
         if (!score) {
@@ -125,13 +132,18 @@ int runEvalOrientation(const EvalOrientationOptions& o) {
         j["mean"] = toJson(mean);
         j["mag"] = c == eval::Correction::kTiltYaw ? "on" : "off";
         j["correction"] = c == eval::Correction::kNone ? "none" : c == eval::Correction::kTilt ? "tilt" : "tilt+yaw";
+        if (o.start_before_movement_s) j["start_before_movement_s"] = *o.start_before_movement_s;
         std::cout << j.dump(2) << "\n";
         return kExitOk;
     }
-    std::printf("orientation RMSE over movement samples, deg (correction %s)\n", c == eval::Correction::kNone ? "none"
-                                                                                 : c == eval::Correction::kTilt
-                                                                                     ? "tilt"
-                                                                                     : "tilt+yaw");
+    std::printf("orientation RMSE over movement samples, deg (correction %s", c == eval::Correction::kNone ? "none"
+                                                                              : c == eval::Correction::kTilt
+                                                                                  ? "tilt"
+                                                                                  : "tilt+yaw");
+    if (o.start_before_movement_s) {
+        std::printf("; logs cut to start %g s before the first movement, time re-zeroed", *o.start_before_movement_s);
+    }
+    std::printf(")\n");
     std::printf("%-44s %9s %11s %15s %17s %9s\n", "file", "total", "heading", "inclination", "total_aligned",
                 "samples");
     for (std::size_t i = 0; i < per_file.size(); ++i) printRow(names[i], per_file[i]);

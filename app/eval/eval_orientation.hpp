@@ -2,6 +2,7 @@
 // (tracker/eval/orientation_eval.hpp); app/cmd_eval_orientation.cpp declares the options.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@ struct EvalOrientationOptions {
     bool quiet = false;
     std::string config_path;        // filter parameters from a config file (default: built-in defaults)
     std::vector<std::string> sets;  // KEY=VALUE on top
+    // s: each log cut to start this long before its first movement sample, time re-zeroed
+    // (tracker/log/log_cut.hpp); none: whole logs
+    std::optional<double> start_before_movement_s;
 };
 
 // Prints the table (or JSON) on stdout, errors on stderr; returns the exit code.

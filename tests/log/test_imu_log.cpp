@@ -1,4 +1,5 @@
 // riftlab_log: reader and streaming writer of the riftlab CSV / BROAD formats, including every error kind.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,7 @@
 
 #include "tests/log/gzip_for_tests.hpp"
 #include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_cut.hpp"
 
 using namespace riftlab;
 using namespace riftlab::tracker;
@@ -268,4 +270,69 @@ TEST_CASE("garbage never crashes the reader", "[log]") {
     }
     INFO("inputs that parsed: " << ok);
     SUCCEED("no crash on 300 mutated inputs");
+}
+
+TEST_CASE("a log cut to start before its first movement: the right first sample, time re-zeroed", "[log]") {
+    // BROAD text at 100 Hz from t = 10 s: still (movement 0) for 2 s, then moving; gyro_x numbers the sample.
+    std::string text = "t_s,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z,mag_x,mag_y,mag_z,gt_qw,gt_qx,gt_qy,gt_qz,movement\n";
+    for (int i = 0; i < 400; ++i) {
+        char line[160];
+        std::snprintf(line, sizeof line, "%.2f,%d,0,0,0,0,9.8,20,0,-40,1,0,0,0,%d\n", 10.0 + 0.01 * i, i,
+                      i >= 200 ? 1 : 0);
+        text += line;
+    }
+    auto read = [&text] {
+        auto r = readImuLogColumnsFromMemory(text, "cut.csv");
+        REQUIRE(r.ok());
+        return std::move(*r);
+    };
+    ImuLogColumns log = read();
+    const auto first = startBeforeFirstMovement(log, 0.5);  // first movement at 12.00 s: keep from 11.50 s
+    REQUIRE(first.ok());
+    CHECK(*first == 150);
+    REQUIRE(log.size() == 250);
+    CHECK(log.gyro.front().x() == 150.0);
+    CHECK(log.t_s.front() == 0.0);
+    CHECK(log.t_s[50] == Approx(0.5).margin(1e-9));  // the first movement sample, 0.5 s after the start
+    CHECK(log.movementAt(49) == false);
+    CHECK(log.movementAt(50) == true);
+    CHECK(log.t_s.back() == Approx(2.49).margin(1e-9));
+    CHECK(log.gt_q.size() == 250);
+    CHECK(log.mag.size() == 250);
+    CHECK(log.mag_valid.size() == 250);
+    CHECK(log.record(0).sample.t_s == 0.0);
+    // The cut starts at the last sample at or before t_m - lead (at least the lead is kept).
+    for (const auto& [lead, want] : {std::pair{0.505, 149}, std::pair{0.495, 150}, std::pair{0.01, 199}}) {
+        ImuLogColumns l = read();
+        INFO("lead " << lead);
+        CHECK(*startBeforeFirstMovement(l, lead) == static_cast<std::size_t>(want));
+        CHECK(l.gyro.front().x() == want);
+        CHECK(l.t_s.front() == 0.0);
+    }
+    // A lead of 0 starts at the first movement sample; one longer than the rest keeps it all.
+    ImuLogColumns at_move = read();
+    CHECK(*startBeforeFirstMovement(at_move, 0.0) == 200);
+    CHECK(at_move.gyro.front().x() == 200.0);
+    ImuLogColumns whole = read();
+    CHECK(*startBeforeFirstMovement(whole, 5.0) == 0);
+    CHECK(whole.size() == 400);
+    CHECK(whole.t_s.front() == 0.0);
+    CHECK(whole.t_s[1] == Approx(0.01).margin(1e-9));
+    // No movement column, no movement sample, a bad lead: errors, the log unchanged.
+    auto no_column =
+        readImuLogColumnsFromMemory("t_s,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z\n5,0,0,0,0,0,9.8\n", "n.csv");
+    REQUIRE(no_column.ok());
+    const auto e = startBeforeFirstMovement(*no_column, 0.5);
+    REQUIRE_FALSE(e.ok());
+    CHECK(e.error().code == ErrorCode::kInvalidArgument);
+    CHECK_THAT(e.error().message, Catch::Contains("no movement column"));
+    CHECK(no_column->t_s.front() == 5.0);
+    ImuLogColumns still = read();
+    std::fill(still.movement.begin(), still.movement.end(), std::uint8_t{0});
+    CHECK_THAT(startBeforeFirstMovement(still, 0.5).error().message, Catch::Contains("no movement sample"));
+    CHECK(still.size() == 400);
+    ImuLogColumns bad = read();
+    CHECK_FALSE(startBeforeFirstMovement(bad, -1.0).ok());
+    CHECK_FALSE(startBeforeFirstMovement(bad, std::nan("")).ok());
+    CHECK(bad.size() == 400);
 }

@@ -1023,3 +1023,57 @@ TEST_CASE("sim --gap: nothing in the gap, the truth goes on, every reader takes 
     cases.push_back(touching);
     report(runCases("gaps", cases));
 }
+
+TEST_CASE("eval orientation --start-before-movement: a cut log is scored, no movement column is an error",
+          "[reliability][bad-inputs]") {
+    makeFixtures();
+    // good.csv without its movement column (the last one).
+    const auto no_movement = [] {
+        auto [head, data] = splitLog(goodLog());
+        const std::size_t at = head.rfind(",movement");
+        REQUIRE(at != std::string::npos);
+        head.erase(at, std::string(",movement").size());
+        for (std::string& l : data) l.erase(l.rfind(','));
+        return head + joinLines(data);
+    };
+    const auto never_moving = [] {
+        auto [head, data] = splitLog(goodLog());
+        for (std::string& l : data) l.back() = '0';
+        return head + joinLines(data);
+    };
+    std::vector<Case> cases = {
+        {"--start-before-movement 0.5",
+         {"eval", "orientation", "{F}/good.csv", "--start-before-movement", "0.5"},
+         0,
+         "logs cut to start 0.5 s before the first movement, time re-zeroed"},
+        {"--start-before-movement 0.5 --json",
+         {"eval", "orientation", "{F}/good.csv", "--start-before-movement", "0.5", "--json"},
+         0,
+         "\"start_before_movement_s\": 0.5"},
+        {"no movement column",
+         {"eval", "orientation", "{F}/good.csv", "nm.csv", "--start-before-movement", "0.5"},
+         1,
+         "nm.csv: --start-before-movement: no movement column",
+         writes("nm.csv", no_movement)},
+        {"no movement sample",
+         {"eval", "orientation", "still.csv", "--start-before-movement", "0"},
+         1,
+         "still.csv: --start-before-movement: no movement sample",
+         writes("still.csv", never_moving)},
+        {"--start-before-movement -1",
+         {"eval", "orientation", "{F}/good.csv", "--start-before-movement", "-1"},
+         2,
+         "--start-before-movement"},
+        {"--start-before-movement nan",
+         {"eval", "orientation", "{F}/good.csv", "--start-before-movement", "nan"},
+         2,
+         "--start-before-movement"},
+    };
+    // Without the option the log without a movement column is scored as before (all samples are movement).
+    cases.push_back({"no movement column, no option",
+                     {"eval", "orientation", "nm.csv"},
+                     0,
+                     "total",
+                     writes("nm.csv", no_movement)});
+    report(runCases("start_before_movement", cases));
+}
