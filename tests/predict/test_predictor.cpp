@@ -136,10 +136,13 @@ double reversalAngle(double t) {
 
 TEST_CASE("the adaptive predictor does not overshoot a head reversal", "[predict]") {
     // Through the reversal the true angle peaks at 5 t0 + 5 T / pi. Before the head starts to slow down no causal
-    // predictor can know it will, so even constant velocity passes that turning point (by up to about 0.14 rad at
-    // 60 ms). The alpha and jerk terms may add to that overshoot no more than the head limits allow
-    // (max gain * max_accel h^2 / 2), and in fact must add almost nothing; and over the reversal the worst error of
-    // (4) must be below that of no prediction and of constant velocity.
+    // predictor can know it will, so even constant velocity passes that turning point: at u = pi (t - t0) / T it
+    // predicts 5 cos(u) h while the head turns only 5 T / pi (1 - sin u) more, an overshoot that is largest at
+    // tan u = T / (pi h): 5 (sqrt(h^2 + (T / pi)^2) - T / pi) = 0.180 rad (10.3 deg) at 60 ms. The adaptive
+    // predictor's alpha and jerk terms see the slowing down, so it may pass the turning point by no more than that
+    // (it does by 0.151 rad; without its alpha and jerk terms by 0.182, with the alpha term's sign flipped by 0.331),
+    // nor by more than the constant-velocity predictor run beside it; and over the reversal the worst error of (4)
+    // must be below that of no prediction and of constant velocity.
     const Eigen::Vector3d axis = Eigen::Vector3d(0.2, 1.0, 0.1).normalized();
     Predictor adaptive(paramsFor(PredictorKind::kAdaptive));
     Predictor velocity(paramsFor(PredictorKind::kConstantVelocity));
@@ -163,8 +166,10 @@ TEST_CASE("the adaptive predictor does not overshoot a head reversal", "[predict
     INFO("worst error over the reversal at 60 ms: adaptive "
          << worst_adaptive << " constant velocity " << worst_velocity << " none " << worst_none
          << " rad; overshoot adaptive " << over_adaptive << " velocity " << over_velocity << " rad");
-    const AdaptivePredictorParams ap;
-    CHECK(over_adaptive - over_velocity <= ap.feedback_max_gain * 0.5 * ap.max_accel_rad_s2 * h * h);
+    constexpr double T = 0.1;  // the reversal's length (reversalAngle)
+    const double constant_velocity_overshoot = 5.0 * (std::sqrt(h * h + (T / kPi) * (T / kPi)) - T / kPi);
+    CHECK(over_velocity == Approx(constant_velocity_overshoot).margin(0.005));  // the test measures what it says
+    CHECK(over_adaptive <= constant_velocity_overshoot);
     CHECK(over_adaptive - over_velocity < 0.01);  // 0.6 deg
     CHECK(worst_adaptive < worst_none);
     CHECK(worst_adaptive < worst_velocity);
