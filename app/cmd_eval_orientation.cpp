@@ -28,8 +28,8 @@ void addEvalOrientationCommand(CLI::App& eval, CommandContext& ctx) {
     sub->add_option("--config", opts->config_path, "Filter parameters from this config file (default: built-in)");
     sub->add_option("--set", opts->sets, "KEY=VALUE filter parameter on top (repeatable), e.g. fusion.mag_tau_s=20");
     sub->add_option("--start-before-movement", opts->start_before_movement_s,
-                    "S: cut each log to start S s before its first movement sample (the movement column), time "
-                    "re-zeroed: accuracy without the initial rest")
+                    "Cut each log to start this many s before its first movement sample (the movement column), "
+                    "time re-zeroed: accuracy without the initial rest")
         ->check(finiteNonNegative());
     sub->callback([opts, &ctx] {
         if (ctx.parse_only) return;

@@ -22,14 +22,15 @@ void addSimCommand(CLI::App& app, CommandContext& ctx) {
                     "Direction the user faces at the start, deg east of magnetic north (default: drawn from the seed)")
         ->check(finiteNumber(-360.0, 360.0, false, "-360 to 360 deg"));
     sub->add_option("--gap", o->gaps,
-                    "T:D, no samples from T s for D s (an unplug and replug; the head and the truth go on); "
-                    "repeatable, inside the run, not overlapping")
+                    "No samples from T s for D s (an unplug and replug: the head and the truth go on); repeatable, "
+                    "inside the run, not overlapping")
         ->check(CLI::Validator(
             [](std::string& text) -> std::string {
                 const auto gap = parseSimGap(text);
                 return gap ? std::string() : gap.error().message;
             },
-            "T:D"));
+            ""))
+        ->type_name("T:D");
     sub->callback([o, &ctx] {
         if (ctx.parse_only) return;
         ctx.exit_code = runSim(*o);
