@@ -65,6 +65,8 @@ public:
         return stb_easy_font_width(copy.data()) * scale;
     }
     Expected<void> writePng(const std::string& path) const { return writePngFile(path, w_, h_, px_.data()); }
+    int width() const { return w_; }
+    const std::vector<std::uint8_t>& pixels() const { return px_; }
 
 private:
     int w_, h_;
@@ -93,7 +95,10 @@ std::array<std::uint8_t, 3> seriesColour(int i) {
     return k[static_cast<std::size_t>(i) % 5];
 }
 
-Expected<void> writeLinePlot(const std::string& path, const std::vector<Series>& series, const PlotOptions& o) {
+namespace {
+
+// The plot drawn on a canvas of the options' size; `path` only names the plot in errors.
+Expected<Canvas> drawLinePlot(const std::string& path, const std::vector<Series>& series, const PlotOptions& o) {
     if (o.width_px < 200 || o.height_px < 150 || o.width_px > 8000 || o.height_px > 8000) {
         return makeError(ErrorCode::kInvalidArgument, "plot size must be 200x150 to 8000x8000 px");
     }
@@ -183,7 +188,32 @@ Expected<void> writeLinePlot(const std::string& path, const std::vector<Series>&
         c.rect(lx, y + 6, lx + 30, y + 10, series[k].rgb);
         c.text(lx + 38, y, series[k].label, black, 2);
     }
-    return c.writePng(path);
+    return c;
+}
+
+}  // namespace
+
+Expected<void> writeLinePlot(const std::string& path, const std::vector<Series>& series, const PlotOptions& o) {
+    auto c = drawLinePlot(path, series, o);
+    if (!c) return c.error();
+    return c->writePng(path);
+}
+
+Expected<void> writeStackedLinePlots(const std::string& path, const std::vector<Panel>& panels) {
+    if (panels.empty()) return makeError(ErrorCode::kInvalidArgument, "nothing to plot: " + path);
+    std::vector<std::uint8_t> rgb;
+    int width = 0, height = 0;
+    for (const Panel& p : panels) {
+        auto c = drawLinePlot(path, p.series, p.options);
+        if (!c) return c.error();
+        if (width != 0 && c->width() != width) {
+            return makeError(ErrorCode::kInvalidArgument, path + ": stacked plots must have the same width");
+        }
+        width = c->width();
+        height += p.options.height_px;
+        rgb.insert(rgb.end(), c->pixels().begin(), c->pixels().end());
+    }
+    return writePngFile(path, width, height, rgb.data());
 }
 
 Expected<void> writePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb) {

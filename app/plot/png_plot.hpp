@@ -35,6 +35,14 @@ std::array<std::uint8_t, 3> seriesColour(int i);
 // Draws the series and writes a PNG. kInvalidArgument for no data or a bad size, kIo when the file cannot be written.
 Expected<void> writeLinePlot(const std::string& path, const std::vector<Series>& series, const PlotOptions& options);
 
+// Several plots, each with its own series and options (the same width_px), stacked top to bottom in one PNG
+// (through AtomicFile, as writeLinePlot). Errors as writeLinePlot's.
+struct Panel {
+    std::vector<Series> series;
+    PlotOptions options;
+};
+Expected<void> writeStackedLinePlots(const std::string& path, const std::vector<Panel>& panels);
+
 // An 8-bit RGB image (rows top first) as PNG through AtomicFile (app/atomic_file.hpp): the target is replaced only
 // by a complete file; kIo naming the path and the reason (e.g. no space left) otherwise.
 Expected<void> writePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb);
