@@ -1,5 +1,6 @@
-// `riftlab eval stability`: what the wearer sees of the drift corrections, per input and pooled
-// (tracker/eval/stability_eval.hpp); app/cmd_eval_stability.cpp declares the options.
+// `riftlab eval stability`: what the wearer sees, judged against the ground truth (the display error and the
+// apparent world motion against the bound of the true head speed), and the limiter's self-check, per input and
+// pooled (tracker/eval/stability_eval.hpp); app/cmd_eval_stability.cpp declares the options.
 #pragma once
 
 #include <optional>
@@ -14,11 +15,14 @@ struct EvalStabilityOptions {
     std::vector<std::string> sets;
     double seconds = 60.0;
     std::optional<double> start_heading_deg;
-    double window_ms = 100.0;
+    bool ideal = false;                     // simulated inputs: ideal sensors
+    double window_ms = 100.0;               // the limiter self-check's window
+    std::optional<double> world_window_ms;  // apparent world motion; unset: 1000 for ENU (optical) truth, else 100
     double skip_start_s = 0.5;
     bool json = false;
     bool quiet = false;
     std::string out;
+    bool csv = false;  // with out: also the display per sample (stability_NAME.csv)
 };
 
 // Prints the table (or JSON) on stdout and writes the plots, errors on stderr; returns the exit code.

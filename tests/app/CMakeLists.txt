@@ -22,22 +22,69 @@ add_test(NAME riftlab_missing_data_dir_is_a_clear_error
         printf '%s\n' "$err" | grep -q 'tried RIFTLAB_DATA_DIR=/nonexistent/riftlab-data (no such folder)']=]
         $<TARGET_FILE:riftlab> ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(riftlab_version_names_revision_and_data_dir PROPERTIES LABELS "unit" TIMEOUT 60)
-# Issue 17: `riftlab eval stability` over simulated heads facing away from north (and a magnet pass): JSON with
-# the documented keys and no 100 ms window over the bound; a bad input is an error.
-add_test(NAME riftlab_eval_stability_sim_within_bound
-    COMMAND sh -c [=[out="$("$0" eval stability sim:look_around:2 sim:magnet_pass:3 sim:rest:1 --seconds 20 --json)" &&
-        printf '%s\n' "$out" && for k in max_correction_deg_s p99_correction_deg_s windows_over_bound max_correction_at_s;
-        do printf '%s\n' "$out" | grep -q "\"$k\"" || exit 1; done &&
-        test "$(printf '%s\n' "$out" | grep -c '"windows_over_bound": 0')" = 4 &&
-        ! "$0" eval stability sim:moonwalk 2>/dev/null]=] $<TARGET_FILE:riftlab>)
-set_tests_properties(riftlab_eval_stability_sim_within_bound PROPERTIES LABELS "unit" TIMEOUT 120)
+# Issue 26: `riftlab eval stability` judges the displayed orientation against the truth; the tests assert
+# properties, not the filter's accuracy. Each script runs under sh -c with vals KEY defined: the KEY's values in the
+# JSON in $out, one a line (the files' in order, then the pooled one).
+function(riftlab_add_stability_test name labels timeout script)
+    set(vals [=[vals() { printf '%s\n' "$out" | sed -n "s/^ *\"$1\": \([-0-9.e+]*\|null\),\{0,1\}$/\1/p"; }]=])
+    add_test(NAME ${name} COMMAND sh -c "${vals}\n${script}" ${ARGN})
+    set_tests_properties(${name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout})
+endfunction()
+# Every key per input and pooled (the limiter's under limiter_, and the limiter holds its own bound); --out writes
+# one PNG per input; a bad input is an error.
+riftlab_add_stability_test(riftlab_eval_stability_sim_keys unit 120
+    [=[out="$("$0" eval stability sim:look_around:2 sim:magnet_pass:3 sim:rest:1 --seconds 20 --json --out "$1/stab")" &&
+        printf '%s\n' "$out" &&
+        for k in samples truth_samples display_mean_err_deg display_p99_err_deg display_max_err_deg \
+            display_mean_err_after_30s_deg time_to_within_1deg_s world_window_ms world_motion_max_deg_s \
+            world_motion_max_at_s world_motion_bound_at_max_deg_s world_motion_p99_deg_s world_motion_windows \
+            world_motion_windows_over_bound world_motion_windows_over_bound_margin world_motion_windows_skipped \
+            limiter_max_correction_deg_s limiter_p99_correction_deg_s limiter_windows_over_bound \
+            limiter_max_correction_at_s limiter_windows limiter_total_correction_deg limiter_pending_error_end_deg; do
+            test "$(vals $k | wc -l)" = 4 || { echo "key $k: not 4 values"; exit 1; }; done &&
+        test "$(vals align_heading_deg | wc -l)" = 3 && test "$(vals align_at_s | wc -l)" = 4 &&
+        test "$(vals max_file_mean_err_after_30s_deg | wc -l)" = 1 &&
+        vals world_window_ms | awk '$1 != 100 { exit 1 }' &&
+        test "$(vals display_mean_err_after_30s_deg | sort -u)" = null &&
+        vals truth_samples | awk '$1 < 19000 { exit 1 }' &&
+        vals limiter_windows_over_bound | awk '$1 != 0 { exit 1 }' &&
+        test "$(od -An -c -N4 "$1/stab/stability_sim_look_around_2.png" | tr -d ' ')" = '211PNG' &&
+        test -s "$1/stab/stability_sim_rest_1.png" &&
+        ! "$0" eval stability sim:moonwalk 2>/dev/null &&
+        ! "$0" eval stability sim:rest --csv 2>/dev/null]=] $<TARGET_FILE:riftlab> ${CMAKE_CURRENT_BINARY_DIR})
+# Ideal sensors: the display within tenths of a degree of the truth (a frame mix-up gives tens), from sim: inputs and from a `riftlab sim
+# --ideal` log (the log's gt_* columns read as world_from_imu); facing away from north.
+riftlab_add_stability_test(riftlab_eval_stability_ideal_sensors_exact unit 120
+    [=["$0" sim --scenario look_around --seconds 20 --seed 3 --start-heading-deg 150 --ideal \
+            --out "$1/stab_ideal.csv" &&
+        out="$("$0" eval stability "$1/stab_ideal.csv" sim:look_around:1 sim:fast_back_and_forth:2 --ideal \
+            --seconds 20 --start-heading-deg 120 --json)" && printf '%s\n' "$out" &&
+        test "$(vals display_mean_err_deg | wc -l)" = 4 &&
+        vals display_mean_err_deg | awk '!($1 < 0.3) { exit 1 }' &&
+        vals display_p99_err_deg | awk '!($1 < 1.5) { exit 1 }' &&
+        vals world_motion_windows_over_bound_margin | awk '$1 != 0 { exit 1 }']=]
+    $<TARGET_FILE:riftlab> ${CMAKE_CURRENT_BINARY_DIR})
+# The bound loosened 10-60x (--set display.*): corrections the wearer can see, so apparent world motion over the
+# bound of the true speed plus 0.5 deg/s, which the limiter's self-check (its own loosened bound) does not see.
+riftlab_add_stability_test(riftlab_eval_stability_detects_loosened_bound unit 120
+    [=[out="$("$0" eval stability sim:look_around:1 sim:magnet_pass:3 --seconds 20 --json --set display.correction_max_deg_s=30 \
+            --set display.correction_still_deg_s=10 --set display.correction_speed_fraction=0.5)" &&
+        printf '%s\n' "$out" &&
+        vals world_motion_windows_over_bound_margin | tail -n 1 | awk '!($1 > 0) { exit 1 }' &&
+        vals limiter_windows_over_bound | tail -n 1 | awk '$1 != 0 { exit 1 }']=] $<TARGET_FILE:riftlab>)
 if(RIFTLAB_HAVE_BROAD)
+    # BROAD's optical truth (ENU) in the tracker's world: 1 s world windows chosen for it, every file scored, and
+    # errors of degrees, not the tens a frame mix-up gives (a sanity bound, not the filter's accuracy).
     file(GLOB riftlab_broad_logs ${RIFTLAB_BROAD_DIR}/*.csv.gz)
-    add_test(NAME riftlab_eval_stability_broad_within_bound
-        COMMAND sh -c [=[out="$("$@" --json)" && printf '%s\n' "$out" &&
-            test "$(printf '%s\n' "$out" | grep -c '"windows_over_bound": 0')" = 15]=] sh
-            $<TARGET_FILE:riftlab> eval stability ${riftlab_broad_logs})
-    set_tests_properties(riftlab_eval_stability_broad_within_bound PROPERTIES LABELS "broad" TIMEOUT 300)
+    list(LENGTH riftlab_broad_logs riftlab_broad_count)
+    math(EXPR riftlab_broad_values "${riftlab_broad_count} + 1")
+    riftlab_add_stability_test(riftlab_eval_stability_broad_truth broad 300
+        [=[n="$1"; shift; out="$("$@" --json)" && printf '%s\n' "$out" &&
+            test "$(vals world_window_ms | wc -l)" = "$n" && vals world_window_ms | awk '$1 != 1000 { exit 1 }' &&
+            vals truth_samples | awk '!($1 > 10000) { exit 1 }' &&
+            vals display_mean_err_deg | tail -n 1 | awk '!($1 < 20) { exit 1 }' &&
+            vals limiter_windows_over_bound | awk '$1 != 0 { exit 1 }']=] sh ${riftlab_broad_values}
+        $<TARGET_FILE:riftlab> eval stability ${riftlab_broad_logs})
 endif()
 
 set_tests_properties(riftlab_missing_data_dir_is_a_clear_error PROPERTIES LABELS "gl" TIMEOUT 60)
