@@ -93,6 +93,18 @@ if(NOT RIFTLAB_GL_TESTS)
     message(STATUS "riftlab: RIFTLAB_GL_TESTS is OFF: the demo and UI screenshot tests are left out")
     return()
 endif()
+# eval stability measures what the wearer sees (issue 26): its display orientation per sample (--csv) is the one
+# `riftlab demo --headless --replay` writes to frames.csv (pose_t_s, q_w..q_z), at every frame's sample time.
+add_test(NAME riftlab_eval_stability_display_is_the_demos
+    COMMAND sh -c [=[d="$1/stab_demo" && rm -rf "$d" && mkdir -p "$d/config" &&
+        "$0" sim --scenario look_around --seconds 8 --seed 5 --start-heading-deg 120 --out "$d/look.csv" &&
+        env -u DISPLAY -u WAYLAND_DISPLAY XDG_CONFIG_HOME="$d/config" "$0" demo --headless --replay "$d/look.csv" \
+            --frames 420 --png-every 0 --out "$d/demo" >/dev/null &&
+        "$0" eval stability "$d/look.csv" --out "$d/eval" --csv --quiet >/dev/null &&
+        awk -F, -v frames=420 -f "$2/scripts/display-vs-demo.awk" \
+            "$d/eval/stability_look.csv" "$d/demo/frames.csv"]=]
+        $<TARGET_FILE:riftlab> ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(riftlab_eval_stability_display_is_the_demos PROPERTIES LABELS "gl" TIMEOUT 120)
 find_program(RIFTLAB_XVFB_RUN xvfb-run)
 find_program(RIFTLAB_IMPORT import)
 set(app_gl_sources test_demo_headless.cpp test_ui_golden.cpp test_hud_golden.cpp screenshot_checks.cpp
