@@ -285,6 +285,7 @@ TEST_CASE("bad inputs: numeric options refuse NaN, infinity and overflow with ex
         {"eval", "prediction", "{F}/good.csv", "--no-files", "--rest-speed"},
         {"eval", "prediction", "{F}/good.csv", "--no-files", "--plot-window-s"},
         {"eval", "prediction", "{F}/good.csv", "--no-files", "--horizon-ms"},
+        {"eval", "stability", "sim:rest:1", "--seconds", "2", "--world-window-ms"},
         {"render", "--headless", "--out", "x.png", "--ipd"},
         {"render", "--headless", "--out", "x.png", "--render-scale"},
     };
