@@ -52,6 +52,14 @@ std::string sectionOf(const std::string& key) { return key.substr(0, key.find('.
 std::string nameOf(const std::string& key) { return key.substr(key.find('.') + 1); }
 
 // JSON value -> ParamValue of the descriptor's type, or an error message.
+bool isRetiredKey(const std::string& key) {
+    static const char* const kRetired[] = {"fusion.rest_bias_tau_s"};  // replaced by the bias Kalman filter (issue 26)
+    for (const char* k : kRetired) {
+        if (key == k) return true;
+    }
+    return false;
+}
+
 Expected<ParamValue> fromJson(const ParamDescriptor& d, const json& j) {
     auto wrongType = [&] {
         return makeError(
@@ -188,6 +196,9 @@ Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view ori
         for (auto f = it.value().begin(); f != it.value().end(); ++f) {
             const std::string key = section + "." + f.key();
             const ParamDescriptor* d = findParam(key);
+            // Keys of parameters riftlab no longer has, which configs saved by older versions still hold: read and
+            // dropped (docs/app.md, "Retired keys").
+            if (!d && isRetiredKey(key)) continue;
             if (!d) {
                 problems.push_back("unknown key '" + key + "'" + suggestion(key));
                 continue;

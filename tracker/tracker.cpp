@@ -44,7 +44,7 @@ void Tracker::addSample(const ImuSample& s) {
     fusion_.update(s);
     if (fusion_.diagnostics().samples == before) return;  // rejected by the filter
     const FusionDiagnostics& fd = fusion_.diagnostics();
-    display_.update(fd.dt_s, fusion_.angularVelocityImu(), fusion_.worldFromImu(), fd.yaw_north_rad);
+    display_.update(fd.dt_s, fusion_.angularVelocityImu(), fusion_.worldFromImu(), fd.yaw_north_rad, fd.reacquiring);
     const Eigen::Quaterniond world_from_head = display_.worldFromImu() * kHeadFromImu.conjugate();
     const Eigen::Vector3d omega_head = kHeadFromImu * fusion_.angularVelocityImu();
     const double t = fusion_.timeS();

@@ -121,9 +121,10 @@ TEST_CASE("the displayed pose is levelled before it is shown", "[display]") {
     CHECK(std::acos(std::clamp(up_shown.dot(up_true), -1.0, 1.0)) < 0.01 * kDegToRad);
 }
 
-TEST_CASE("the bias stays at zero through a yaw correction", "[display][fusion]") {
+TEST_CASE("finding north is not read as bias", "[display][fusion]") {
     // Ideal sensors, the head facing 120 deg from north and moving (never at rest): north is found with a large yaw
-    // correction, which must not be read as gyro bias.
+    // correction, which must not be read as gyro bias (the bias in motion reads the residual's slope, never its
+    // size).
     SimImu sim;
     sim.world_from_imu = [](double t) { return yawPitch(2.1 + 0.3 * std::sin(0.9 * t), 0.25 * std::sin(1.3 * t)); };
     Fusion f;
@@ -137,5 +138,5 @@ TEST_CASE("the bias stays at zero through a yaw correction", "[display][fusion]"
     INFO("largest yaw correction " << largest_yaw_step / kDegToRad << " deg, largest bias " << worst_bias / kDegToRad
                                    << " deg/s");
     CHECK(largest_yaw_step > 30.0 * kDegToRad);  // the correction did happen
-    CHECK(worst_bias < 0.001 * kDegToRad);
+    CHECK(worst_bias < 0.02 * kDegToRad);
 }

@@ -132,11 +132,12 @@ TEST_CASE("with the default averaging an injected tilt error is removed within a
     CHECK(after20 < 0.1 * kDegToRad);
 }
 
-TEST_CASE("yaw drift from a gyro bias is bounded by a calibrated magnetometer", "[fusion]") {
+TEST_CASE("a gyro bias about up is learned in motion from the magnetometer and the heading lag vanishes", "[fusion]") {
     SimImu sim;
-    // Moving all the time (no rest), mostly about the vertical: the Y bias is invisible to tilt correction, and the
-    // bias is never learned from the corrections, so the magnetometer holds the heading at a steady lag of about
-    // bias * mag_tau_s (0.5 deg/s * 30 s = 15 deg) while the gyro alone drifts without bound.
+    // Moving all the time (no rest), mostly about the vertical: the Y bias is invisible to tilt correction. The
+    // heading residual's slope gives it (the bias in motion); without that estimate the magnetometer would hold the
+    // heading at a steady lag of about bias * mag_tau_s (0.5 deg/s * 30 s = 15 deg), and the gyro alone drifts
+    // without bound.
     sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
     const double bias = 0.5 * kDegToRad;
     sim.gyro_bias_imu = Eigen::Vector3d(0.0, bias, 0.0);
@@ -156,10 +157,27 @@ TEST_CASE("yaw drift from a gyro bias is bounded by a calibrated magnetometer", 
         }
     }
     const Eigen::Quaterniond truth = sim.world_from_imu(static_cast<double>(n) * sim.period_s);
-    INFO("steady heading lag " << worst_late / kDegToRad << " deg");
-    CHECK(worst_late < 1.1 * bias * on.mag_tau_s);
+    INFO("worst heading error in the second half " << worst_late / kDegToRad << " deg, bias "
+                                                     << f_on.state().gyro_bias_imu.transpose() / kDegToRad << " deg/s");
+    CHECK(worst_late < 0.1 * bias * on.mag_tau_s);
     CHECK(angleBetween(f_off.worldFromImu(), truth) > 2.0 * bias * on.mag_tau_s);
-    CHECK(f_on.state().gyro_bias_imu.norm() == 0.0);  // never at rest: nothing learned
+    CHECK((f_on.state().gyro_bias_imu - sim.gyro_bias_imu).norm() < 0.05 * kDegToRad);
+    CHECK(!f_on.diagnostics().at_rest);
+    // Without the estimate in motion the lag is the old bias * mag_tau_s.
+    FusionParams rest_only;
+    rest_only.motion_bias_enabled = false;
+    Fusion f_rest(rest_only);
+    double worst_rest_only = 0.0;
+    for (long i = 0; i <= n; ++i) {
+        const ImuSample s = sim.sample(i);
+        f_rest.update(s);
+        if (i > n / 2) {
+            worst_rest_only =
+                std::max(worst_rest_only, angleBetween(f_rest.worldFromImu(), sim.world_from_imu(i * sim.period_s)));
+        }
+    }
+    CHECK(worst_rest_only > 0.5 * bias * on.mag_tau_s);
+    CHECK(f_rest.state().gyro_bias_imu.norm() == 0.0);
     CHECK(f_on.diagnostics().mag_used > n / 20);  // yaw steps run at 100 Hz (correction_interval_s)
     CHECK(f_on.diagnostics().mag_fields_accepted == 1);
 }
@@ -284,6 +302,62 @@ TEST_CASE("after a long disturbance the heading is found again quickly", "[fusio
     CHECK(after_slow > 2.0 * after);  // alpha_2 alone is much slower
 }
 
+TEST_CASE("a field that flickers across the disturbance tests now and then is still used", "[fusion]") {
+    // 50 ms of a strong disturbance once a second (a cable, a phone): each flicker used to restart the 1.5 s
+    // hysteresis, so the field was never used again. With the timers leaking instead, it is used between flickers.
+    SimImu sim;
+    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
+    sim.gyro_bias_imu = Eigen::Vector3d(0.0, 0.3, 0.0) * kDegToRad;
+    Fusion f;
+    long used_late = 0, steps_late = 0;
+    double worst = 0.0;
+    for (long i = 0; i <= 90000; ++i) {
+        ImuSample s = sim.sample(i);
+        const bool flicker = s.t_s > 20.0 && std::fmod(s.t_s, 1.0) < 0.05;
+        if (flicker) s.mag_imu *= 1.8;
+        const long used = f.diagnostics().mag_used;
+        f.update(s);
+        if (s.t_s > 40.0) {
+            steps_late += i % 10 == 0;
+            used_late += f.diagnostics().mag_used - used;
+            worst = std::max(worst, headingErrorRad(f, sim.world_from_imu(s.t_s)));
+        }
+    }
+    INFO("mag used " << used_late << " of about " << steps_late << " yaw steps after 40 s; worst heading error "
+                     << worst / kDegToRad << " deg");
+    CHECK(used_late > steps_late / 2);
+    CHECK(worst < 1.0 * kDegToRad);
+}
+
+TEST_CASE("the on-line hard-iron fit applies again after a magnet pass", "[fusion]") {
+    // The simulated DK1 (board field about 30 % of the earth's, uncalibrated) with a magnet carried past at 10 s: the
+    // pass is kept out of the fit's window, so the fit still passes its residual test afterwards.
+    int applied_late = 0;
+    for (const std::uint64_t seed : {1, 2, 3}) {
+        auto motion = sim::makeScenario("magnet_pass", 120.0, seed);
+        REQUIRE(motion.ok());
+        sim::SimulatedImu imu(*motion, sim::ImuModelParams{}, seed);
+        Fusion f;
+        double err_late = 0.0;
+        long n_late = 0;
+        for (long i = 1; i <= 120000; ++i) {
+            f.update(imu.next());
+            if (i > 90000) {
+                err_late += angleBetween(f.worldFromImu(), imu.truth().world_from_head * kHeadFromImu);
+                ++n_late;
+            }
+        }
+        const bool usable = f.diagnostics().mag_online_usable;
+        INFO("seed " << seed << ": fit usable at the end " << usable << ", residual "
+                     << f.diagnostics().mag_online_residual_rel << ", mean error after 90 s "
+                     << err_late / n_late / kDegToRad << " deg");
+        CHECK(f.state().mag_online_applied);
+        CHECK(err_late / n_late < 5.0 * kDegToRad);
+        applied_late += usable;
+    }
+    CHECK(applied_late >= 2);
+}
+
 TEST_CASE("the start-up heading is the mean of the first mag readings, not the first one", "[fusion]") {
     // Noisy magnetometer (2 deg of heading noise per reading): 1 s after the first field is accepted, the
     // heading is within a fraction of the per-reading noise, over several noise seeds.
@@ -314,9 +388,21 @@ TEST_CASE("the heading starts from the magnetometer; without it, it is arbitrary
     const Eigen::Quaterniond truth = riftlab::test::yawPitch(2.0, 0.1);
     sim.world_from_imu = [&](double) { return truth; };
     Fusion f;
-    for (long i = 0; i <= 8000; ++i) f.update(sim.sample(i));  // the first field is accepted after 5 s
+    for (long i = 0; i <= 8000; ++i) f.update(sim.sample(i));
     CHECK_THAT(f.worldFromImu(), IsNearRotation(truth, 0.5 * kDegToRad));
     CHECK(f.diagnostics().mag_fields_accepted == 1);
+    // Without the magnetometer the heading is the first sample's (the minimal rotation that levels it, here far
+    // from the true 2 rad) and stays there: level, and not turning.
+    FusionParams off;
+    off.mag_enabled = false;
+    Fusion g(off);
+    g.update(sim.sample(0));
+    const Eigen::Quaterniond first = g.worldFromImu();
+    for (long i = 1; i <= 8000; ++i) g.update(sim.sample(i));
+    CHECK(tiltErrorRad(g, truth) < 0.05 * kDegToRad);
+    CHECK(std::abs(riftlab::test::yawOf(g.worldFromImu() * truth.conjugate())) > 60.0 * kDegToRad);
+    CHECK(angleBetween(g.worldFromImu(), first) < 0.05 * kDegToRad);
+    CHECK(g.diagnostics().mag_used == 0);
 }
 
 TEST_CASE("mag logic is scale-invariant: uT and gauss give the same estimate", "[fusion]") {
@@ -383,7 +469,7 @@ TEST_CASE("bad samples are counted and skipped, never integrated", "[fusion]") {
     CHECK(isFinite(g.worldFromImu()));
 }
 
-TEST_CASE("a long time gap is integrated as max_dt_s and counted", "[fusion]") {
+TEST_CASE("a time gap is a reconnect: nothing integrated over it, counted", "[fusion]") {
     Fusion f(gyroOnly());
     ImuSample s;
     s.gyro_imu = Eigen::Vector3d(0, 1.0, 0);
@@ -391,7 +477,76 @@ TEST_CASE("a long time gap is integrated as max_dt_s and counted", "[fusion]") {
     s.t_s = 10.0;
     f.update(s);
     CHECK(f.diagnostics().time_gaps == 1);
-    CHECK(angleBetween(f.worldFromImu(), Eigen::Quaterniond::Identity()) == Approx(f.params().max_dt_s * 1.0));
+    CHECK(f.diagnostics().reconnects == 1);
+    CHECK(f.diagnostics().reacquiring);
+    CHECK(f.diagnostics().dt_s == 0.0);
+    CHECK(angleBetween(f.worldFromImu(), Eigen::Quaterniond::Identity()) < 1e-12);
+}
+
+TEST_CASE("after a 2 s gap while the head turns the orientation is found again from gravity and the field", "[fusion]") {
+    SimImu sim;
+    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.5 * std::sin(0.6 * t), 0.3 * std::sin(0.9 * t)); };
+    Fusion f;
+    double err_after = 0.0;
+    for (long i = 0; i <= 40000; ++i) {
+        const ImuSample s = sim.sample(i);
+        if (s.t_s >= 20.0 && s.t_s < 22.0) continue;  // unplugged
+        f.update(s);
+        if (s.t_s >= 25.0) err_after = std::max(err_after, angleBetween(f.worldFromImu(), sim.world_from_imu(s.t_s)));
+    }
+    INFO("worst error from 3 s after the gap " << err_after / kDegToRad << " deg");
+    CHECK(f.diagnostics().reconnects == 1);
+    CHECK(err_after < 1.0 * kDegToRad);
+}
+
+TEST_CASE("a slow pan is not taken for rest and not learned as bias", "[fusion]") {
+    // Ideal sensors: still for 3 s, a 1.5 deg/s yaw pan for 10 s (15 deg), still again. The gyro is steady through
+    // the pan, so only the field's direction tells the pan from a bias.
+    SimImu sim;
+    const auto yaw = [](double t) { return t < 3.0 ? 0.0 : (std::min(t, 13.0) - 3.0) * 1.5 * kDegToRad; };
+    sim.world_from_imu = [&](double t) { return riftlab::test::yawPitch(0.4 + yaw(t), 0.1); };
+    for (const bool mag : {true, false}) {
+        FusionParams p;
+        p.mag_enabled = mag;
+        Fusion f(p);
+        f.update(sim.sample(0));
+        const Eigen::Quaterniond start = f.worldFromImu();
+        double worst_bias = 0.0;
+        bool rest_in_pan = false;
+        for (long i = 1; i <= 20000; ++i) {
+            const ImuSample s = sim.sample(i);
+            f.update(s);
+            worst_bias = std::max(worst_bias, f.state().gyro_bias_imu.norm());
+            if (s.t_s > 4.0 && s.t_s < 13.0 && f.diagnostics().at_rest) rest_in_pan = true;
+        }
+        // The turn the estimate shows between start and end, against the true 15 deg.
+        const double turned = riftlab::test::yawOf(f.worldFromImu() * start.conjugate());
+        INFO("mag " << mag << ": turned " << turned / kDegToRad << " deg, largest bias " << worst_bias / kDegToRad);
+        if (mag) {
+            CHECK(!rest_in_pan);
+            CHECK(worst_bias < 0.05 * kDegToRad);
+            CHECK(std::abs(turned - 15.0 * kDegToRad) < 0.5 * kDegToRad);
+        }
+    }
+}
+
+TEST_CASE("a sudden heading error is corrected without moving the bias", "[fusion]") {
+    SimImu sim;
+    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
+    Fusion f;
+    for (long i = 0; i <= 60000; ++i) f.update(sim.sample(i));
+    const Eigen::Vector3d bias_before = f.state().gyro_bias_imu;
+    FusionState st = f.state();
+    st.world_from_imu = quatFromAxisAngle(kUpWorld, 20.0 * kDegToRad) * st.world_from_imu;  // a 20 deg heading error
+    f.setState(st);
+    double worst_shift = 0.0;
+    for (long i = 60001; i <= 120000; ++i) {
+        f.update(sim.sample(i));
+        worst_shift = std::max(worst_shift, (f.state().gyro_bias_imu - bias_before).norm());
+    }
+    INFO("largest bias change " << worst_shift / kDegToRad << " deg/s");
+    CHECK(worst_shift < 0.02 * kDegToRad);
+    CHECK(headingErrorRad(f, sim.world_from_imu(120.0)) < 2.0 * kDegToRad);  // 60 s = 2 mag_tau_s: e^-2 of 20 deg
 }
 
 TEST_CASE("eq. (4) gyro calibration is applied before integration", "[fusion]") {

@@ -40,17 +40,27 @@ OnlineHardIronEstimate solveOnlineHardIron(const OnlineHardIronState& st, const 
     e.spread = eig.eigenvalues()(1);  // ascending: the middle one (two axes of rotation)
     const Eigen::Matrix3d c_r = c + p.ridge * s * Eigen::Matrix3d::Identity();
     const Eigen::Vector3d b = c_r.ldlt().solve(rhs + p.ridge * s * prior);
-    const Eigen::Vector3d field = (st.sum_ry - m * b) / s;
-    // Weighted residual sum of |y - R^T m - b|^2, from the sums.
-    const double fit = field.dot(st.sum_ry) + b.dot(st.sum_y);
-    const double model = s * field.squaredNorm() + 2.0 * field.dot(m * b) + s * b.squaredNorm();
-    const double residual = std::max(0.0, st.sum_yy - 2.0 * fit + model);
+    // Weighted residual sum of |y - R^T m - b|^2 with m its best value for b, from the sums.
+    const auto residualFor = [&](const Eigen::Vector3d& off, Eigen::Vector3d& field) {
+        field = (st.sum_ry - m * off) / s;
+        const double fit = field.dot(st.sum_ry) + off.dot(st.sum_y);
+        const double model = s * field.squaredNorm() + 2.0 * field.dot(m * off) + s * off.squaredNorm();
+        return std::max(0.0, st.sum_yy - 2.0 * fit + model);
+    };
+    Eigen::Vector3d field;
+    const double residual = residualFor(b, field);
+    Eigen::Vector3d prior_field;
+    const double prior_residual = residualFor(prior, prior_field);
     const double field_norm = field.norm();
     if (!b.allFinite() || !(field_norm > 0.0)) return e;
     e.hard_iron_imu = b;
     e.field_world = field;
     e.residual_rel = std::sqrt(residual / s) / field_norm;
-    e.usable = st.time_s >= p.min_time_s && e.spread >= p.min_spread && e.residual_rel <= p.max_residual_rel;
+    e.prior_residual_rel = std::sqrt(prior_residual / s) / field_norm;
+    const bool spread_ok = e.spread >= p.min_spread ||
+                           (e.spread >= p.min_spread_misfit && e.prior_residual_rel > p.max_residual_rel &&
+                            e.prior_residual_rel > 2.0 * e.residual_rel);
+    e.usable = st.time_s >= p.min_time_s && spread_ok && e.residual_rel <= p.max_residual_rel;
     return e;
 }
 

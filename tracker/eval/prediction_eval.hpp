@@ -80,7 +80,8 @@ OrientationTrack runFilterOver(const std::string& name, std::size_t count, Sampl
         const long before = f.diagnostics().samples;
         f.update(sample(i));
         if (f.diagnostics().samples == before) continue;
-        shown.update(f.diagnostics().dt_s, f.angularVelocityImu(), f.worldFromImu(), f.diagnostics().yaw_north_rad);
+        shown.update(f.diagnostics().dt_s, f.angularVelocityImu(), f.worldFromImu(), f.diagnostics().yaw_north_rad,
+                     f.diagnostics().reacquiring);
         OrientationSample o;
         o.t_s = f.timeS();
         o.world_from_head = shown.worldFromImu() * kHeadFromImu.conjugate();

@@ -17,6 +17,9 @@ void DisplayOrientation::reset() {
     last_correction_rad_ = 0.0;
     last_bound_rad_s_ = 0.0;
     initialized_ = false;
+    last_target_ = Eigen::Quaterniond::Identity();
+    reacquire_offset_ = Eigen::Quaterniond::Identity();
+    reacquiring_ = false;
 }
 
 double DisplayOrientation::boundRadS(const DisplayParams& p, double speed_rad_s) {
@@ -31,13 +34,23 @@ Eigen::Quaterniond DisplayOrientation::targetWorldFromImu(const Eigen::Quaternio
 }
 
 void DisplayOrientation::update(double dt, const Eigen::Vector3d& omega_imu, const Eigen::Quaterniond& filter_q,
-                                double yaw_north_rad) {
+                                double yaw_north_rad, bool reacquiring) {
     last_correction_rad_ = 0.0;
     last_bound_rad_s_ = boundRadS(params_, omega_imu.norm());
     // Finding north turns the filter's world about up; the display's heading origin takes the turn instead.
     if (std::isfinite(yaw_north_rad))
         heading_offset_rad_ = std::remainder(heading_offset_rad_ - yaw_north_rad, 2.0 * kPi);
     const Eigen::Quaterniond target = targetWorldFromImu(filter_q);
+    const Eigen::Quaterniond previous_target = last_target_;
+    last_target_ = target;
+    if (initialized_ && reacquiring) {
+        if (!reacquiring_) reacquire_offset_ = (world_from_imu_ * previous_target.conjugate()).normalized();
+        reacquiring_ = true;
+        world_from_imu_ = (reacquire_offset_ * target).normalized();
+        pending_error_rad_ = rotationAngle(reacquire_offset_);
+        return;
+    }
+    reacquiring_ = false;
     if (!initialized_ || run_time_s_ < params_.settle_s) {
         // Before the first frames: the filter's levelled start-up, followed exactly.
         if (initialized_) run_time_s_ += dt;

@@ -35,8 +35,11 @@ public:
     // One filter step: dt_s the interval the filter integrated, omega_imu its bias-corrected rate (rad/s),
     // world_from_imu its estimate after this step's corrections, yaw_north_rad the part of this step's yaw correction
     // that found north (moved into the heading origin, never shown).
+    // reacquiring: the filter takes its orientation again after a gap in the samples (FusionDiagnostics::reacquiring):
+    // the head turned unseen, so the display follows the filter's new estimate keeping the offset it had to it before
+    // the gap (what the wearer saw stays put); the offset is corrected through the bound as usual afterwards.
     void update(double dt_s, const Eigen::Vector3d& omega_imu, const Eigen::Quaterniond& world_from_imu,
-                double yaw_north_rad);
+                double yaw_north_rad, bool reacquiring = false);
 
     // The display orientation (display world from imu).
     const Eigen::Quaterniond& worldFromImu() const { return world_from_imu_; }
@@ -63,6 +66,9 @@ private:
     double last_correction_rad_ = 0.0;
     double last_bound_rad_s_ = 0.0;
     bool initialized_ = false;
+    Eigen::Quaterniond last_target_ = Eigen::Quaterniond::Identity();
+    Eigen::Quaterniond reacquire_offset_ = Eigen::Quaterniond::Identity();  // display from target during a gap's
+    bool reacquiring_ = false;                                              // re-acquisition
 };
 
 }  // namespace riftlab::tracker

@@ -118,6 +118,16 @@ void applyTilt(FusionState& st, const Eigen::Quaterniond& corr, double twx, doub
     turnAccelStates(st, turn);
 }
 
+// A tilt correction turns the field's horizontal direction too (by about the angle times tan(dip) about the horizontal
+// axis normal to north): the yaw residual counts that turn with the yaw corrections.
+void tiltHeadingShift(FusionState& st, const Eigen::Quaterniond& corr) {
+    const Eigen::Vector3d& f = st.yaw_field_world;
+    if (f.x() == 0.0 && f.z() == 0.0) return;
+    const Eigen::Vector3d g = corr * f;
+    st.yaw_corr_sum_rad -= std::remainder(headingOf(g) - headingOf(f), 2.0 * kPi);
+    st.yaw_field_world = g;
+}
+
 void rotateWorldTilt(FusionState& st, const Eigen::Quaterniond& corr) {
     // corr = (w, x, 0, z): the terms of Eigen's toRotationMatrix() that are not exact zeros.
     const double tx = 2.0 * corr.x();
@@ -165,7 +175,6 @@ void Fusion::updateCoefficients(double dt) {
         c.a2 = (1.0 - kSqrt2 * w + w * w) / d;
     }
     c.k_rest_lp = lowpassGain(dt, p.rest_filter_tau_s);
-    c.k_rest_bias = lowpassGain(dt, p.rest_bias_tau_s);
     c.k_mag_current = lowpassGain(dt, p.mag_current_tau_s);
     c.k_mag_ref = lowpassGain(dt, p.mag_ref_tau_s);
     c.k_mag = p.mag_tau_s > 0.0 ? std::min(1.0, dt / p.mag_tau_s) : 1.0;
@@ -175,6 +184,9 @@ void Fusion::updateCoefficients(double dt) {
     c.rest_accel_threshold_sq =
         p.rest_accel_threshold_m_s2 > 0.0 ? p.rest_accel_threshold_m_s2 * p.rest_accel_threshold_m_s2 : 0.0;
     c.accel_spike_check = p.accel_reject_spike_m_s2 < std::numeric_limits<double>::infinity();
+    const double sm = std::sin(std::clamp(p.rest_mag_threshold_rad, 0.0, 0.5 * kPi));
+    c.rest_mag_sin_sq = p.rest_mag_threshold_rad > 0.0 ? sm * sm : 0.0;
+    c.rest_bias_change_sq = p.rest_bias_change_rad_s > 0.0 ? p.rest_bias_change_rad_s * p.rest_bias_change_rad_s : 0.0;
 }
 
 void Fusion::initialize(const ImuSample& s) {
@@ -217,10 +229,22 @@ void Fusion::update(const ImuSample& s) {
         return;
     }
     double dt = s.t_s - state_.t_s;
+    diag_.tilt_correction_rad = 0.0;
+    diag_.yaw_correction_rad = 0.0;
+    diag_.yaw_north_rad = 0.0;
     if (dt > params_.max_dt_s) {
-        dt = params_.max_dt_s;
         ++diag_.time_gaps;
+        reconnect(s);
+        // The heading from this sample's reading at once (its first 1/n step takes it whole), so that the
+        // re-acquisition starts from the full orientation.
+        if (params_.mag_enabled && s.mag_valid && s.mag_imu.allFinite() && state_.mag_norm_lp > 0.0) {
+            magStep(s, std::max(params_.correction_interval_s, 1e-3));
+        }
+        diag_.reference_count = static_cast<int>(state_.mag_references.size());
+        return;
     }
+    diag_.reacquiring = state_.reacquire_left_s > 0.0;
+    if (diag_.reacquiring) state_.reacquire_left_s -= dt;
     state_.t_s = s.t_s;
     state_.run_time_s += dt;
     diag_.dt_s = dt;
@@ -244,10 +268,7 @@ void Fusion::update(const ImuSample& s) {
     q = q * stepRotation(omega_imu_ * dt);
     q.coeffs() *= unit;
 
-    diag_.tilt_correction_rad = 0.0;
-    diag_.yaw_correction_rad = 0.0;
-    diag_.yaw_north_rad = 0.0;
-    if (params_.rest_bias_enabled) restStep(gyro_cal, s.accel_imu, dt);
+    restStep(gyro_cal, s, dt);
     if (params_.tilt_enabled) tiltStep(s.accel_imu, dt);
     if (params_.mag_enabled) {
         // Valid and every axis within the limit (false for NaN too): finite and plausible in one range test per
@@ -277,6 +298,174 @@ void Fusion::update(const ImuSample& s) {
         }
     }
     diag_.reference_count = static_cast<int>(state_.mag_references.size());
+    if (params_.rest_bias_enabled || params_.motion_bias_enabled) {
+        state_.bias_corr_dt_s += dt;
+        if (state_.bias_corr_dt_s >= params_.correction_interval_s) biasStep(state_.bias_corr_dt_s);
+    }
+}
+
+void Fusion::reconnect(const ImuSample& s) {
+    // The head may have turned any amount while no samples came: the tilt is taken again from this accelerometer
+    // reading (the nearest rotation of the estimate that levels it, so the heading stays where it was) and averaged
+    // afresh; the heading is re-found from the magnetometer from its first reading once north is known.
+    FusionState& st = state_;
+    st.t_s = s.t_s;
+    diag_.dt_s = 0.0;
+    ++diag_.reconnects;
+    const double n = s.accel_imu.norm();
+    if (n > 0.0 && params_.tilt_enabled) {
+        const Eigen::Vector3d a_world = st.world_from_imu * (s.accel_imu / n);
+        const Eigen::Vector3d axis = a_world.cross(kUpWorld);
+        const double sn = axis.norm();
+        if (sn > 1e-12) {
+            rotateWorld(quatFromAxisAngle(axis / sn, std::atan2(sn, a_world.dot(kUpWorld))));
+        }
+    }
+    st.acc_lp_ready = false;
+    st.acc_init_sum.setZero();
+    st.acc_init_time_s = 0.0;
+    st.acc_lp_s0.setZero();
+    st.acc_lp_s1.setZero();
+    st.acc_lp_world = st.world_from_imu * s.accel_imu;
+    st.tilt_pending_dt_s = 0.0;
+    st.rest_lp_ready = false;
+    st.rest_mag_ready = false;
+    st.rest_time_s = 0.0;
+    st.bias_lp_ready = false;
+    st.bias_corr_dt_s = 0.0;
+    st.tilt_corr_world.setZero();
+    resetYawResidual();
+    st.mag_pending_dt_s = 0.0;
+    st.mag_skipped_dt_s = 0.0;
+    if (st.mag_north_defined) st.mag_init_k = 1.0;  // the first reading sets the heading, then the 1/n mean
+    st.reacquire_left_s = params_.gap_reacquire_s;
+    diag_.reacquiring = true;
+    omega_imu_ = gyro_cal_.apply(s.gyro_imu, s.temperature_c) - st.gyro_bias_imu;
+}
+
+void Fusion::biasStep(double dt) {
+    FusionState& st = state_;
+    const FusionParams& p = params_;
+    st.bias_corr_dt_s = 0.0;
+    const Eigen::Vector3d tilt_rate = st.tilt_corr_world / dt;  // rad/s, world frame
+    st.tilt_corr_world.setZero();
+    const bool yaw_valid = st.yaw_slope_ready;
+    st.yaw_slope_ready = false;
+
+    // Variances in (rad/s)^2. The covariance grows by (0.1 deg/s)^2 per forgetting time (VQF's biasV), and each
+    // kind of measurement has the noise W = p^2 / V + p that makes its steady covariance p = sigma^2.
+    const double ref_sd = 0.1 * kDegToRad;
+    const double v = p.bias_forgetting_time_s > 0.0 ? ref_sd * ref_sd * dt / p.bias_forgetting_time_s : 0.0;
+    const double p0 = p.bias_sigma_init_rad_s * p.bias_sigma_init_rad_s;
+    const auto noise = [v](double sigma) {
+        const double pp = sigma * sigma;
+        return v > 0.0 ? pp * pp / v + pp : pp;
+    };
+    if (!st.bias_ready) {
+        st.bias_p = p0 * Eigen::Matrix3d::Identity();
+        st.bias_ready = true;
+    }
+    for (int i = 0; i < 3; ++i) {
+        if (st.bias_p(i, i) < p0) st.bias_p(i, i) += v;
+    }
+
+    // Low-passes of R and R b: the tilt loop's (the accel average's Butterworth) and the yaw loop's (1st order).
+    const Eigen::Matrix3d r = st.world_from_imu.toRotationMatrix();
+    const Eigen::Vector3d rb = r * st.gyro_bias_imu;
+    double b0 = 1.0, a1 = 0.0, a2 = 0.0;  // the accel average's Butterworth (updateCoefficients) for this interval
+    if (p.accel_lowpass_tau_s > 0.0) {
+        const double fc = kSqrt2 / (2.0 * kPi * p.accel_lowpass_tau_s);
+        const double wc = std::tan(kPi * std::min(fc * dt, 0.49));
+        const double d = wc * wc + kSqrt2 * wc + 1.0;
+        b0 = wc * wc / d;
+        a1 = 2.0 * (wc * wc - 1.0) / d;
+        a2 = (1.0 - kSqrt2 * wc + wc * wc) / d;
+    }
+    if (!st.bias_lp_ready) {  // started in the steady state at the current value
+        st.bias_r_lp[0] = r;
+        st.bias_r_lp[1] = (1.0 - b0) * r;
+        st.bias_r_lp[2] = (b0 - a2) * r;
+        st.bias_rb_lp[0] = rb;
+        st.bias_rb_lp[1] = (1.0 - b0) * rb;
+        st.bias_rb_lp[2] = (b0 - a2) * rb;
+        st.bias_lp_ready = true;
+        return;  // the residuals of this interval belong to the low-passes' start
+    }
+    // Direct form II transposed ([0] output, [1] and [2] states), b1 = 2 b0, b2 = b0.
+    {
+        const Eigen::Matrix3d y = b0 * r + st.bias_r_lp[1];
+        st.bias_r_lp[1] = 2.0 * b0 * r - a1 * y + st.bias_r_lp[2];
+        st.bias_r_lp[2] = b0 * r - a2 * y;
+        st.bias_r_lp[0] = y;
+        const Eigen::Vector3d yb = b0 * rb + st.bias_rb_lp[1];
+        st.bias_rb_lp[1] = 2.0 * b0 * rb - a1 * yb + st.bias_rb_lp[2];
+        st.bias_rb_lp[2] = b0 * rb - a2 * yb;
+        st.bias_rb_lp[0] = yb;
+    }
+
+    Eigen::Matrix3d h;
+    Eigen::Vector3d e;
+    Eigen::Vector3d w;
+    const Eigen::Vector3d& b = st.gyro_bias_imu;
+    // The rest's low-passed gyro, one entry per update while the rest lasts; the bias at rest reads the entry of
+    // rest_delay_s ago once the rest has lasted rest_min_time_s more.
+    const int hist_n = static_cast<int>(st.rest_gyro_hist.size());
+    const int delay = std::clamp(static_cast<int>(std::lround(p.rest_delay_s / dt)), 0, hist_n - 1);
+    if (st.rest_time_s > 0.0) {
+        st.rest_gyro_hist[static_cast<std::size_t>(st.rest_gyro_hist_next)] = st.rest_gyro_lp;
+        st.rest_gyro_hist_next = (st.rest_gyro_hist_next + 1) % hist_n;
+        st.rest_gyro_hist_count = std::min(st.rest_gyro_hist_count + 1, hist_n);
+    } else {
+        st.rest_gyro_hist_count = 0;
+    }
+    const bool rest_known = diag_.at_rest && st.rest_gyro_hist_count > delay &&
+                            st.rest_time_s >= p.rest_min_time_s + delay * dt;
+    if (rest_known && p.rest_bias_enabled) {
+        // At rest the true rate is zero: the low-passed calibrated gyro (of a moment known to be still) is the bias.
+        h.setIdentity();
+        const int at = ((st.rest_gyro_hist_next - 1 - delay) % hist_n + hist_n) % hist_n;
+        e = st.rest_gyro_hist[static_cast<std::size_t>(at)] - b;
+        w.setConstant(noise(p.bias_sigma_rest_rad_s));
+    } else if (diag_.at_rest && p.rest_bias_enabled) {
+        return;  // still, but not long enough to know: no measurement (a motion bias update would read it as motion)
+    } else if (p.motion_bias_enabled) {
+        // The correction rate c of a loop that follows the drift: R b = LP(R b_hat) - c, so the measurement of the
+        // world-frame bias is LP(R b_hat) - c against the model LP(R) b.
+        const Eigen::Matrix3d& rl = st.bias_r_lp[0];
+        h = rl;
+        e.x() = -tilt_rate.x() + st.bias_rb_lp[0].x() - rl.row(0).dot(b);
+        e.z() = -tilt_rate.z() + st.bias_rb_lp[0].z() - rl.row(2).dot(b);
+        const double wm = noise(p.bias_sigma_motion_rad_s);
+        w.x() = w.z() = p.tilt_enabled ? wm : 1e12 * wm;
+        if (yaw_valid) {
+            // The residual's slope is minus the remaining bias about up (the heading error falls as the estimate turns
+            // too far): its measurement of R b is R b_hat - slope.
+            h.row(1) = st.yaw_slope_r.transpose();
+            e.y() = -st.yaw_slope_rad_s;
+            w.y() = p.bias_sigma_mag_rad_s * p.bias_sigma_mag_rad_s;
+        }
+        // A slope far outside what the bias and its covariance allow (3 sd) is a change of the field or model.
+        const bool yaw_gated =
+            yaw_valid && e.y() * e.y() > 9.0 * ((h.row(1) * st.bias_p * h.row(1).transpose()).value() + w.y());
+        if (!yaw_valid || yaw_gated) {
+            // Unobserved about up: pulled very weakly towards zero (VQF's vertical forgetting), so it cannot wander.
+            h.row(1) = rl.row(1);
+            e.y() = -rl.row(1).dot(b);
+            w.y() = 1e4 * wm;
+        }
+    } else {
+        return;
+    }
+    const double clip = p.bias_clip_rad_s;
+    e = e.cwiseMax(-clip).cwiseMin(clip);
+    const Eigen::Matrix3d pht = st.bias_p * h.transpose();
+    Eigen::Matrix3d s_mat = h * pht;
+    s_mat.diagonal() += w;
+    const Eigen::Matrix3d k = pht * s_mat.inverse();
+    st.gyro_bias_imu = clipBias(b + k * e, clip);
+    st.bias_p -= k * h * st.bias_p;
+    st.bias_p = 0.5 * (st.bias_p + st.bias_p.transpose()).eval();
+    diag_.bias_sd_rad_s = st.bias_p.diagonal().cwiseMax(0.0).cwiseSqrt();
 }
 
 void Fusion::rotateWorld(const Eigen::Quaterniond& corr) {
@@ -287,6 +476,58 @@ void Fusion::rotateWorld(const Eigen::Quaterniond& corr) {
     state_.acc_lp_s1 = r * state_.acc_lp_s1;
     state_.acc_lp_world = r * state_.acc_lp_world;
     state_.acc_init_sum = r * state_.acc_init_sum;
+    for (int i = 0; i < 3; ++i) {
+        state_.bias_r_lp[i] = r * state_.bias_r_lp[i];
+        state_.bias_rb_lp[i] = r * state_.bias_rb_lp[i];
+    }
+}
+
+void Fusion::resetYawResidual() {
+    FusionState& st = state_;
+    st.yaw_corr_sum_rad = 0.0;
+    st.yaw_field_world.setZero();
+    st.yaw_eu_sum = st.yaw_eu_t_sum = 0.0;
+    st.yaw_eu_r_sum.setZero();
+    st.yaw_eu_n = 0;
+    st.yaw_eu_interval_s = 0.0;
+    st.yaw_eu_prev_valid = false;
+    st.yaw_eu_intervals = 0;
+    st.yaw_slope_ready = false;
+}
+
+void Fusion::yawResidualStep(double err, const Eigen::Vector3d& up_row, double dt) {
+    FusionState& st = state_;
+    const FusionParams& p = params_;
+    // The heading error with every correction since the anchor added back: it moves only by the remaining drift
+    // (and the readings' own error), whatever the gains. Its mean over each interval, and the slope between two.
+    st.yaw_eu_sum += err + st.yaw_corr_sum_rad;
+    st.yaw_eu_t_sum += st.run_time_s;
+    st.yaw_eu_r_sum += up_row;
+    ++st.yaw_eu_n;
+    st.yaw_eu_interval_s += dt;
+    if (st.yaw_eu_interval_s < p.bias_mag_interval_s) return;
+    const double n = static_cast<double>(st.yaw_eu_n);
+    const double mean = st.yaw_eu_sum / n;
+    const double t = st.yaw_eu_t_sum / n;
+    const Eigen::Vector3d r = st.yaw_eu_r_sum / n;
+    // The first interval after an anchor only starts the series (its readings straddle the change that reset it).
+    if (st.yaw_eu_prev_valid && st.yaw_eu_intervals >= 2 && t - st.yaw_eu_prev_t > 0.25 * p.bias_mag_interval_s) {
+        const double slope = (mean - st.yaw_eu_prev) / (t - st.yaw_eu_prev_t);
+        if (std::abs(slope) < p.bias_clip_rad_s) {  // a larger one is a jump of the field or model, not a bias
+            st.yaw_slope_rad_s = slope;
+            st.yaw_slope_r = 0.5 * (r + st.yaw_eu_prev_r);
+            st.yaw_slope_ready = true;
+        }
+    }
+    st.yaw_eu_prev = mean;
+    st.yaw_eu_prev_t = t;
+    st.yaw_eu_prev_r = r;
+    st.yaw_eu_prev_valid = true;
+    ++st.yaw_eu_intervals;
+    st.yaw_eu_sum = st.yaw_eu_t_sum = 0.0;
+    st.yaw_eu_r_sum.setZero();
+    st.yaw_eu_n = 0;
+    st.yaw_eu_interval_s = 0.0;
 }
 
 void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
@@ -301,33 +542,55 @@ void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
         v.z() = c * v.z() - sn * x;
     };
     turnAccelStates(state_, turn);
+    if (state_.bias_lp_ready) {  // the tilt loop's low-passes of R and R b are world vectors too
+        for (int i = 0; i < 3; ++i) {
+            for (int col = 0; col < 3; ++col) {
+                Eigen::Vector3d c = state_.bias_r_lp[i].col(col);
+                turn(c);
+                state_.bias_r_lp[i].col(col) = c;
+            }
+            turn(state_.bias_rb_lp[i]);
+        }
+    }
 }
 
 // restStep and tiltStep are inlined into update(), their only caller (every sample): the calls and the registers
 // they save cost about as much as restStep's own work.
-[[gnu::always_inline]] inline void Fusion::restStep(const Eigen::Vector3d& gyro_cal, const Eigen::Vector3d& accel,
-                                                    double dt) {
+[[gnu::always_inline]] inline void Fusion::restStep(const Eigen::Vector3d& gyro_cal, const ImuSample& s, double dt) {
     FusionState& st = state_;
+    const Eigen::Vector3d& accel = s.accel_imu;
+    // The raw reading: its offsets are constant in the imu frame, so only a turn of the head moves it.
+    const bool mag_in = s.mag_valid && s.mag_imu.allFinite() && s.mag_imu.squaredNorm() > 0.0;
     if (!st.rest_lp_ready) {
         st.rest_gyro_lp = gyro_cal;
         st.rest_acc_lp = accel;
         st.rest_lp_ready = true;
+        st.rest_mag_ready = false;
         return;
     }
     const double k = coef_.k_rest_lp;
     st.rest_gyro_lp += k * (gyro_cal - st.rest_gyro_lp);
     st.rest_acc_lp += k * (accel - st.rest_acc_lp);
-    const bool still = (gyro_cal - st.rest_gyro_lp).squaredNorm() < coef_.rest_gyro_threshold_sq &&
-                       (accel - st.rest_acc_lp).squaredNorm() < coef_.rest_accel_threshold_sq &&
-                       st.rest_gyro_lp.cwiseAbs().maxCoeff() < params_.bias_clip_rad_s;
+    if (mag_in) {
+        if (!st.rest_mag_ready) {
+            st.rest_mag_lp = s.mag_imu;
+            st.rest_mag_ready = true;
+        } else {
+            st.rest_mag_lp += k * (s.mag_imu - st.rest_mag_lp);
+        }
+    }
+    bool still = (gyro_cal - st.rest_gyro_lp).squaredNorm() < coef_.rest_gyro_threshold_sq &&
+                 (accel - st.rest_acc_lp).squaredNorm() < coef_.rest_accel_threshold_sq &&
+                 st.rest_gyro_lp.cwiseAbs().maxCoeff() < params_.bias_clip_rad_s &&
+                 (st.rest_gyro_lp - st.gyro_bias_imu).squaredNorm() < coef_.rest_bias_change_sq;
+    if (still && st.rest_mag_ready && coef_.rest_mag_sin_sq > 0.0) {
+        if (st.rest_time_s == 0.0) st.rest_mag_start = st.rest_mag_lp;
+        // sin^2 of the angle between the low-passed field now and at the rest's start, without a square root.
+        const double c2 = st.rest_mag_lp.cross(st.rest_mag_start).squaredNorm();
+        still = c2 < coef_.rest_mag_sin_sq * st.rest_mag_lp.squaredNorm() * st.rest_mag_start.squaredNorm();
+    }
     st.rest_time_s = still ? st.rest_time_s + dt : 0.0;
     diag_.at_rest = st.rest_time_s >= params_.rest_min_time_s;
-    if (diag_.at_rest) {
-        // At rest the true rate is zero: the low-passed calibrated gyro is the bias.
-        const double kb = coef_.k_rest_bias;
-        st.gyro_bias_imu = clipBias(st.gyro_bias_imu + kb * (st.rest_gyro_lp - st.gyro_bias_imu),
-                                    params_.bias_clip_rad_s);
-    }
 }
 
 [[gnu::always_inline]] inline void Fusion::tiltStep(const Eigen::Vector3d& accel, double dt) {
@@ -390,7 +653,11 @@ void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
         if (s < 1e-12) return;
         const double angle = alpha * phi;
         diag_.tilt_correction_rad = angle;
-        rotateWorldTilt(st, quatFromAxisAngle(Eigen::Vector3d(-v.z(), 0.0, v.x()) / s, angle));
+        const Eigen::Vector3d axis = Eigen::Vector3d(-v.z(), 0.0, v.x()) / s;
+        st.tilt_corr_world += angle * axis;
+        const Eigen::Quaterniond corr = quatFromAxisAngle(axis, angle);
+        tiltHeadingShift(st, corr);
+        rotateWorldTilt(st, corr);
         return;
     }
     // alpha = 1 (the default), the same for the average l: with v = l / |l|, phi = atan2(|l| sin phi, |l| cos phi =
@@ -406,6 +673,7 @@ void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
     diag_.tilt_error_rad = phi;
     if (h < 1e-12 * ln) return;  // |v x up| < 1e-12
     diag_.tilt_correction_rad = phi;
+    st.tilt_corr_world += (phi / h) * Eigen::Vector3d(-l.z(), 0.0, l.x());
     const double cw = ln + l.y();
     const double cx = -l.z();
     const double cz = l.x();
@@ -414,8 +682,9 @@ void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
     const double inv_n = 1.0 / std::sqrt(n2);
     const double kx = k * cx;
     const double kz = k * cz;
-    applyTilt(st, Eigen::Quaterniond(cw * inv_n, cx * inv_n, 0.0, cz * inv_n), kx * cw, kz * cw, kx * cx, kz * cx,
-              kz * cz);
+    const Eigen::Quaterniond corr(cw * inv_n, cx * inv_n, 0.0, cz * inv_n);
+    tiltHeadingShift(st, corr);
+    applyTilt(st, corr, kx * cw, kz * cw, kx * cx, kz * cx, kz * cz);
 }
 
 void Fusion::restartMagField() {
@@ -425,6 +694,7 @@ void Fusion::restartMagField() {
     state_.mag_norm_lp = 0.0;
     state_.mag_candidate_time_s = 0.0;
     state_.mag_references.clear();
+    resetYawResidual();
 }
 
 void Fusion::refindHeading() {
@@ -440,6 +710,9 @@ Eigen::Vector3d Fusion::onlineHardIronStep(const Eigen::Vector3d& m, double dt) 
     // calibrated field must not make the earth field look orientation-dependent. One reading per kOnlineFitInterval
     // is plenty for a 60 s window and keeps the cost per sample down.
     st.mag_online_pending_dt_s += dt;
+    // A field judged disturbed (a magnet in the room) is kept out of the window: it does not fit one earth field,
+    // and in the window it would keep every later solve from passing the residual test.
+    if (st.mag_disturbed && st.mag_ref_norm > 0.0) st.mag_online_pending_dt_s = 0.0;
     if (st.mag_online_pending_dt_s >= kOnlineFitInterval) {
         calibration::addOnlineHardIron(st.mag_online, p.mag_online, st.mag_fit_from_world * st.world_from_imu, m,
                                        st.mag_online_pending_dt_s);
@@ -453,10 +726,22 @@ Eigen::Vector3d Fusion::onlineHardIronStep(const Eigen::Vector3d& m, double dt) 
         diag_.mag_online_spread = e.spread;
         diag_.mag_online_residual_rel = e.residual_rel;
         diag_.mag_online_usable = e.usable;
+        st.mag_model_fits = e.usable;
         const bool significant =
             st.mag_online_applied || e.hard_iron_imu.norm() > p.mag_online_min_offset_rel * e.field_world.norm();
         if (e.usable && significant) {
             const double change = (e.hard_iron_imu - st.mag_online_hard_iron).norm();
+            if (st.north_sums_ready) {
+                // The magnetometer's model changes where north appears, not the head: the heading the first north
+                // readings give under the new offset, against the one they were booked under, moves the frame.
+                const Eigen::Vector3d v_old = st.north_sum_rm - st.north_sum_r * st.north_booked_offset;
+                const Eigen::Vector3d v_new = st.north_sum_rm - st.north_sum_r * e.hard_iron_imu;
+                diag_.yaw_north_rad += wrapPi(headingOf(v_new) - headingOf(v_old));
+                st.north_booked_offset = e.hard_iron_imu;
+            }
+            // The headings the readings give change: beyond a fifth of the restart's threshold the yaw residual
+            // takes a new anchor (smaller steps move it far less than a reading's noise).
+            if (change > 0.2 * p.mag_online_reset_rel * e.field_world.norm()) resetYawResidual();
             st.mag_online_hard_iron = e.hard_iron_imu;
             st.mag_online_applied = true;
             if (change > p.mag_online_reset_rel * e.field_world.norm()) {
@@ -492,6 +777,7 @@ void Fusion::magStep(const ImuSample& s, double dt) {
     Eigen::Vector3d m = st.mag_auto_calibrated ? st.mag_auto_calibration.apply(s.mag_imu)
                         : mag_soft_identity_   ? Eigen::Vector3d(s.mag_imu - p.mag_calibration.hard_iron)
                                                : p.mag_calibration.apply(s.mag_imu);
+    const Eigen::Vector3d m_static = m;
     if (p.mag_online_hard_iron && m.allFinite()) m = onlineHardIronStep(m, dt);
     const double norm = m.norm();
     if (!(norm > 0.0) || !std::isfinite(norm)) {
@@ -540,25 +826,36 @@ void Fusion::magStep(const ImuSample& s, double dt) {
             st.mag_ref_dip_rad = st.mag_candidate_dip_rad;
             st.mag_reject_time_s = 0.0;
             ++diag_.mag_fields_accepted;
-            // A re-accepted (different) field has its own horizontal direction: keep the current heading by
-            // storing fresh references (the first field defines north instead).
-            if (have_ref) st.mag_references.clear();
+            // A re-accepted (different) field is steady and undisturbed now, so its horizontal direction is north:
+            // the references start again from it and the heading is found again with the 1/n gains (as VQF does,
+            // a start in a disturbed field is then corrected; the display takes it through its bound).
+            if (have_ref) {
+                st.mag_references.clear();
+                st.mag_north_defined = false;
+                refindHeading();
+            }
+            resetYawResidual();
             disturbed = false;
             st.mag_clear_time_s = p.mag_recover_time_s;  // a steady field: usable at once
         }
     }
     diag_.mag_disturbed = disturbed;
     st.mag_disturbed = disturbed;
-    if (disturbed) {
+    // Before any field is known the start-up heading is taken from every reading (VQF): there is nothing to judge a
+    // disturbance against yet, and a heading found at once is one the gyro has not drifted from.
+    const bool startup = !have_ref && st.mag_init_k > 0.0 && !st.mag_startup_done;
+    if (disturbed && !startup) {
+        // The timers leak rather than restart: a field that flickers across the tests now and then keeps most of
+        // its undisturbed time, a field disturbed most of the time keeps none.
         st.mag_reject_time_s += dt;
-        st.mag_clear_time_s = 0.0;
+        st.mag_clear_time_s = std::max(0.0, st.mag_clear_time_s - dt);
         st.mag_episode_s += dt;
         ++diag_.mag_rejected;
         return;
     }
-    st.mag_reject_time_s = 0.0;
+    st.mag_reject_time_s = std::max(0.0, st.mag_reject_time_s - dt);
     // Hysteresis: the field must stay undisturbed for mag_recover_time_s after a disturbance.
-    if (st.mag_clear_time_s < p.mag_recover_time_s) {
+    if (!startup && st.mag_clear_time_s < p.mag_recover_time_s) {
         st.mag_clear_time_s += dt;
         st.mag_episode_s += dt;
         ++diag_.mag_rejected;
@@ -568,8 +865,10 @@ void Fusion::magStep(const ImuSample& s, double dt) {
         return;
     }
     st.mag_episode_s = 0.0;
-    st.mag_ref_norm += kr * (st.mag_norm_lp - st.mag_ref_norm);
-    st.mag_ref_dip_rad += kr * (st.mag_dip_lp_rad - st.mag_ref_dip_rad);
+    if (have_ref) {
+        st.mag_ref_norm += kr * (st.mag_norm_lp - st.mag_ref_norm);
+        st.mag_ref_dip_rad += kr * (st.mag_dip_lp_rad - st.mag_ref_dip_rad);
+    }
 
     const double horizontal = std::sqrt(m_world.x() * m_world.x() + m_world.z() * m_world.z());
     if (horizontal < p.mag_min_horizontal_rel * norm) {
@@ -604,7 +903,14 @@ void Fusion::magStep(const ImuSample& s, double dt) {
         r.heading_rad = st.mag_north_defined ? headingOf(m_world) : st.heading_offset_rad;
         r.heading_sin = std::sin(r.heading_rad);
         r.heading_cos = std::cos(r.heading_rad);
-        if (!st.mag_north_defined) st.mag_north_finding = st.mag_init_k > 0.0;
+        // Only the very first north is the frame's choice; a north taken again (a new offset) is a correction.
+        if (!st.mag_north_defined && !st.north_sums_ready) {
+            st.mag_north_finding = true;
+            st.north_readings = 0;
+            st.north_sum_r.setZero();
+            st.north_sum_rm.setZero();
+            st.north_booked_offset = st.mag_online_applied ? st.mag_online_hard_iron : Eigen::Vector3d::Zero();
+        }
         st.mag_north_defined = true;
         st.mag_references.push_back(r);
         ref = &st.mag_references.back();
@@ -636,9 +942,28 @@ void Fusion::magStep(const ImuSample& s, double dt) {
             st.mag_init_k = 0.0;
             st.mag_startup_done = true;
         }
-        if (st.mag_north_finding) diag_.yaw_north_rad = (k - k_base) * err;
-        if (st.mag_init_k == 0.0) st.mag_north_finding = false;
     }
+    if (st.mag_north_finding) {
+        // The first north: its readings' turn is the frame's (booked for the display), and their sums are kept to
+        // book it again when the offset changes.
+        diag_.yaw_north_rad += k * err;
+        const Eigen::Matrix3d r_fit = (st.mag_fit_from_world * st.world_from_imu).toRotationMatrix();
+        st.north_sum_r += r_fit;
+        st.north_sum_rm += r_fit * m_static;
+        if (++st.north_readings >= std::max(1, p.mag_north_readings)) {
+            st.mag_north_finding = false;
+            st.north_sums_ready = true;
+        }
+    }
+    // The bias about up only from a field the model explains (else the heading a reading gives changes with the
+    // orientation, which would read as drift).
+    if (!diag_.reacquiring && (st.mag_model_fits || !p.mag_online_hard_iron)) {
+        yawResidualStep(err, st.world_from_imu.toRotationMatrix().row(1).transpose(), dt);
+    } else if (st.yaw_eu_prev_valid || st.yaw_eu_n > 0) {
+        resetYawResidual();
+    }
+    st.yaw_field_world = yawRotation(k * err) * m_world;
+    st.yaw_corr_sum_rad += k * err;
     diag_.yaw_correction_rad = k * err;
     const Eigen::Quaterniond corr = yawRotation(k * err);
     // Both about up, so they commute; mag_fit_from_world is a product of yaw rotations (its x and z exact zeros).

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <limits>
 #include <vector>
 
@@ -75,7 +76,31 @@ struct FusionParams {
     double rest_gyro_threshold_rad_s = 2.0 * kDegToRad;  // rad/s, gyro deviation limit at rest, default 2 deg/s
     double rest_accel_threshold_m_s2 = 0.5;    // m/s^2, accel deviation limit at rest, default 0.5
     double rest_min_time_s = 1.5;              // s, rest must last this long before the bias is learned, default 1.5
-    double rest_bias_tau_s = 1.0;              // s, time constant of the bias at rest, default 1
+    // A slow pan (1-2 deg/s) turns the gyro steadily, which the gyro's deviation from its low-pass cannot tell from
+    // a bias. So at rest the low-passed gyro must also be within rest_bias_change_rad_s of the current bias
+    // estimate (rad/s, default 0.5 deg/s), and the magnetometer (when it reads) must keep still: the angle between
+    // its low-passed reading and the one at the rest's start below rest_mag_threshold_rad (rad, default 0.5 deg; a
+    // yaw turns the field by cos(dip) of the angle, 0.47 at 62 deg; BROAD's low-passed field wanders up to 0.56 deg
+    // in 1.5 s at rest).
+    double rest_bias_change_rad_s = 0.5 * kDegToRad;
+    double rest_mag_threshold_rad = 0.5 * kDegToRad;
+    // The bias at rest is read from the low-passed gyro this long ago (s, default 1, at most 1.2), and only while the
+    // rest has lasted rest_min_time_s beyond that: a movement that starts slowly ends the rest before its first second
+    // reaches the bias.
+    double rest_delay_s = 1.0;
+    // Bias in motion (VQF, Laidig & Seel 2023, sec. 3.3): the residual of the tilt correction (horizontal axes) and
+    // of the magnetometer's drift correction (vertical axis) are read as the low-passed world-frame bias, a Kalman
+    // update on the bias with its own covariance. Default on.
+    bool motion_bias_enabled = true;
+    double bias_sigma_init_rad_s = 0.5 * kDegToRad;    // rad/s, prior sd of the bias, default 0.5 deg/s
+    double bias_forgetting_time_s = 100.0;            // s, the covariance grows by (0.1 deg/s)^2 in this time, 100
+    double bias_sigma_motion_rad_s = 0.1 * kDegToRad;  // rad/s, steady sd in motion (tilt residual), 0.1 deg/s
+    // About world up only the magnetometer sees the bias: the heading error with the yaw corrections added back
+    // drifts at the remaining bias (its slope between means over bias_mag_interval_s, s, default 1); sd of one such
+    // slope, rad/s, default 0.5 deg/s.
+    double bias_mag_interval_s = 1.0;
+    double bias_sigma_mag_rad_s = 0.5 * kDegToRad;
+    double bias_sigma_rest_rad_s = 0.03 * kDegToRad;   // rad/s, steady sd at rest, default 0.03 deg/s
 
     // --- yaw correction ---
     double mag_tau_s = 30.0;                // s, alpha_2 = dt / mag_tau_s, default 30 (BROAD: 10 s 2.70, 20 s 2.42, 30 s 2.39 deg)
@@ -84,7 +109,7 @@ struct FusionParams {
     double mag_current_tau_s = 0.05;        // s, low-pass of norm and dip before comparing them, default 0.05
     double mag_ref_tau_s = 20.0;            // s, how fast the undisturbed reference norm/dip follow, default 20
     double mag_new_time_s = 20.0;           // s, of steady motion before a new field is accepted, default 20
-    double mag_new_first_time_s = 5.0;      // s, the same for the very first field, default 5
+    double mag_new_first_time_s = 0.5;      // s, the same for the very first field, default 0.5
     double mag_new_min_gyro_rad_s = 20.0 * kDegToRad;  // rad/s, motion needed to count that time, default 20 deg/s
     double mag_max_rejection_time_s = 60.0; // s, after this much rejection a steady new field is taken faster
     double mag_min_horizontal_rel = 0.05;   // horizontal part of the field below this fraction: no heading
@@ -103,7 +128,19 @@ struct FusionParams {
     double yaw_reference_radius_rad = kPi;
     int yaw_max_references = 200;           // default 200
 
-    double max_dt_s = 0.1;  // s, longer gaps are integrated as this much and counted, default 0.1
+    // Where the magnetic north is first taken, the first readings' turn of the world is the choice of frame, not a
+    // correction: the yaw corrections of the first mag_north_readings readings (default 50, 0.5 s at 100 Hz) are
+    // reported as FusionDiagnostics::yaw_north_rad (the display's heading origin takes them). Every later correction
+    // (the 1/n mean going on, alpha_2, re-finding, new references) is a correction of the estimate.
+    int mag_north_readings = 50;
+
+    // A gap in the samples longer than max_dt_s (s, default 0.1: an unplug and replug, a stalled reader) is a
+    // reconnect: the head may have turned any amount, so the orientation is taken again (tilt from the accelerometer,
+    // its average restarted; the heading re-found from the magnetometer with the 1/n gains from n = 1 once north is
+    // known); the bias, calibration and field are kept. For gap_reacquire_s after it (s, default 0.5) the
+    // corrections are the re-acquisition (FusionDiagnostics::reacquiring), not drift.
+    double max_dt_s = 0.1;
+    double gap_reacquire_s = 0.5;
     // s, the tilt and yaw corrections run at most this often (on the accumulated dt; the accel average is updated
     // every sample), default 0.01 (100 Hz); 0 = every sample. Saves most of their cost at 1 kHz.
     double correction_interval_s = 0.01;
@@ -141,6 +178,48 @@ struct FusionState {
     Eigen::Vector3d rest_acc_lp = Eigen::Vector3d::Zero();   // m/s^2
     bool rest_lp_ready = false;
     double rest_time_s = 0.0;  // s of continuous rest
+    Eigen::Vector3d rest_mag_lp = Eigen::Vector3d::Zero();     // mag unit, low-passed reading (imu frame)
+    Eigen::Vector3d rest_mag_start = Eigen::Vector3d::Zero();  // its value when the current rest began
+    bool rest_mag_ready = false;
+    std::array<Eigen::Vector3d, 128> rest_gyro_hist{};  // rest_gyro_lp at each bias update, a ring
+    int rest_gyro_hist_next = 0;                        // where the next one goes
+    int rest_gyro_hist_count = 0;                       // entries since the rest began
+
+    // Bias Kalman filter (VQF): covariance (rad/s)^2, and the low-passes of R = world_from_imu and of R b for the
+    // tilt residual (2nd-order, accel_lowpass_tau_s; [0] output, [1], [2] states) and the yaw residual (1st-order,
+    // mag_tau_s), world frame.
+    Eigen::Matrix3d bias_p = Eigen::Matrix3d::Zero();
+    bool bias_ready = false;
+    Eigen::Matrix3d bias_r_lp[3];
+    Eigen::Vector3d bias_rb_lp[3];
+    bool bias_lp_ready = false;
+    // The yaw residual: the heading error plus every yaw correction since the anchor (rad), averaged over
+    // bias_mag_interval_s with the up row of R and the time; the previous interval's mean to take the slope from.
+    double yaw_corr_sum_rad = 0.0;
+    Eigen::Vector3d yaw_field_world = Eigen::Vector3d::Zero();  // the last used reading, world frame (0: none)
+    double yaw_eu_sum = 0.0, yaw_eu_t_sum = 0.0;
+    Eigen::Vector3d yaw_eu_r_sum = Eigen::Vector3d::Zero();
+    long yaw_eu_n = 0;
+    double yaw_eu_interval_s = 0.0;
+    double yaw_eu_prev = 0.0, yaw_eu_prev_t = 0.0;
+    Eigen::Vector3d yaw_eu_prev_r = Eigen::Vector3d::Zero();
+    bool yaw_eu_prev_valid = false;
+    int yaw_eu_intervals = 0;  // intervals completed since the anchor
+    bool yaw_slope_ready = false;  // a slope waits for the next bias update
+    double yaw_slope_rad_s = 0.0;
+    Eigen::Vector3d yaw_slope_r = Eigen::Vector3d::Zero();
+    Eigen::Vector3d tilt_corr_world = Eigen::Vector3d::Zero();  // rad, rotation vector of the tilt corrections since
+                                                                 // the last bias update
+    double bias_corr_dt_s = 0.0;       // s since the last bias update
+
+    int north_readings = 0;            // readings used since north was taken (booked as the frame's choice)
+    // The north readings in the fit frame (yaw corrections left out): sum R, sum R m, m after the static
+    // calibration; with the online offset they were booked under, to rebook the frame when that offset changes.
+    Eigen::Matrix3d north_sum_r = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d north_sum_rm = Eigen::Vector3d::Zero();
+    Eigen::Vector3d north_booked_offset = Eigen::Vector3d::Zero();
+    bool north_sums_ready = false;     // the first north's readings are complete
+    double reacquire_left_s = 0.0;     // s of re-acquisition left after a gap
 
     // Magnetometer.
     double mag_ref_norm = 0.0;      // learned undisturbed field norm, mag unit (0 = none yet)
@@ -164,6 +243,7 @@ struct FusionState {
     calibration::OnlineHardIronState mag_online;        // sums of the on-line hard-iron fit
     Eigen::Vector3d mag_online_hard_iron = Eigen::Vector3d::Zero();  // mag unit, the applied on-line offset
     bool mag_online_applied = false;
+    bool mag_model_fits = false;     // the last on-line solve found the readings consistent with one earth field
     bool mag_startup_done = false;   // the start-up 1/n heading is complete
     double mag_online_solve_dt_s = 0.0;  // s since the last solve
     double mag_online_pending_dt_s = 0.0;  // s since the last reading given to the fit
@@ -198,6 +278,9 @@ struct FusionDiagnostics {
     // The part of yaw_correction_rad that finds north (the 1/n start-up gain above alpha_2 after north was (re)taken):
     // a change of the heading origin, not a drift correction (DisplayOrientation keeps it off the display).
     double yaw_north_rad = 0.0;
+    long reconnects = 0;        // gaps over max_dt_s handled as a reconnect
+    bool reacquiring = false;   // this sample is in the re-acquisition after a gap (the display keeps its offset)
+    Eigen::Vector3d bias_sd_rad_s = Eigen::Vector3d::Zero();  // sqrt of the bias covariance's diagonal, rad/s
 };
 
 // Physical limits of the input stage: a sample beyond them is rejected and counted, never integrated. A head turns at
@@ -236,7 +319,7 @@ public:
 private:
     void initialize(const ImuSample& s);
     void tiltStep(const Eigen::Vector3d& accel_imu, double dt);
-    void restStep(const Eigen::Vector3d& gyro_cal_imu, const Eigen::Vector3d& accel_imu, double dt);
+    void restStep(const Eigen::Vector3d& gyro_cal_imu, const ImuSample& s, double dt);
     void magStep(const ImuSample& s, double dt);  // uses this sample's bias-corrected rate omega_imu_
     void restartMagField();   // learn the field's norm and dip again, fresh references
     void refindHeading();     // the 1/n gains again, from n = mag_reconverge_samples
@@ -245,6 +328,10 @@ private:
     void rotateWorld(const Eigen::Quaterniond& corr_world);  // world frame turns: q and the accel average
     void rotateWorldYaw(const Eigen::Quaterniond& corr_world);  // the same for a rotation about world up only
     void updateCoefficients(double dt);
+    void biasStep(double dt);  // the bias Kalman update from the residuals since the last one
+    void reconnect(const ImuSample& s);  // a gap: take the orientation again
+    void yawResidualStep(double err, const Eigen::Vector3d& up_row, double dt);  // one used mag reading
+    void resetYawResidual();             // the heading's reference changed: a new anchor
 
     FusionParams params_;
     calibration::GyroCalibration gyro_cal_;
@@ -258,7 +345,6 @@ private:
         double dt = -1.0;                            // s, the sample interval they were computed for
         double b0 = 0, b1 = 0, b2 = 0, a1 = 0, a2 = 0;  // Butterworth low-pass of the accel average
         double k_rest_lp = 1.0;    // first-order gains 1 - exp(-dt / tau)
-        double k_rest_bias = 1.0;
         double k_mag_current = 1.0;
         double k_mag_ref = 1.0;
         double k_mag = 1.0;        // alpha_2 of eq. (12)
@@ -269,6 +355,8 @@ private:
         // From the params alone (no square roots or divisions per sample).
         double rest_gyro_threshold_sq = 0.0;   // (rad/s)^2
         double rest_accel_threshold_sq = 0.0;  // (m/s^2)^2
+        double rest_mag_sin_sq = 0.0;          // sin^2 of rest_mag_threshold_rad (0: no mag test)
+        double rest_bias_change_sq = 0.0;      // (rad/s)^2
         bool accel_spike_check = false;        // accel_reject_spike_m_s2 is finite
     };
     Coefficients coef_;
