@@ -23,7 +23,7 @@ void addEvalStabilityCommand(CLI::App& evalcmd, CommandContext& ctx) {
     sub->add_option("--set", o->sets, "KEY=VALUE on top of the config (repeatable)");
     sub->add_option("--seconds", o->seconds, "Length of simulated inputs, s")
         ->capture_default_str()
-        ->check(finiteNumber(0.0, 86400.0, true, "in (0, 86400] s"));
+        ->check(finiteNumber(0.0, 3600.0, true, "in (0, 3600] s (the samples are held in memory)"));
     sub->add_option("--start-heading-deg", o->start_heading_deg,
                     "Simulated inputs: the heading faced at the start, deg east of north (default: from the seed)")
         ->check(finiteNumber(-360.0, 360.0, false, "-360 to 360 deg"));

@@ -123,7 +123,8 @@ Expected<void> setFromText(AppConfig& config, std::string_view assignment);
 std::string formatValue(const ParamValue& v);
 std::string rangeText(const ParamDescriptor& d);  // "0 to 1", "one of: a, b", "true or false"
 
-// Default location: $XDG_CONFIG_HOME/riftlab/config.json, else $HOME/.config/riftlab/config.json.
+// Default location: $XDG_CONFIG_HOME/riftlab/config.json, else $HOME/.config/riftlab/config.json, else the home
+// folder of the password database (never the current folder).
 std::string defaultConfigPath();
 
 // Parses a JSON document (text) into a config over the defaults. Missing keys keep their defaults; unknown keys,

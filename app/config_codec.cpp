@@ -1,9 +1,15 @@
 // The config file: JSON to and from AppConfig through the descriptor table (every error reported with the key, the
 // value and what is allowed), `--set KEY=VALUE` text, and load/save of the file (saved through app/atomic_file).
+#include <pwd.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "app/atomic_file.hpp"
 #include "app/config.hpp"
@@ -65,6 +71,11 @@ Expected<ParamValue> fromJson(const ParamDescriptor& d, const json& j) {
             if (!j.is_boolean()) return wrongType();
             return validateValue(d, j.get<bool>());
         case ParamType::kInt:
+            // 2^63 and above: checked as the number it is, never wrapped to a negative one (issue 27, low items).
+            if (j.is_number_unsigned() &&
+                j.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+                return validateValue(d, j.get<double>());
+            }
             if (j.is_number_integer()) return validateValue(d, j.get<std::int64_t>());
             if (j.is_number_float()) return validateValue(d, j.get<double>());  // rejected there unless integral
             return wrongType();
@@ -106,6 +117,25 @@ std::string lineColumn(std::string_view text, std::size_t byte) {
     return std::to_string(line) + ":" + std::to_string(col);
 }
 
+// Text from the user (a key, a value) as messages show it: control characters as \xNN (no escape sequence reaches
+// the terminal), cut after 80 characters (issue 27, low items).
+std::string printable(std::string_view s) {
+    constexpr std::size_t kMax = 80;
+    std::string out;
+    for (char c : s.substr(0, kMax)) {
+        const auto u = static_cast<unsigned char>(c);
+        if (u < 32 || u == 127) {
+            char hex[8];
+            std::snprintf(hex, sizeof hex, "\\x%02x", u);
+            out += hex;
+        } else {
+            out += c;
+        }
+    }
+    if (s.size() > kMax) out += "...";
+    return out;
+}
+
 }  // namespace
 
 Expected<void> setFromText(AppConfig& config, std::string_view assignment) {
@@ -113,13 +143,13 @@ Expected<void> setFromText(AppConfig& config, std::string_view assignment) {
     if (eq == std::string_view::npos) {
         // Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on "'" + std::string(...).
         std::string message(1, '\'');
-        message.append(assignment).append("' is not KEY=VALUE (e.g. app.frame_rate_hz=30)");
+        message.append(printable(assignment)).append("' is not KEY=VALUE (e.g. app.frame_rate_hz=30)");
         return makeError(ErrorCode::kInvalidArgument, std::move(message));
     }
     const std::string key(assignment.substr(0, eq));
     const std::string text(assignment.substr(eq + 1));
     const ParamDescriptor* d = findParam(key);
-    if (!d) return makeError(ErrorCode::kInvalidArgument, "unknown key '" + key + "'" + suggestion(key));
+    if (!d) return makeError(ErrorCode::kInvalidArgument, "unknown key '" + printable(key) + "'" + suggestion(key));
     json j;
     if (d->type == ParamType::kString || d->type == ParamType::kChoice) {
         j = text;
@@ -129,8 +159,8 @@ Expected<void> setFromText(AppConfig& config, std::string_view assignment) {
         j = json::parse(text, nullptr, false);
     }
     if (j.is_discarded()) {
-        return makeError(ErrorCode::kInvalidArgument,
-                         key + ": '" + text + "' is not " + typeName(d->type) + " (allowed: " + rangeText(*d) + ")");
+        return makeError(ErrorCode::kInvalidArgument, key + ": '" + printable(text) + "' is not " + typeName(d->type) +
+                                                          " (allowed: " + rangeText(*d) + ")");
     }
     Expected<ParamValue> v = fromJson(*d, j);
     if (!v) return v.error();
@@ -142,14 +172,31 @@ std::string defaultConfigPath() {
     const char* xdg = std::getenv("XDG_CONFIG_HOME");
     if (xdg && *xdg) return std::string(xdg) + "/riftlab/config.json";
     const char* home = std::getenv("HOME");
-    return std::string(home && *home ? home : ".") + "/.config/riftlab/config.json";
+    if (home && *home) return std::string(home) + "/.config/riftlab/config.json";
+    // Neither set: the user's home from the password database, not the current folder (issue 27, low items).
+    const passwd* pw = ::getpwuid(::getuid());
+    return std::string(pw && pw->pw_dir && *pw->pw_dir ? pw->pw_dir : ".") + "/.config/riftlab/config.json";
 }
 
 Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view origin) {
     const std::string where(origin);
     json doc;
+    // A key given twice in one object (a section, a parameter): JSON keeps the last silently; refused here.
+    std::vector<std::set<std::string>> seen;
+    std::string twice;
+    const json::parser_callback_t watch = [&](int, json::parse_event_t event, json& parsed) {
+        if (event == json::parse_event_t::object_start) {
+            seen.emplace_back();
+        } else if (event == json::parse_event_t::object_end) {
+            if (!seen.empty()) seen.pop_back();
+        } else if (event == json::parse_event_t::key && !seen.empty() && twice.empty()) {
+            const std::string k = parsed.get<std::string>();
+            if (!seen.back().insert(k).second) twice = k;
+        }
+        return true;
+    };
     try {
-        doc = json::parse(json_text);
+        doc = json::parse(json_text, watch);
     } catch (const json::parse_error& e) {
         // e.what() reads "[json.exception.parse_error.101] parse error at line L, column C: ..."; keep the reason.
         std::string what = e.what();
@@ -160,6 +207,10 @@ Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view ori
     } catch (const json::exception& e) {
         // out_of_range.406: a number too large for a double (1e999); nlohmann throws it outside parse_error.
         return makeError(ErrorCode::kParse, where + ": not valid JSON: " + std::string(e.what()));
+    }
+    if (!twice.empty()) {
+        return makeError(ErrorCode::kParse, where + ": '" + printable(twice) +
+                                                "' is given twice in one object (only one may be): refusing to guess");
     }
     if (!doc.is_object()) {
         return makeError(ErrorCode::kParse,
@@ -178,18 +229,19 @@ Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view ori
             continue;
         }
         if (!sections.count(section)) {
-            problems.push_back("unknown section '" + section + "'" + suggestion(section + "."));
+            problems.push_back("unknown section '" + printable(section) + "'" + suggestion(section + "."));
             continue;
         }
         if (!it.value().is_object()) {
-            problems.push_back("section '" + section + "' must be an object, got " + describeJson(it.value()));
+            problems.push_back("section '" + printable(section) + "' must be an object, got " +
+                               describeJson(it.value()));
             continue;
         }
         for (auto f = it.value().begin(); f != it.value().end(); ++f) {
             const std::string key = section + "." + f.key();
             const ParamDescriptor* d = findParam(key);
             if (!d) {
-                problems.push_back("unknown key '" + key + "'" + suggestion(key));
+                problems.push_back("unknown key '" + printable(key) + "'" + suggestion(key));
                 continue;
             }
             Expected<ParamValue> v = fromJson(*d, f.value());
@@ -237,6 +289,9 @@ Expected<void> saveConfig(const std::string& path, const AppConfig& config) {
     namespace fs = std::filesystem;
     if (Expected<void> ok = validateConfig(config); !ok) {
         return makeError(ErrorCode::kInvalidArgument, path + ": not saved: " + ok.error().message);
+    }
+    if (!path.empty() && path.back() == '/') {  // not a folder to create (issue 27, low items)
+        return makeError(ErrorCode::kInvalidArgument, path + ": ends with '/': the config must be a file name");
     }
     std::error_code ec;
     const fs::path target(path);

@@ -133,6 +133,8 @@ Expected<ParamValue> validateValue(const ParamDescriptor& d, const ParamValue& v
             } else if (const auto* pd = std::get_if<double>(&v);
                        pd && std::isfinite(*pd) && *pd == std::floor(*pd) && std::abs(*pd) < 9e15) {
                 i = static_cast<std::int64_t>(*pd);
+            } else if (pd && std::isfinite(*pd) && *pd == std::floor(*pd)) {
+                return bad("is out of range " + allowed);  // 2^63 and above (never wrapped)
             } else {
                 return bad("is not an integer " + allowed);
             }

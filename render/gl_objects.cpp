@@ -1,9 +1,10 @@
 #include "render/gl_objects.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <sstream>
 #include <vector>
+
+#include "render/text_file.hpp"
 
 namespace riftlab::render {
 
@@ -41,11 +42,7 @@ Expected<GLuint> compile(GLenum type, const std::string& source, const std::stri
 }
 
 Expected<std::string> readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorCode::kNotFound, path + ": cannot open shader file (check --shader-dir)");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    return readTextInput(path, "shader file (check --shader-dir)");
 }
 
 }  // namespace

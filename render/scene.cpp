@@ -3,19 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <fstream>
-#include <sstream>
-
 #include <glm/gtc/type_ptr.hpp>
+
+#include "render/text_file.hpp"
 
 namespace riftlab::render {
 
 Expected<SceneDescription> loadSceneDescription(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorCode::kNotFound, path + ": cannot open scene file");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return parseSceneDescription(s.str(), path);
+    Expected<std::string> text = readTextInput(path, "scene file");
+    if (!text) return text.error();
+    return parseSceneDescription(*text, path);
 }
 
 Expected<std::unique_ptr<Scene>> Scene::create(const SceneDescription& description, const std::string& shader_dir) {

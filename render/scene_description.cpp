@@ -97,6 +97,12 @@ void addCube(std::vector<SceneVertex>& v, const CubeDescription& cube) {
 
 }  // namespace
 
+namespace {
+constexpr std::size_t kMaxSceneCubes = 10000;
+constexpr float kMaxRoomM = 1000.0f;       // m
+constexpr float kMaxGridLines = 10000.0f;  // per direction
+}  // namespace
+
 Expected<SceneDescription> parseSceneDescription(std::string_view text, const std::string& source_name) {
     SceneDescription scene;
     std::istringstream lines{std::string(text)};
@@ -163,6 +169,19 @@ Expected<SceneDescription> parseSceneDescription(std::string_view text, const st
             return parseError(source_name, line_no, "unknown keyword '" + key + "'");
         }
         if (!ok) return parseError(source_name, line_no, "bad values for '" + key + "' (see assets/scene.txt)");
+        if (scene.cubes.size() > kMaxSceneCubes || scene.walls.size() > kMaxSceneCubes) {
+            return parseError(source_name, line_no, "more than " + std::to_string(kMaxSceneCubes) + " cubes or walls");
+        }
+    }
+    // Geometry within bounds (issue 27 item 9: `room 1e7` asked for gigabytes of grid lines).
+    if (!(scene.room_half_size_m <= kMaxRoomM && scene.room_height_m <= kMaxRoomM && scene.eye_height_m <= kMaxRoomM)) {
+        return parseError(source_name, line_no,
+                          "the room (and the eye height) must be within " + std::to_string(int(kMaxRoomM)) + " m");
+    }
+    if (!(2.0f * scene.room_half_size_m / scene.grid_spacing_m <= kMaxGridLines)) {
+        return parseError(source_name, line_no,
+                          "the floor grid would have over " + std::to_string(int(kMaxGridLines)) +
+                              " lines per direction: a larger grid spacing or a smaller room");
     }
     return scene;
 }

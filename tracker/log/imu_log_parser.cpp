@@ -562,9 +562,17 @@ bool ImuLogParser::fastLine(const char* p, const char* end, const char*& next) {
 
 // The full line reader (every line the fast path passes on, and the last line when unterminated).
 Expected<ImuLogParser::Step> ImuLogParser::slowLine(std::string_view raw, bool terminated) {
-    const std::string_view line = trim(raw);
+    std::string_view line = trim(raw);
     auto where = [&] { return name_ + ":" + std::to_string(line_no_); };
+    // A byte-order mark that another program wrote before the first line (issue 27, low items).
+    if (!have_header_ && log_.metadata.empty() && line.substr(0, 3) == "\xEF\xBB\xBF") line = trim(line.substr(3));
     if (line.empty()) return Step::kNext;
+    if (!have_header_ && line.rfind("# riftlab-dk1-raw", 0) == 0) {
+        return makeError(ErrorCode::kParse, name_ +
+                                                ": is a raw report file (riftlab record --raw), not a log: "
+                                                "replay it with --source raw:FILE, or make a log of it with "
+                                                "`riftlab record --source raw:FILE --out LOG`");
+    }
     if (line.find('\0') != std::string_view::npos) {
         if (!terminated && have_header_) {
             ++log_.dropped_truncated_lines;
