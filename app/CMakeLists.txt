@@ -20,6 +20,7 @@ target_link_libraries(riftlab_app_config PUBLIC riftlab_app_io riftlab_tracker r
 add_library(riftlab_app_lib STATIC
     cli.cpp cmd_demo.cpp cmd_render.cpp cmd_record.cpp cmd_sim.cpp cmd_info.cpp cmd_calibrate.cpp
     cmd_eval_orientation.cpp cmd_eval_prediction.cpp cmd_eval_position.cpp cmd_eval_stability.cpp
+    cmd_recover.cpp
 )
 target_include_directories(riftlab_app_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riftlab_app_lib PUBLIC riftlab_tracker riftlab_log riftlab_app_io CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -48,6 +48,7 @@ void buildCli(CLI::App& app, CommandContext& ctx) {
     addSimCommand(app, ctx);
     addInfoCommand(app, ctx);
     addCalibrateCommand(app, ctx);
+    addRecoverCommand(app, ctx);
     CLI::App* eval = app.add_subcommand("eval", "Evaluate the tracker on recorded or simulated logs");
     eval->require_subcommand(1, 1);
     addEvalOrientationCommand(*eval, ctx);

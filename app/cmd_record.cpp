@@ -12,9 +12,11 @@ namespace riftlab::app {
 void addRecordCommand(CLI::App& app, CommandContext& ctx) {
     auto o = std::make_shared<RecordOptions>();
     CLI::App* sub = app.add_subcommand("record", "Record DK1 samples to a riftlab log (--raw: also the raw reports)");
-    sub->add_option("--seconds", o->seconds, "how long to record, s (at most 1e6)")
+    // At most an hour: a log the reader takes (2 GiB at the longest lines; issue 27 item 8). Longer takes: record
+    // several.
+    sub->add_option("--seconds", o->seconds, "how long to record, s (at most 3600; record longer takes as several)")
         ->required()
-        ->check(finiteNumber(0.0, 1e6, true, "in (0, 1e6] s"));
+        ->check(finiteNumber(0.0, 3600.0, true, "in (0, 3600] s (longer: record several takes)"));
     sub->add_option("--out", o->out, "log file to write (riftlab CSV)")->required();
     sub->add_flag("--raw", o->raw, "also record the raw input reports with their host arrival times");
     sub->add_option("--raw-out", o->raw_out, "file for --raw (default: OUT.raw)");

@@ -41,6 +41,7 @@ void addRecordCommand(CLI::App& app, CommandContext& ctx);
 void addSimCommand(CLI::App& app, CommandContext& ctx);
 void addInfoCommand(CLI::App& app, CommandContext& ctx);
 void addCalibrateCommand(CLI::App& app, CommandContext& ctx);
+void addRecoverCommand(CLI::App& app, CommandContext& ctx);  // riftlab recover NAME.partial (issue 27)
 // `riftlab eval orientation|prediction|position|stability`
 void addEvalOrientationCommand(CLI::App& eval, CommandContext& ctx);
 void addEvalPredictionCommand(CLI::App& eval, CommandContext& ctx);

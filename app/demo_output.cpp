@@ -7,6 +7,8 @@
 #include <system_error>
 #include <vector>
 
+#include "app/atomic_file.hpp"
+
 namespace riftlab::app {
 
 namespace {
@@ -41,10 +43,14 @@ std::string defaultDemoOutDir(std::chrono::system_clock::time_point now) {
     localtime_r(&t, &local);
     char stamp[32];
     std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", &local);
-    const fs::path base = fs::path(kDemoOutParent) / stamp;
+    // A random suffix (issue 27 item 12): two demos started in the same second never share a folder, and no one
+    // can plant the folder in advance.
+    const fs::path base = fs::path(kDemoOutParent) / (std::string(stamp) + "-");
     std::error_code ec;
-    fs::path dir = base;
-    for (int k = 2; fs::exists(dir, ec); ++k) dir = base.string() + "-" + std::to_string(k);
+    fs::path dir;
+    do {
+        dir = base.string() + randomName(6);
+    } while (fs::exists(fs::symlink_status(dir, ec)));
     return dir.string();
 }
 
@@ -68,9 +74,13 @@ Expected<int> prepareDemoOutDir(const std::string& dir) {
         }
     }
     fs::remove(fs::path(dir) / "frames.csv", ec);
-    std::ofstream marker(fs::path(dir) / kDemoOutMarker, std::ios::trunc);
-    marker << "riftlab demo output folder: frame_NNNN.png and frames.csv here are replaced by the next run\n";
-    if (!marker) return makeError(ErrorCode::kIo, "cannot write " + (fs::path(dir) / kDemoOutMarker).string());
+    // Through the output primitive: a link planted at DIR/.riftlab-demo is never followed (issue 27 item 2).
+    const std::string marker = (fs::path(dir) / kDemoOutMarker).string();
+    if (auto ok = writeFileAtomic(
+            marker, "riftlab output folder: frame_NNNN.png and frames.csv here are replaced by the next run\n");
+        !ok) {
+        return ok.error();
+    }
     return static_cast<int>(frames.size());
 }
 

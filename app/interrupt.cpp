@@ -16,10 +16,13 @@ void installInterruptHandlers() {
     sa.sa_flags = 0;  // no SA_RESTART: a blocking read returns so the loop sees the signal
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
+    sigaction(SIGHUP, &sa, nullptr);  // a closed terminal: the same as SIGTERM (issue 27 item 12)
 }
 
 int interruptSignal() { return g_signal; }
 int interruptExitCode() { return g_signal ? 128 + g_signal : 0; }
-const char* interruptSignalName() { return g_signal == SIGINT ? "SIGINT" : g_signal == SIGTERM ? "SIGTERM" : ""; }
+const char* interruptSignalName() {
+    return g_signal == SIGINT ? "SIGINT" : g_signal == SIGTERM ? "SIGTERM" : g_signal == SIGHUP ? "SIGHUP" : "";
+}
 
 }  // namespace riftlab::app

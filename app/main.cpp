@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "app/atomic_file.hpp"
 #include "app/cli.hpp"
 #include "app/version.hpp"
 #include "render/data_dir.hpp"
@@ -21,5 +22,7 @@ int main(int argc, char** argv) {
     });
     CommandContext ctx;
     buildCli(app, ctx);
-    return parseAndRun(app, ctx, std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr);
+    installOutputSignalCleanup();  // temporary files removed on a signal that ends the process (issue 27)
+    const int rc = parseAndRun(app, ctx, std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr);
+    return finishStdout(rc, "riftlab");  // a failed write to stdout is an error (issue 27 item 6)
 }

@@ -1,5 +1,6 @@
 #include "app/run_record.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -11,20 +12,24 @@
 #include "app/sources/device_source.hpp"
 #include "tracker/hid/raw_log.hpp"
 #include "tracker/log/imu_log.hpp"
+#include "tracker/sim/head_motion.hpp"
 
 namespace riftlab::app {
 
 namespace {
 
-// The recorded CSV: streamed into OUT.partial (ImuLogWriter flushes every line, so a killed recorder leaves a
-// readable OUT.partial) and renamed over OUT only when the recording ends or is interrupted; an existing OUT is
-// untouched until then. Samples whose time is not after the previous one are dropped and counted: the reader
-// rejects a log whose time goes backwards.
+// The recorded CSV: streamed into OUT.partial (StreamOutput, app/atomic_file.hpp: a leftover OUT.partial is kept and
+// OUT.partial.N written instead; a second recorder to the same OUT is refused. ImuLogWriter flushes every line, so a
+// killed recorder leaves a readable partial) and renamed over OUT only when the recording ends or is interrupted; an
+// existing OUT is untouched until then. Samples whose time is not after the previous one are dropped and counted: the
+// reader rejects a log whose time goes backwards.
 class Recording {
 public:
     Expected<void> open(const std::string& out) {
-        out_ = out;
-        return writer_.open(partialPath(out), "gauss", tracker::log::GroundTruthFrame::kNone);
+        Expected<StreamOutput> stream = StreamOutput::open(out);
+        if (!stream) return stream.error();
+        stream_ = std::move(*stream);
+        return writer_.open(stream_.fd(), stream_.path(), "gauss", tracker::log::GroundTruthFrame::kNone);
     }
     Expected<void> append(const tracker::ImuSample& s) {
         if (written_ > 0 && !(s.t_s > last_t_s_)) {
@@ -40,14 +45,14 @@ public:
     }
     Expected<void> finish() {
         if (auto ok = writer_.close(); !ok) return ok;
-        return commitPartial(out_);
+        return stream_.commit();
     }
     long written() const { return written_; }
     long droppedTime() const { return dropped_time_; }
 
 private:
+    StreamOutput stream_;
     tracker::log::ImuLogWriter writer_;
-    std::string out_;
     double last_t_s_ = 0.0;
     long written_ = 0;
     long dropped_time_ = 0;
@@ -99,10 +104,22 @@ int checkOptions(const RecordOptions& o) {
         std::cerr << "riftlab record: --out is the raw file being read (" << o.out << ")\n";
         return kExitUsage;
     }
+    // One output streamed into the other's partial file would be renamed over it (issue 27 item 5).
+    if (o.raw && (isPartialOf(o.out, raw_out) || isPartialOf(raw_out, o.out))) {
+        std::cerr << "riftlab record: --out " << o.out << " and --raw-out " << raw_out
+                  << ": one is where the other is streamed until it ends (NAME.partial); choose other names\n";
+        return kExitUsage;
+    }
+    if (from_raw && isPartialOf(o.out, o.source.substr(4))) {
+        std::cerr << "riftlab record: the raw file being read (" << o.source.substr(4)
+                  << ") is where --out is streamed until it ends; choose another --out\n";
+        return kExitUsage;
+    }
     for (const std::string& path : {o.out, o.raw ? raw_out : std::string()}) {
-        std::error_code ec;
-        if (!path.empty() && std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
-            std::cerr << "riftlab record: " << path << " exists and is not a regular file\n";
+        std::error_code ec;  // what is there and cannot be written (a folder, a dangling link): refused up front
+        if (path.empty() || !std::filesystem::exists(std::filesystem::symlink_status(path, ec))) continue;
+        if (auto t = resolveOutput(path); !t) {
+            std::cerr << "riftlab record: " << t.error().message << "\n";
             return kExitUsage;
         }
     }
@@ -111,6 +128,15 @@ int checkOptions(const RecordOptions& o) {
         std::cerr << "riftlab record: --source must be device, emulator[:SCENARIO] or raw:FILE, not '" << o.source
                   << "'\n";
         return kExitUsage;
+    }
+    if (o.source.rfind("emulator:", 0) == 0) {  // an unknown scenario is a usage error (issue 27, low items)
+        const std::string scenario = o.source.substr(9);
+        const auto names = tracker::sim::scenarioNames();
+        if (std::find(names.begin(), names.end(), scenario) == names.end()) {
+            std::cerr << "riftlab record: --source emulator:" << scenario
+                      << ": no such scenario (see `riftlab sim --list`)\n";
+            return kExitUsage;
+        }
     }
     return kExitOk;
 }
@@ -170,8 +196,12 @@ int recordLive(const RecordOptions& o) {
     Recording rec;
     if (auto ok = rec.open(o.out); !ok) return fail(ok.error());
     std::unique_ptr<tracker::hid::RawReportWriter> raw;
+    StreamOutput raw_stream;
     if (o.raw) {
-        auto w = tracker::hid::RawReportWriter::open(partialPath(raw_out));
+        Expected<StreamOutput> rs = StreamOutput::open(raw_out);
+        if (!rs) return fail(rs.error());
+        raw_stream = std::move(*rs);
+        auto w = tracker::hid::RawReportWriter::open(raw_stream.fd(), raw_stream.path());
         if (!w) return fail(w.error());
         raw = std::move(*w);
     }
@@ -213,7 +243,7 @@ int recordLive(const RecordOptions& o) {
     const auto c = dev.device().counters();
     if (raw) {
         if (auto ok = raw->close(); !ok) return fail(ok.error());
-        if (auto ok = commitPartial(raw_out); !ok) return fail(ok.error());
+        if (auto ok = raw_stream.commit(); !ok) return fail(ok.error());
     }
     if (auto ok = rec.finish(); !ok) return fail(ok.error());
     std::cout << "recorded " << rec.written() << " samples (" << c.packets << " reports, lost " << c.lost_samples

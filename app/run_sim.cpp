@@ -38,7 +38,10 @@ int runSim(const SimOptions& o) {
     sim::SimulatedImu imu(std::move(*motion), params, o.seed);
     tracker::log::ImuLogWriter writer;
     // Into OUT.partial, renamed over OUT when complete (app/atomic_file.hpp).
-    if (auto r = writer.open(partialPath(o.out), "gauss", tracker::log::GroundTruthFrame::kWorld); !r) {
+    Expected<StreamOutput> stream = StreamOutput::open(o.out);
+    if (auto r = stream ? writer.open(stream->fd(), stream->path(), "gauss", tracker::log::GroundTruthFrame::kWorld)
+                        : Expected<void>(stream.error());
+        !r) {
         std::cerr << "riftlab sim: " << r.error().message << "\n";
         return kExitFailure;
     }
@@ -58,7 +61,7 @@ int runSim(const SimOptions& o) {
     progress.set(n);
     progress.finish();
     Expected<void> closed = writer.close();
-    if (closed) closed = commitPartial(o.out);
+    if (closed) closed = stream->commit();
     if (auto r = closed; !r) {
         std::cerr << "riftlab sim: " << r.error().message << "\n";
         return kExitFailure;

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "app/atomic_file.hpp"
 #include "bench/bench.hpp"
 #include "tracker/log/imu_log.hpp"
 
@@ -91,9 +92,27 @@ int benchIo(const std::vector<std::string>& args) {
     }
 
     // The same logs as plain text, written once to a temporary folder, and the sizes of both.
-    const std::filesystem::path tmp =
-        std::filesystem::temp_directory_path() / ("riftlab-bench-io-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(tmp);
+    // A new folder under a random name (issue 27 item 11): never one planted in advance, and an unusable TMPDIR is
+    // an error, not an abort.
+    std::error_code tmp_ec;
+    const std::filesystem::path tmp_parent = std::filesystem::temp_directory_path(tmp_ec);
+    if (tmp_ec) {
+        std::cerr << "riftlab-bench io: no temporary folder (TMPDIR): " << tmp_ec.message() << "\n";
+        return 1;
+    }
+    Expected<std::string> tmp_dir = app::makeUniqueDir(tmp_parent.string(), "riftlab-bench-io-");
+    if (!tmp_dir) {
+        std::cerr << "riftlab-bench io: " << tmp_dir.error().message << "\n";
+        return 1;
+    }
+    const std::filesystem::path tmp = *tmp_dir;
+    struct RemoveAtExit {
+        std::filesystem::path dir;
+        ~RemoveAtExit() {
+            std::error_code ec;
+            std::filesystem::remove_all(dir, ec);
+        }
+    } remove_tmp{tmp};
     std::vector<std::string> plain;
     double text_mb = 0.0, gz_mb = 0.0;
     long lines = 0;
@@ -112,7 +131,10 @@ int benchIo(const std::vector<std::string>& args) {
         text_mb += static_cast<double>(text.size()) / 1e6;
         lines += static_cast<long>(std::count(text.begin(), text.end(), '\n'));
         plain.push_back((tmp / (std::filesystem::path(f).filename().string() + ".csv")).string());
-        std::ofstream(plain.back(), std::ios::binary) << text;
+        if (auto ok = app::writeFileAtomic(plain.back(), text); !ok) {
+            std::cerr << "riftlab-bench io: " << ok.error().message << "\n";
+            return 1;
+        }
     }
 
     std::size_t sink = 0;
@@ -165,7 +187,6 @@ int benchIo(const std::vector<std::string>& args) {
         return true;
     };
     const Cost gz_inflate_reader = measure(passes, files, inflate_reader);
-    std::filesystem::remove_all(tmp);
     if (gz_read.cpu_s < 0 || gz_records.cpu_s < 0 || gz_inflate.cpu_s < 0 || pl_read.cpu_s < 0 || pl_bytes.cpu_s < 0) {
         return 1;
     }

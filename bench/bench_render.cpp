@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "app/atomic_file.hpp"
 #include "app/platform/gl_context.hpp"
 #include "bench/bench.hpp"
 #include "render/image.hpp"
@@ -82,10 +83,18 @@ int benchRender(const std::vector<std::string>& args) {
             return 2;
         }
     }
-    // Closed on every early return; on success it is closed below, with the write checked.
+    // In memory (closed on every early return), written at the end through the output primitive
+    // (app/atomic_file.hpp).
+    char* csv_text = nullptr;
+    std::size_t csv_size = 0;
+    std::unique_ptr<char, void (*)(char*)> csv_text_owner(nullptr, [](char* p) { std::free(p); });
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_file(nullptr, [](std::FILE* f) { return std::fclose(f); });
     if (!csv_path.empty()) {
-        csv_file.reset(std::fopen(csv_path.c_str(), "w"));
+        if (auto t = app::resolveOutput(csv_path); !t) {
+            std::cerr << "riftlab-bench render: " << t.error().message << "\n";
+            return 1;
+        }
+        csv_file.reset(::open_memstream(&csv_text, &csv_size));
         if (!csv_file) {
             std::cerr << "riftlab-bench render: cannot write " << csv_path << ": " << std::strerror(errno) << "\n";
             return 1;
@@ -239,8 +248,14 @@ int benchRender(const std::vector<std::string>& args) {
     std::printf("render_frame_ms_median=%.3f\n", m_frame);
     if (csv) {
         const bool write_failed = std::ferror(csv) != 0;
-        if (std::fclose(csv_file.release()) != 0 || write_failed) {
+        const bool closed = std::fclose(csv_file.release()) == 0;
+        csv_text_owner.reset(csv_text);
+        if (!closed || write_failed) {
             std::cerr << "riftlab-bench render: writing " << csv_path << " failed\n";
+            return 1;
+        }
+        if (auto ok = app::writeFileAtomic(csv_path, std::string_view(csv_text, csv_size)); !ok) {
+            std::cerr << "riftlab-bench render: " << ok.error().message << "\n";
             return 1;
         }
         std::printf("per-frame times: %s (%zu frames)\n", csv_path.c_str(), frame.size());

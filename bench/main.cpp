@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "app/atomic_file.hpp"
 #include "bench/bench.hpp"
 
 namespace riftlab::bench {
@@ -28,7 +29,9 @@ int main(int argc, char** argv) {
         return argc < 2 ? 2 : 0;
     }
     for (const Benchmark& b : benchmarks) {
-        if (std::strcmp(argv[1], b.name) == 0) return b.run(std::vector<std::string>(argv + 2, argv + argc));
+        if (std::strcmp(argv[1], b.name) == 0) {
+            return riftlab::app::finishStdout(b.run(std::vector<std::string>(argv + 2, argv + argc)), "riftlab-bench");
+        }
     }
     std::cerr << "riftlab-bench: unknown benchmark '" << argv[1] << "' (see --help)\n";
     return 2;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/demo_output.hpp"
 #include "app/interrupt.hpp"
 #include "app/platform/gl_context.hpp"
 #include "app/platform/imgui_gl_backend.hpp"
@@ -125,6 +126,10 @@ int renderFixed(const RenderOptions& o, render::StereoRenderer& renderer, GLuint
         return kExitUsage;
     }
     std::optional<glm::quat> warp;
+    if (!o.warp.empty() && !o.timewarp) {  // it would be ignored (issue 27, low items)
+        std::cerr << "riftlab render: --warp is the turn that timewarp corrects: it needs --timewarp\n";
+        return kExitUsage;
+    }
     if (!o.warp.empty()) {
         auto w = parsePose(o.warp);
         if (!w) {
@@ -185,10 +190,10 @@ int renderSequence(const RenderOptions& o, render::StereoRenderer& renderer, GLu
         }
     }
     if (!o.out.empty()) {
-        std::error_code ec;
-        std::filesystem::create_directories(o.out, ec);
-        if (ec) {
-            std::cerr << "riftlab render: cannot create " << o.out << ": " << ec.message() << "\n";
+        // As the demo's folder: frame_NNNN.png that riftlab did not write there are refused, not overwritten.
+        auto prepared = prepareDemoOutDir(o.out);
+        if (!prepared) {
+            std::cerr << "riftlab render: " << prepared.error().message << "\n";
             return kExitFailure;
         }
     }

@@ -101,17 +101,19 @@ TEST_CASE("Data dir: this test executable finds the build tree's share/riftlab (
     CHECK(fs::equivalent(d->assets(), fs::path(RIFTLAB_SOURCE_DIR) / "assets"));
 }
 
-TEST_CASE("Demo output: a new riftlab-demo/<date>-<time> folder per run", "[install][unit]") {
+TEST_CASE("Demo output: a new riftlab-demo/<date>-<time>-XXXXXX folder per run", "[install][unit]") {
     TempDir t("default");
     const fs::path old_cwd = fs::current_path();
     fs::current_path(t.path);
     const auto now = std::chrono::system_clock::now();
     const std::string a = riftlab::app::defaultDemoOutDir(now);
     CHECK(fs::path(a).parent_path() == "riftlab-demo");
-    CHECK(fs::path(a).filename().string().size() == std::string("20260101-120000").size());
+    CHECK(fs::path(a).filename().string().size() == std::string("20260101-120000-XXXXXX").size());
     REQUIRE(riftlab::app::prepareDemoOutDir(a).ok());
-    const std::string b = riftlab::app::defaultDemoOutDir(now);  // the same second: a suffix
-    CHECK(b == a + "-2");
+    // The same second: another random suffix (issue 27 item 12), never the same folder, never a guessable one.
+    const std::string b = riftlab::app::defaultDemoOutDir(now);
+    CHECK(b != a);
+    CHECK(b.substr(0, b.size() - 6) == a.substr(0, a.size() - 6));
     fs::current_path(old_cwd);
 }
 

@@ -32,6 +32,12 @@ if(TARGET riftlab)
     riftlab_add_tests(riftlab_bad_input_tests LABELS "unit" SOURCES test_bad_inputs.cpp LIBS riftlab_log)
     target_compile_definitions(riftlab_bad_input_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
     add_dependencies(riftlab_bad_input_tests riftlab)
+    # Outputs no one can hijack, tear or lose (issue 27): the output primitive over generated paths, then the binary.
+    riftlab_add_tests(riftlab_output_tests LABELS "unit" SOURCES test_outputs.cpp
+                      LIBS riftlab_app_io riftlab_log ZLIB::ZLIB)
+    target_compile_definitions(riftlab_output_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>"
+                               RIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(riftlab_output_tests riftlab)
 endif()
 
 # Through the whole device path (reader thread on the emulated bus): also run by the TSan stage.

@@ -39,6 +39,16 @@ private:
     std::filesystem::path path_;
 };
 
+// A whole file's bytes ("" when it cannot be read), and a file made of `bytes` (replacing it).
+inline std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+inline void spit(const std::filesystem::path& p, std::string_view bytes) {
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
 // True when q is a finite unit quaternion (|norm - 1| <= tol).
 inline bool isFiniteUnit(const Eigen::Quaterniond& q, double tol = 1e-9) {
     return q.coeffs().allFinite() && std::abs(q.norm() - 1.0) <= tol;

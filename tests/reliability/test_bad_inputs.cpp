@@ -26,20 +26,15 @@
 #include <thread>
 #include <vector>
 
+#include "tests/reliability/reliability_support.hpp"
 #include "tracker/log/imu_log.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-}
-void spit(const fs::path& p, const std::string& s) {
-    std::ofstream out(p, std::ios::binary | std::ios::trunc);
-    out << s;
-}
+using riftlab::test::slurp;
+using riftlab::test::spit;
 
 struct Case {
     std::string name;
@@ -306,7 +301,12 @@ TEST_CASE("bad inputs: numeric options refuse NaN, infinity and overflow with ex
     cases.push_back({"record --seconds over the cap",
                      {"record", "--source", "emulator", "--out", "r.csv", "--seconds", "1e7"},
                      2,
-                     "1e6"});
+                     "3600"});
+    // Issue 27 item 8: a take over an hour would give a log over the reader's 2 GiB limit.
+    cases.push_back({"record --seconds over an hour",
+                     {"record", "--source", "emulator", "--out", "r.csv", "--seconds", "3601"},
+                     2,
+                     "record several takes"});
     cases.push_back({"sim --seconds 1e300", {"sim", "--out", "s.csv", "--seconds", "1e300"}, 2, "86400"});
     cases.push_back({"--seconds 0", {"sim", "--out", "s.csv", "--seconds", "0"}, 2, "--seconds"});
     cases.push_back({"--seed not a number", {"sim", "--out", "s.csv", "--seed", "x"}, 2, "--seed"});
@@ -728,10 +728,14 @@ TEST_CASE("bad inputs: raw report files and record (items 3, 4, 5, 8, 13)", "[re
          {"record", "--source", "emulator", "--seconds", "1", "--out", "{D}"},
          2,
          "not a regular file"},
-        {"--out is /dev/null",
+        {"--out is /dev/null: written directly, not replaced (issue 27 item 1)",
          {"record", "--source", "emulator", "--seconds", "1", "--out", "/dev/null"},
-         2,
-         "not a regular file"},
+         0,
+         "recorded",
+         {},
+         [](const fs::path&, const std::string&) -> std::string {
+             return fs::is_character_file("/dev/null") ? "" : "/dev/null replaced";
+         }},
         {"--out in a missing folder",
          {"record", "--source", "emulator", "--seconds", "1", "--out", "no/such.csv"},
          1,
@@ -898,7 +902,7 @@ TEST_CASE("bad inputs: SIGINT / SIGTERM keep the data (item 10) and calibrate in
     render_int.signal = SIGINT;
     render_int.signal_when = "rd/frame_0002.png";
     Case record_term{"record --raw SIGTERM: CSV and raw end at the same sample",
-                     {"record", "--source", "emulator", "--seconds", "100000", "--raw", "--out", "r.csv"},
+                     {"record", "--source", "emulator", "--seconds", "3600", "--raw", "--out", "r.csv"},
                      143,
                      "interrupted by SIGTERM"};
     record_term.signal = SIGTERM;
@@ -910,7 +914,7 @@ TEST_CASE("bad inputs: SIGINT / SIGTERM keep the data (item 10) and calibrate in
         if (!log) return "r.csv does not read: " + log.error().message;
         // The raw file replayed through the decoder gives exactly the recorded samples.
         const RunResult again =
-            run({"record", "--seconds", "100000", "--source", "raw:r.csv.raw", "--out", "again.csv"}, d);
+            run({"record", "--seconds", "3600", "--source", "raw:r.csv.raw", "--out", "again.csv"}, d);
         auto back = riftlab::tracker::log::readImuLog((d / "again.csv").string());
         if (again.rc != 0 || !back) return "the raw file does not replay: " + again.output;
         if (back->records.size() != log->records.size()) {

@@ -42,8 +42,8 @@ TEST_CASE("record: SIGKILL mid-run leaves a log readable up to the last complete
         riftlab::test::TempFile partial("killed_record_" + std::to_string(kill_after_lines) + ".csv.partial");
         REQUIRE(partial.path() == final_path + ".partial");
         const std::string out_path = partial.path();
-        std::vector<std::string> args = {exe, "record", "--source", "emulator", "--seconds", "100000", "--out",
-                                          final_path};
+        std::vector<std::string> args = {exe,         "record", "--source", "emulator",
+                                         "--seconds", "3600",   "--out",    final_path};
         std::vector<char*> argv;
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);

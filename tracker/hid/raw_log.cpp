@@ -1,5 +1,8 @@
 #include "tracker/hid/raw_log.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -21,7 +24,26 @@ int hexValue(char c) {
 Expected<std::unique_ptr<RawReportWriter>> RawReportWriter::open(const std::string& path) {
     std::FILE* f = std::fopen(path.c_str(), "w");
     if (!f) return makeError(ErrorCode::kIo, "cannot write " + path + ": " + std::strerror(errno));
-    std::fprintf(f, "%s\n# host_t_s,session,hex\n", kMagic);
+    return start(f, path);
+}
+
+Expected<std::unique_ptr<RawReportWriter>> RawReportWriter::open(int fd, const std::string& name) {
+    const int own = fd >= 0 ? ::fcntl(fd, F_DUPFD_CLOEXEC, 0) : -1;
+    std::FILE* f = own >= 0 ? ::fdopen(own, "w") : nullptr;
+    if (!f) {
+        const std::string why = std::strerror(errno);
+        if (own >= 0) ::close(own);
+        return makeError(ErrorCode::kIo, "cannot write " + name + ": " + why);
+    }
+    return start(f, name);
+}
+
+Expected<std::unique_ptr<RawReportWriter>> RawReportWriter::start(std::FILE* f, const std::string& path) {
+    if (std::fprintf(f, "%s\n# host_t_s,session,hex\n", kMagic) < 0 || std::fflush(f) != 0) {
+        const std::string why = std::strerror(errno);
+        std::fclose(f);
+        return makeError(ErrorCode::kIo, "write failed on " + path + ": " + why);
+    }
     return std::unique_ptr<RawReportWriter>(new RawReportWriter(f, path));
 }
 

@@ -20,11 +20,14 @@ namespace riftlab::tracker::hid {
 class RawReportWriter {
 public:
     static Expected<std::unique_ptr<RawReportWriter>> open(const std::string& path);
+    // The same into an open descriptor (app/atomic_file.hpp's StreamOutput; the writer works on a dup() of it).
+    static Expected<std::unique_ptr<RawReportWriter>> open(int fd, const std::string& name);
     ~RawReportWriter();
     Expected<void> write(const RawReport& r);
     Expected<void> close();  // flushes; errors on a full disk
 
 private:
+    static Expected<std::unique_ptr<RawReportWriter>> start(std::FILE* f, const std::string& path);
     RawReportWriter(std::FILE* f, std::string path) : f_(f), path_(std::move(path)) {}
     std::FILE* f_;
     std::string path_;

@@ -1,7 +1,9 @@
 #include "tracker/log/imu_log.hpp"
 
+#include <fcntl.h>
 #include <libdeflate.h>
 #include <sys/mman.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -15,6 +17,7 @@
 #include <memory>
 #include <memory_resource>
 #include <mutex>
+#include <new>
 #include <stop_token>
 #include <system_error>
 #include <thread>
@@ -320,6 +323,14 @@ std::shared_ptr<std::pmr::memory_resource> hugePageBlock(std::size_t bytes) {
 
 namespace {
 
+// The size of the gzip content, streamed through a 256 KiB block and never stored: kParse over 2 GiB (the reader's
+// limit) or on corrupt data, before anything is allocated for the text.
+Expected<std::size_t> inflatedGzipSize(std::string_view in, const std::string& name) {
+    std::size_t total = 0;
+    if (auto r = inflateGzipBlocks(in, name, [&](std::string_view b) { total += b.size(); }); !r) return r.error();
+    return total;
+}
+
 // libdeflate inflates whole members (about 2.5 times zlib's speed on the BROAD files). It is used only where it
 // gives what zlib gives: members without a header CRC (zlib checks it, libdeflate skips it), content within 2 GiB.
 // Anything else (corrupt, truncated, oversized, FHCRC) returns false and is read again through zlib, whose errors the
@@ -345,15 +356,10 @@ bool inflateLibdeflate(std::string_view in, InflatedText& out) {
         std::size_t in_used = 0, out_used = 0;
         const auto r = libdeflate_gzip_decompress_ex(d.get(), member.data(), member.size(), out.data + out.size,
                                                      cap - out.size, &in_used, &out_used);
-        if (r == LIBDEFLATE_INSUFFICIENT_SPACE) {
-            if (cap >= kMaxInflatedBytes) return false;
-            cap = std::min(cap * 2, kMaxInflatedBytes);
-            InflatedText smaller = std::move(out);
-            fresh(cap);
-            out.size = smaller.size;
-            std::memcpy(out.data, smaller.data, smaller.size);
-            continue;  // the same member again, into the larger buffer
-        }
+        // The buffer is never grown (issue 27 item 7: a gzip bomb grew it to 2 GiB and then copied it): text larger
+        // than the trailer's claim (a lie, or a file of several members) goes through zlib, whose size is counted
+        // before anything is allocated for it.
+        if (r == LIBDEFLATE_INSUFFICIENT_SPACE) return false;
         if (r != LIBDEFLATE_SUCCESS) return false;
         out.size += out_used;
         pos += in_used;
@@ -454,7 +460,10 @@ Expected<Result> readFromMemory(std::string_view bytes, const std::string& name,
             return finishAs<Result>(parser);
         }
     }
-    parser.expectTextBytes(gzipSizeHint(bytes));
+    // The inflated size, streamed and counted (within 2 GiB) before the parser reserves anything for it.
+    Expected<std::size_t> inflated = inflatedGzipSize(bytes, name);
+    if (!inflated) return inflated.error();
+    parser.expectTextBytes(*inflated);
     ParseSink sink{parser, std::nullopt};
     if (auto r = inflateGzipBlocks(bytes, name, std::ref(sink)); !r) return r.error();
     if (sink.error) return *sink.error;
@@ -517,37 +526,70 @@ Expected<Result> readFromFile(const std::string& path, std::size_t split_min_byt
 
 }  // namespace
 
+namespace {
+// Out of memory is an error naming the file, not std::bad_alloc escaping (issue 27 item 7).
+template <class Result, class Read>
+Expected<Result> orOutOfMemory(const std::string& name, Read read) {
+    try {
+        return read();
+    } catch (const std::bad_alloc&) {
+        return makeError(ErrorCode::kIo, name + ": not enough memory to read it");
+    }
+}
+}  // namespace
+
 Expected<ImuLogColumns> readImuLogColumnsFromMemory(std::string_view bytes, const std::string& name,
                                                     std::size_t split_parse_min_bytes) {
-    return readFromMemory<ImuLogColumns>(bytes, name, split_parse_min_bytes);
+    return orOutOfMemory<ImuLogColumns>(
+        name, [&] { return readFromMemory<ImuLogColumns>(bytes, name, split_parse_min_bytes); });
 }
 
 Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string& name,
                                       std::size_t split_parse_min_bytes) {
-    return readFromMemory<ImuLog>(bytes, name, split_parse_min_bytes);
+    return orOutOfMemory<ImuLog>(name, [&] { return readFromMemory<ImuLog>(bytes, name, split_parse_min_bytes); });
 }
 
 Expected<ImuLogColumns> readImuLogColumns(const std::string& path, std::size_t split_parse_min_bytes) {
-    return readFromFile<ImuLogColumns>(path, split_parse_min_bytes);
+    return orOutOfMemory<ImuLogColumns>(path, [&] { return readFromFile<ImuLogColumns>(path, split_parse_min_bytes); });
 }
 
 Expected<ImuLog> readImuLog(const std::string& path, std::size_t split_parse_min_bytes) {
-    return readFromFile<ImuLog>(path, split_parse_min_bytes);
+    return orOutOfMemory<ImuLog>(path, [&] { return readFromFile<ImuLog>(path, split_parse_min_bytes); });
 }
 
 Expected<InflatedText> inflateGzip(std::string_view gzip, const std::string& name) {
     InflatedText text;
     if (inflateLibdeflate(gzip, text)) return text;
-    std::string all;
-    if (auto r = inflateGzipBlocks(gzip, name, [&](std::string_view b) { all.append(b); }); !r) return r.error();
-    text.memory = hugePageBlock(all.size());
-    text.data = static_cast<char*>(text.memory->allocate(all.size(), 64));
-    text.size = all.size();
-    std::memcpy(text.data, all.data(), all.size());
+    Expected<std::size_t> inflated = inflatedGzipSize(gzip, name);  // counted before allocating (item 7)
+    if (!inflated) return inflated.error();
+    text.memory = hugePageBlock(std::max<std::size_t>(*inflated, 1));
+    text.data = static_cast<char*>(text.memory->allocate(std::max<std::size_t>(*inflated, 1), 64));
+    text.size = 0;
+    if (auto r = inflateGzipBlocks(gzip, name,
+                                   [&](std::string_view b) {
+                                       const std::size_t n = std::min(b.size(), *inflated - text.size);
+                                       std::memcpy(text.data + text.size, b.data(), n);
+                                       text.size += n;
+                                   });
+        !r) {
+        return r.error();
+    }
     return text;
 }
 
 // ---- writer ----
+
+namespace {
+Expected<void> checkMagUnit(const std::string& mag_unit) {
+    for (char c : mag_unit) {
+        if (c == ' ' || c == ',' || c == '\n' || c == '\r' || c == '\t' || c == '=') {
+            return makeError(ErrorCode::kInvalidArgument,
+                             "ImuLogWriter: mag_unit must be one word: " + quoted(mag_unit));
+        }
+    }
+    return {};
+}
+}  // namespace
 
 ImuLogWriter::~ImuLogWriter() { (void)close(); }
 
@@ -566,17 +608,32 @@ ImuLogWriter& ImuLogWriter::operator=(ImuLogWriter&& other) noexcept {
 
 Expected<void> ImuLogWriter::open(const std::string& path, const std::string& mag_unit, GroundTruthFrame gt_frame) {
     if (file_) return makeError(ErrorCode::kInvalidArgument, "ImuLogWriter: already open on " + path_);
-    for (char c : mag_unit) {
-        if (c == ' ' || c == ',' || c == '\n' || c == '\r' || c == '\t' || c == '=') {
-            return makeError(ErrorCode::kInvalidArgument,
-                             "ImuLogWriter: mag_unit must be one word: " + quoted(mag_unit));
-        }
-    }
-    file_ = std::fopen(path.c_str(), "wb");
-    if (!file_) {
+    if (auto ok = checkMagUnit(mag_unit); !ok) return ok;
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) {
         return makeError(ErrorCode::kIo,
                          path + ": cannot create the log file (" + std::string(std::strerror(errno)) + ")");
     }
+    return start(f, path, mag_unit, gt_frame);
+}
+
+Expected<void> ImuLogWriter::open(int fd, const std::string& name, const std::string& mag_unit,
+                                  GroundTruthFrame gt_frame) {
+    if (file_) return makeError(ErrorCode::kInvalidArgument, "ImuLogWriter: already open on " + path_);
+    if (auto ok = checkMagUnit(mag_unit); !ok) return ok;
+    const int own = fd >= 0 ? ::fcntl(fd, F_DUPFD_CLOEXEC, 0) : -1;
+    std::FILE* f = own >= 0 ? ::fdopen(own, "wb") : nullptr;
+    if (!f) {
+        const std::string why = std::strerror(errno);
+        if (own >= 0) ::close(own);
+        return makeError(ErrorCode::kIo, name + ": cannot write the log file (" + why + ")");
+    }
+    return start(f, name, mag_unit, gt_frame);
+}
+
+Expected<void> ImuLogWriter::start(std::FILE* file, const std::string& path, const std::string& mag_unit,
+                                   GroundTruthFrame gt_frame) {
+    file_ = file;
     path_ = path;
     records_ = 0;
     const std::string head =

@@ -166,6 +166,10 @@ public:
     // file cannot be created, kInvalidArgument when already open.
     Expected<void> open(const std::string& path, const std::string& mag_unit = "gauss",
                         GroundTruthFrame gt_frame = GroundTruthFrame::kWorld);
+    // The same into an open descriptor (the app's StreamOutput, app/atomic_file.hpp): the writer works on its own
+    // dup() of `fd`; `name` is the path its messages give.
+    Expected<void> open(int fd, const std::string& name, const std::string& mag_unit = "gauss",
+                        GroundTruthFrame gt_frame = GroundTruthFrame::kWorld);
     // Writes one record as one line and flushes. kIo on a write failure, kInvalidArgument when not open.
     Expected<void> append(const LogRecord& record);
     // Flushes and closes; safe to call twice. kIo when the final flush fails.
@@ -174,6 +178,8 @@ public:
     long recordsWritten() const { return records_; }
 
 private:
+    Expected<void> start(std::FILE* file, const std::string& path, const std::string& mag_unit,
+                         GroundTruthFrame gt_frame);
     std::FILE* file_ = nullptr;
     std::string path_;
     std::string line_;  // reused buffer
