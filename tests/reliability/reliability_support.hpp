@@ -2,14 +2,17 @@
 // every fault-injection test ends with.
 #pragma once
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace riftlab::test {
 
@@ -47,6 +50,33 @@ inline std::string slurp(const std::filesystem::path& p) {
 inline void spit(const std::filesystem::path& p, std::string_view bytes) {
     std::ofstream out(p, std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// Starts `argv` (argv[0] the executable) in a child process: in `dir`, stderr (and stdout, unless `stdout_path` names
+// where it goes instead) to `capture`, XDG_CONFIG_HOME = dir/xdg, HOME = dir, no display; `in_child` runs last
+// (limits, signals). Returns the child's pid (the caller waits).
+inline pid_t spawnInDir(std::vector<std::string> argv, const std::filesystem::path& dir,
+                        const std::filesystem::path& capture, const std::string& stdout_path = "",
+                        const std::function<void()>& in_child = {}) {
+    std::vector<char*> args;
+    for (auto& a : argv) args.push_back(a.data());
+    args.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        if (::chdir(dir.c_str()) != 0) ::_exit(126);
+        const int fd = ::open(capture.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const int out = stdout_path.empty() ? fd : ::open(stdout_path.c_str(), O_WRONLY);
+        ::dup2(out, 1);
+        ::dup2(fd, 2);
+        ::setenv("XDG_CONFIG_HOME", (dir / "xdg").c_str(), 1);
+        ::setenv("HOME", dir.c_str(), 1);
+        ::unsetenv("DISPLAY");
+        ::unsetenv("WAYLAND_DISPLAY");
+        if (in_child) in_child();
+        ::execv(args[0], args.data());
+        ::_exit(127);
+    }
+    return pid;
 }
 
 // True when q is a finite unit quaternion (|norm - 1| <= tol).

@@ -80,27 +80,13 @@ RunResult run(const std::vector<std::string>& args, const fs::path& dir, long fs
     const fs::path out_file = dir / ".riftlab_output";
     std::vector<std::string> full = {RIFTLAB_APP_EXE};
     for (const auto& a : args) full.push_back(expand(a, dir));
-    std::vector<char*> argv;
-    for (auto& a : full) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        if (::chdir(dir.c_str()) != 0) ::_exit(126);
-        const int fd = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        ::dup2(fd, 1);
-        ::dup2(fd, 2);
-        ::setenv("XDG_CONFIG_HOME", (dir / "xdg").c_str(), 1);
-        ::setenv("HOME", dir.c_str(), 1);
-        ::unsetenv("DISPLAY");
-        ::unsetenv("WAYLAND_DISPLAY");
+    const pid_t pid = riftlab::test::spawnInDir(full, dir, out_file, "", [fsize_limit] {
         if (fsize_limit > 0) {
             ::signal(SIGXFSZ, SIG_IGN);  // a write past the limit then fails with EFBIG, as on a full disk
             rlimit rl{static_cast<rlim_t>(fsize_limit), static_cast<rlim_t>(fsize_limit)};
             ::setrlimit(RLIMIT_FSIZE, &rl);
         }
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
+    });
     RunResult r;
     const auto start = std::chrono::steady_clock::now();
     bool sent = false;

@@ -375,22 +375,7 @@ Run runApp(const std::vector<std::string>& args, const fs::path& dir, const std:
     const fs::path cap = dir / ".captured";
     std::vector<std::string> full = {RIFTLAB_APP_EXE};
     full.insert(full.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : full) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        if (::chdir(dir.c_str()) != 0) ::_exit(126);
-        const int fd = ::open(cap.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int ofd = stdout_path.empty() ? fd : ::open(stdout_path.c_str(), O_WRONLY);
-        ::dup2(ofd, 1);
-        ::dup2(fd, 2);
-        ::setenv("XDG_CONFIG_HOME", (dir / "xdg").c_str(), 1);
-        ::setenv("HOME", dir.c_str(), 1);
-        ::unsetenv("DISPLAY");
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
+    const pid_t pid = riftlab::test::spawnInDir(full, dir, cap, stdout_path);
     const auto start = std::chrono::steady_clock::now();
     bool sent = false;
     int status = 0;
@@ -786,19 +771,12 @@ TEST_CASE("outputs: a gzip bomb is refused within a memory limit (item 7)", "[re
         gzclose(gz);
     }
     // Under a 1.5 GB address-space limit the documented message, not std::bad_alloc.
-    const pid_t pid = ::fork();
     const fs::path cap = t.path / ".captured";
-    if (pid == 0) {
-        ::chdir(t.path.c_str());
-        const int fd = ::open(cap.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        ::dup2(fd, 1);
-        ::dup2(fd, 2);
-        rlimit rl{std::size_t{1536} << 20, std::size_t{1536} << 20};
-        ::setrlimit(RLIMIT_AS, &rl);
-        ::setenv("HOME", t.path.c_str(), 1);
-        ::execl(RIFTLAB_APP_EXE, RIFTLAB_APP_EXE, "eval", "orientation", "bomb.csv.gz", nullptr);
-        ::_exit(127);
-    }
+    const pid_t pid =
+        riftlab::test::spawnInDir({RIFTLAB_APP_EXE, "eval", "orientation", "bomb.csv.gz"}, t.path, cap, "", [] {
+            rlimit rl{std::size_t{1536} << 20, std::size_t{1536} << 20};
+            ::setrlimit(RLIMIT_AS, &rl);
+        });
     int status = 0;
     ::waitpid(pid, &status, 0);
     const std::string out = slurp(cap);
