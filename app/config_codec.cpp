@@ -257,7 +257,13 @@ Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view ori
     }
     if (!problems.empty()) {
         std::string msg;
-        for (std::size_t i = 0; i < problems.size(); ++i) msg += (i ? "\n" : "") + where + ": " + problems[i];
+        constexpr std::size_t kShown = 20;  // bounded output for a file of a million bad keys (issue 27, low items)
+        for (std::size_t i = 0; i < problems.size() && i < kShown; ++i) {
+            msg += (i ? "\n" : "") + where + ": " + problems[i];
+        }
+        if (problems.size() > kShown) {
+            msg += "\n" + where + ": ... and " + std::to_string(problems.size() - kShown) + " more problems";
+        }
         return makeError(ErrorCode::kInvalidArgument, msg);
     }
     return config;

@@ -688,6 +688,16 @@ TEST_CASE("outputs: inputs within limits, writers within the reader's (items 7, 
          "is out of range",
          [](const fs::path& d) { spit(d / "c.json", R"({"app": {"headless_frames": 18446744073709551615}})"); },
          {}},
+        {"low: a config of 50000 unknown keys gives a bounded message",
+         {"demo", "--config", "c.json", "--print-config"},
+         2,
+         "and 49980 more problems",
+         [](const fs::path& d) {
+             std::string j = "{\"app\": {";
+             for (int k = 0; k < 50000; ++k) j += (k ? "," : "") + std::string("\"k") + std::to_string(k) + "\": 1";
+             spit(d / "c.json", j + "}}");
+         },
+         {}},
         {"low: --save-config to NAME/ creates no folder",
          {"demo", "--config", "c.json/", "--save-config"},
          1,
