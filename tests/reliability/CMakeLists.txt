@@ -38,6 +38,10 @@ if(TARGET riftlab)
     target_compile_definitions(riftlab_output_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>"
                                RIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(riftlab_output_tests riftlab)
+    if(TARGET riftlab-bench)  # riftlab-bench io's temporary folder (item 11)
+        target_compile_definitions(riftlab_output_tests PRIVATE RIFTLAB_BENCH_EXE="$<TARGET_FILE:riftlab-bench>")
+        add_dependencies(riftlab_output_tests riftlab-bench)
+    endif()
 endif()
 
 # Through the whole device path (reader thread on the emulated bus): also run by the TSan stage.

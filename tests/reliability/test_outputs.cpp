@@ -796,4 +796,37 @@ TEST_CASE("outputs: a gzip bomb is refused within a memory limit (item 7)", "[re
     CHECK_THAT(out, Catch::Contains("larger than 2 GiB"));
 }
 
+#ifdef RIFTLAB_BENCH_EXE
+TEST_CASE("outputs: riftlab-bench io in an unusable TMPDIR is an error, in a usable one leaves nothing (item 11)",
+          "[reliability][outputs]") {
+    TempDir t("bench_io");
+    fs::create_directories(t.path / "xdg");
+    REQUIRE(runApp({"sim", "--seconds", "1", "--out", "s.csv"}, t.path).rc == 0);
+    {
+        gzFile gz = gzopen((t.path / "s.csv.gz").c_str(), "wb");
+        REQUIRE(gz != nullptr);
+        const std::string text = slurp(t.path / "s.csv");
+        gzwrite(gz, text.data(), static_cast<unsigned>(text.size()));
+        gzclose(gz);
+    }
+    fs::create_directories(t.path / "tmp");
+    for (const std::string& tmpdir : {(t.path / "missing").string(), (t.path / "tmp").string()}) {
+        const fs::path cap = t.path / ".bench";
+        const pid_t pid = riftlab::test::spawnInDir({RIFTLAB_BENCH_EXE, "io", "--passes", "1", "s.csv.gz"}, t.path, cap,
+                                                    "", [tmpdir] { ::setenv("TMPDIR", tmpdir.c_str(), 1); });
+        int status = 0;
+        ::waitpid(pid, &status, 0);
+        INFO(slurp(cap));
+        REQUIRE(WIFEXITED(status));  // was SIGABRT
+        if (tmpdir.ends_with("missing")) {
+            CHECK(WEXITSTATUS(status) == 1);
+            CHECK_THAT(slurp(cap), Catch::Contains("no temporary folder"));
+        } else {
+            CHECK(WEXITSTATUS(status) == 0);
+            CHECK(fs::is_empty(t.path / "tmp"));  // its random folder removed
+        }
+    }
+}
+#endif
+
 #endif
