@@ -784,8 +784,11 @@ TEST_CASE("outputs: a gzip bomb is refused within a memory limit (item 7)", "[re
     const fs::path cap = t.path / ".captured";
     const pid_t pid =
         riftlab::test::spawnInDir({RIFTLAB_APP_EXE, "eval", "orientation", "bomb.csv.gz"}, t.path, cap, "", [] {
+    // ASan reserves terabytes of address space: no RLIMIT_AS under it (the message is still checked).
+#ifndef __SANITIZE_ADDRESS__
             rlimit rl{std::size_t{1536} << 20, std::size_t{1536} << 20};
             ::setrlimit(RLIMIT_AS, &rl);
+#endif
         });
     int status = 0;
     ::waitpid(pid, &status, 0);
