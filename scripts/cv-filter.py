@@ -18,7 +18,9 @@ import sys
 
 # Tuned defaults of FusionParams (first) and the grids they are compared with.
 GRIDS = {
-    "fusion.mag_tau_s": (30, [10, 20, 30, 45, 60]),
+    "fusion.mag_tau_s": (20, [10, 15, 20, 30, 45]),
+    "fusion.mag_new_first_time_s": (2, [0.5, 1, 2, 5]),
+    "fusion.bias_sigma_mag_rad_s": (0.008727, [0.001745, 0.004363, 0.008727, 0.01745]),
     "fusion.accel_lowpass_tau_s": (3, [1, 2, 3, 5, 8]),
     "fusion.mag_recover_time_s": (1.5, [0.5, 1, 1.5, 2, 3]),
     "fusion.mag_norm_threshold_rel": (0.1, [0.05, 0.1, 0.15, 0.2]),

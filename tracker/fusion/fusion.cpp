@@ -726,7 +726,9 @@ Eigen::Vector3d Fusion::onlineHardIronStep(const Eigen::Vector3d& m, double dt) 
         diag_.mag_online_spread = e.spread;
         diag_.mag_online_residual_rel = e.residual_rel;
         diag_.mag_online_usable = e.usable;
-        st.mag_model_fits = e.usable;
+        // The applied model explains the window's readings (whether or not the head turned enough to fit a new one).
+        st.mag_model_fits = st.mag_online.time_s >= p.mag_online.min_time_s &&
+                            e.prior_residual_rel <= p.mag_online.max_residual_rel;
         const bool significant =
             st.mag_online_applied || e.hard_iron_imu.norm() > p.mag_online_min_offset_rel * e.field_world.norm();
         if (e.usable && significant) {
@@ -841,10 +843,7 @@ void Fusion::magStep(const ImuSample& s, double dt) {
     }
     diag_.mag_disturbed = disturbed;
     st.mag_disturbed = disturbed;
-    // Before any field is known the start-up heading is taken from every reading (VQF): there is nothing to judge a
-    // disturbance against yet, and a heading found at once is one the gyro has not drifted from.
-    const bool startup = !have_ref && st.mag_init_k > 0.0 && !st.mag_startup_done;
-    if (disturbed && !startup) {
+    if (disturbed) {
         // The timers leak rather than restart: a field that flickers across the tests now and then keeps most of
         // its undisturbed time, a field disturbed most of the time keeps none.
         st.mag_reject_time_s += dt;
@@ -855,7 +854,7 @@ void Fusion::magStep(const ImuSample& s, double dt) {
     }
     st.mag_reject_time_s = std::max(0.0, st.mag_reject_time_s - dt);
     // Hysteresis: the field must stay undisturbed for mag_recover_time_s after a disturbance.
-    if (!startup && st.mag_clear_time_s < p.mag_recover_time_s) {
+    if (st.mag_clear_time_s < p.mag_recover_time_s) {
         st.mag_clear_time_s += dt;
         st.mag_episode_s += dt;
         ++diag_.mag_rejected;
@@ -865,10 +864,8 @@ void Fusion::magStep(const ImuSample& s, double dt) {
         return;
     }
     st.mag_episode_s = 0.0;
-    if (have_ref) {
-        st.mag_ref_norm += kr * (st.mag_norm_lp - st.mag_ref_norm);
-        st.mag_ref_dip_rad += kr * (st.mag_dip_lp_rad - st.mag_ref_dip_rad);
-    }
+    st.mag_ref_norm += kr * (st.mag_norm_lp - st.mag_ref_norm);
+    st.mag_ref_dip_rad += kr * (st.mag_dip_lp_rad - st.mag_ref_dip_rad);
 
     const double horizontal = std::sqrt(m_world.x() * m_world.x() + m_world.z() * m_world.z());
     if (horizontal < p.mag_min_horizontal_rel * norm) {

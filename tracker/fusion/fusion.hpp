@@ -103,13 +103,15 @@ struct FusionParams {
     double bias_sigma_rest_rad_s = 0.03 * kDegToRad;   // rad/s, steady sd at rest, default 0.03 deg/s
 
     // --- yaw correction ---
-    double mag_tau_s = 30.0;                // s, alpha_2 = dt / mag_tau_s, default 30 (BROAD: 10 s 2.70, 20 s 2.42, 30 s 2.39 deg)
+    double mag_tau_s = 20.0;                // s, alpha_2 = dt / mag_tau_s, default 20 (cross-validated: docs/orientation.md)
     double mag_norm_threshold_rel = 0.1;    // relative norm change counted as a disturbance, default 0.1
     double mag_dip_threshold_rad = 10.0 * kDegToRad;  // dip change counted as a disturbance, default 10 deg
     double mag_current_tau_s = 0.05;        // s, low-pass of norm and dip before comparing them, default 0.05
     double mag_ref_tau_s = 20.0;            // s, how fast the undisturbed reference norm/dip follow, default 20
     double mag_new_time_s = 20.0;           // s, of steady motion before a new field is accepted, default 20
-    double mag_new_first_time_s = 0.5;      // s, the same for the very first field, default 0.5
+    // s, the same for the very first field, default 2 (BROAD cut to start moving at once: 6.17 deg 9D against 5.91
+    // at 5 s, whole files the same; the simulated DK1's view 2.89 against 3.38 deg after 30 s: docs/orientation.md)
+    double mag_new_first_time_s = 2.0;
     double mag_new_min_gyro_rad_s = 20.0 * kDegToRad;  // rad/s, motion needed to count that time, default 20 deg/s
     double mag_max_rejection_time_s = 60.0; // s, after this much rejection a steady new field is taken faster
     double mag_min_horizontal_rel = 0.05;   // horizontal part of the field below this fraction: no heading
@@ -244,6 +246,7 @@ struct FusionState {
     Eigen::Vector3d mag_online_hard_iron = Eigen::Vector3d::Zero();  // mag unit, the applied on-line offset
     bool mag_online_applied = false;
     bool mag_model_fits = false;     // the last on-line solve found the readings consistent with one earth field
+                                     // under the applied offset
     bool mag_startup_done = false;   // the start-up 1/n heading is complete
     double mag_online_solve_dt_s = 0.0;  // s since the last solve
     double mag_online_pending_dt_s = 0.0;  // s since the last reading given to the fit
