@@ -582,7 +582,8 @@ void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
     bool still = (gyro_cal - st.rest_gyro_lp).squaredNorm() < coef_.rest_gyro_threshold_sq &&
                  (accel - st.rest_acc_lp).squaredNorm() < coef_.rest_accel_threshold_sq &&
                  st.rest_gyro_lp.cwiseAbs().maxCoeff() < params_.bias_clip_rad_s &&
-                 (st.rest_gyro_lp - st.gyro_bias_imu).squaredNorm() < coef_.rest_bias_change_sq;
+                 (st.rest_gyro_lp - st.gyro_bias_imu).squaredNorm() <
+                     std::max(coef_.rest_bias_change_sq, 9.0 * st.bias_p.diagonal().maxCoeff());
     if (still && st.rest_mag_ready && coef_.rest_mag_sin_sq > 0.0) {
         if (st.rest_time_s == 0.0) st.rest_mag_start = st.rest_mag_lp;
         // sin^2 of the angle between the low-passed field now and at the rest's start, without a square root.
@@ -712,7 +713,9 @@ Eigen::Vector3d Fusion::onlineHardIronStep(const Eigen::Vector3d& m, double dt) 
     st.mag_online_pending_dt_s += dt;
     // A field judged disturbed (a magnet in the room) is kept out of the window: it does not fit one earth field,
     // and in the window it would keep every later solve from passing the residual test.
-    if (st.mag_disturbed && st.mag_ref_norm > 0.0) st.mag_online_pending_dt_s = 0.0;
+    if (st.mag_disturbed && st.mag_ref_norm > 0.0 && (st.mag_online_applied || st.mag_model_fits)) {
+        st.mag_online_pending_dt_s = 0.0;
+    }
     if (st.mag_online_pending_dt_s >= kOnlineFitInterval) {
         calibration::addOnlineHardIron(st.mag_online, p.mag_online, st.mag_fit_from_world * st.world_from_imu, m,
                                        st.mag_online_pending_dt_s);

@@ -78,7 +78,7 @@ struct FusionParams {
     double rest_min_time_s = 1.5;              // s, rest must last this long before the bias is learned, default 1.5
     // A slow pan (1-2 deg/s) turns the gyro steadily, which the gyro's deviation from its low-pass cannot tell from
     // a bias. So at rest the low-passed gyro must also be within rest_bias_change_rad_s of the current bias
-    // estimate (rad/s, default 0.5 deg/s), and the magnetometer (when it reads) must keep still: the angle between
+    // estimate (rad/s, default 0.5 deg/s; or within 3 sd of it, while it is that uncertain), and the magnetometer (when it reads) must keep still: the angle between
     // its low-passed reading and the one at the rest's start below rest_mag_threshold_rad (rad, default 0.5 deg; a
     // yaw turns the field by cos(dip) of the angle, 0.47 at 62 deg; BROAD's low-passed field wanders up to 0.56 deg
     // in 1.5 s at rest).
