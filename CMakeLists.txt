@@ -19,6 +19,8 @@ option(RIFTLAB_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(RIFTLAB_SANITIZE "" CACHE STRING "Sanitizers for every target: '', 'address,undefined' or 'thread'")
 set(RIFTLAB_BROAD_DIR "${PROJECT_SOURCE_DIR}/../shared/data/broad" CACHE PATH
     "BROAD recordings (CC BY 4.0); tests and benchmarks that need them are registered only when it exists")
+set(RIFTLAB_HEADMOTION_DIR "${PROJECT_SOURCE_DIR}/../shared/data/headmotion" CACHE PATH
+    "Head-orientation traces (Nasrabadi et al. 2019, MIT); the test that needs them is registered only when it exists")
 
 include(cmake/riftlab_options.cmake)
 

@@ -9,10 +9,18 @@ namespace riftlab::app {
 void addSimCommand(CLI::App& app, CommandContext& ctx) {
     auto o = std::make_shared<SimOptions>();
     CLI::App* sub = app.add_subcommand("sim", "Simulate a head wearing a DK1 and write a log with ground truth");
-    sub->add_option("--scenario", o->scenario, "Head motion (see --list)")->capture_default_str();
-    sub->add_option("--seconds", o->seconds, "Length, s (at most 86400)")
-        ->capture_default_str()
-        ->check(finiteNumber(0.0, 86400.0, true, "in (0, 86400] s"));
+    CLI::Option* scenario =
+        sub->add_option("--scenario", o->scenario, "Head motion (see --list)")->capture_default_str();
+    sub->add_option("--trajectory", o->trajectory,
+                    "A recorded head orientation instead of a scenario: CSV t_s,qw,qx,qy,qz (world_from_head, +Y up, "
+                    "DK1 head frame; >= 30 Hz), interpolated C2 on SO(3) to 1 kHz")
+        ->excludes(scenario)
+        ->type_name("FILE");
+    CLI::Option* seconds = sub->add_option("--seconds", o->seconds,
+                                           "Length, s (at most 86400; with --trajectory: "
+                                           "at most the trace's, which is the default)")
+                               ->capture_default_str()
+                               ->check(finiteNumber(0.0, 86400.0, true, "in (0, 86400] s"));
     sub->add_option("--seed", o->seed, "Random seed (motion and sensor errors)")->capture_default_str();
     sub->add_option("--out", o->out, "Output CSV (riftlab log format with gt_* columns)");
     sub->add_flag("--list", o->list, "List the scenarios and exit");
@@ -31,8 +39,9 @@ void addSimCommand(CLI::App& app, CommandContext& ctx) {
             },
             ""))
         ->type_name("T:D");
-    sub->callback([o, &ctx] {
+    sub->callback([o, &ctx, seconds] {
         if (ctx.parse_only) return;
+        o->seconds_given = seconds->count() > 0;
         ctx.exit_code = runSim(*o);
     });
 }

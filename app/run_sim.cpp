@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -14,6 +16,7 @@
 #include "tracker/frames.hpp"
 #include "tracker/log/imu_log.hpp"
 #include "tracker/sim/imu_model.hpp"
+#include "tracker/sim/trajectory.hpp"
 #include "tracker/units.hpp"
 
 namespace riftlab::app {
@@ -64,6 +67,23 @@ Expected<std::vector<SimGap>> parseSimGaps(const std::vector<std::string>& texts
     return gaps;
 }
 
+Expected<tracker::sim::HeadMotion> trajectoryMotion(const std::string& path, double start_heading_rad) {
+    namespace sim = tracker::sim;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return makeError(ErrorCode::kNotFound, "cannot open the trajectory " + path);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) return makeError(ErrorCode::kIo, "cannot read the trajectory " + path);
+    Expected<std::vector<sim::TrajectorySample>> samples = sim::parseTrajectoryCsv(text.str(), path);
+    if (!samples) return samples.error();
+    Expected<sim::OrientationSpline> spline = sim::OrientationSpline::fit(*samples);
+    if (!spline) return makeError(spline.error().code, path + ": " + spline.error().message);
+    sim::HeadMotion m;
+    m.start_heading_rad = start_heading_rad;
+    m.head_trajectory = std::make_shared<const sim::OrientationSpline>(std::move(*spline));
+    return m;
+}
+
 int runSim(const SimOptions& o) {
     namespace sim = tracker::sim;
     if (o.list) {
@@ -74,16 +94,38 @@ int runSim(const SimOptions& o) {
         std::cerr << "riftlab sim: --out FILE.csv is required (or --list)\n";
         return kExitUsage;
     }
-    const Expected<std::vector<SimGap>> gaps = parseSimGaps(o.gaps, o.seconds);
-    if (!gaps) {
-        std::cerr << "riftlab sim: " << gaps.error().message << "\n";
-        return kExitUsage;
-    }
+    double seconds = o.seconds;
+    std::string what = "scenario " + o.scenario;
     std::optional<double> heading_rad;
     if (o.start_heading_deg) heading_rad = -*o.start_heading_deg * kDegToRad;  // east of north = about -Y
-    Expected<sim::HeadMotion> motion = sim::makeScenario(o.scenario, o.seconds, o.seed, heading_rad);
-    if (!motion) {
-        std::cerr << "riftlab sim: " << motion.error().message << "\n";
+    Expected<sim::HeadMotion> motion = sim::HeadMotion{};
+    if (!o.trajectory.empty()) {
+        Expected<sim::HeadMotion> traced = trajectoryMotion(o.trajectory, heading_rad.value_or(0.0));
+        if (!traced) {
+            std::cerr << "riftlab sim: " << traced.error().message << "\n";
+            return traced.error().code == ErrorCode::kNotFound ? kExitFailure : kExitUsage;
+        }
+        const double trace_s = traced->head_trajectory->durationS();
+        if (o.seconds_given && seconds > trace_s + 1e-9) {
+            std::cerr << "riftlab sim: --seconds " << seconds << " is longer than the trajectory (" << trace_s
+                      << " s in " << o.trajectory << ")\n";
+            return kExitUsage;
+        }
+        if (!o.seconds_given) seconds = std::floor(trace_s * 1000.0) / 1000.0;  // whole 1 kHz samples
+        std::ostringstream w;
+        w << "trajectory " << o.trajectory << ", grid step " << traced->head_trajectory->stepS() * 1e3 << " ms";
+        what = w.str();
+        motion = std::move(traced);
+    } else {
+        motion = sim::makeScenario(o.scenario, seconds, o.seed, heading_rad);
+        if (!motion) {
+            std::cerr << "riftlab sim: " << motion.error().message << "\n";
+            return kExitUsage;
+        }
+    }
+    const Expected<std::vector<SimGap>> gaps = parseSimGaps(o.gaps, seconds);
+    if (!gaps) {
+        std::cerr << "riftlab sim: " << gaps.error().message << "\n";
         return kExitUsage;
     }
     sim::ImuModelParams params;
@@ -96,7 +138,7 @@ int runSim(const SimOptions& o) {
         std::cerr << "riftlab sim: " << r.error().message << "\n";
         return kExitFailure;
     }
-    const long n = static_cast<long>(std::llround(o.seconds / imu.periodS()));
+    const long n = static_cast<long>(std::llround(seconds / imu.periodS()));
     Progress progress("sim", n, {.unit = "samples"});
     long left_out = 0;
     for (long i = 0; i < n; ++i) {
@@ -123,8 +165,8 @@ int runSim(const SimOptions& o) {
         std::cerr << "riftlab sim: " << r.error().message << "\n";
         return kExitFailure;
     }
-    std::cerr << "riftlab sim: wrote " << n - left_out << " samples (" << o.seconds << " s, scenario " << o.scenario
-              << ", seed " << o.seed << ", start heading " << -imu.motion().start_heading_rad * kRadToDeg << " deg";
+    std::cerr << "riftlab sim: wrote " << n - left_out << " samples (" << seconds << " s, " << what << ", seed "
+              << o.seed << ", start heading " << -imu.motion().start_heading_rad * kRadToDeg + 0.0 << " deg";
     if (left_out > 0) std::cerr << "; " << left_out << " left out in " << gaps->size() << " gap(s)";
     std::cerr << ") to " << o.out << "\n";
     return kExitOk;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tracker/expected.hpp"
+#include "tracker/sim/head_motion.hpp"
 
 namespace riftlab::app {
 
@@ -28,7 +29,11 @@ Expected<std::vector<SimGap>> parseSimGaps(const std::vector<std::string>& texts
 
 struct SimOptions {
     std::string scenario = "look_around";
+    // --trajectory FILE: a recorded head orientation (t_s,qw,qx,qy,qz, tracker/sim/trajectory.hpp) instead of a
+    // scenario; the run lasts the trace's length unless --seconds (no longer than the trace) is given.
+    std::string trajectory;
     double seconds = 60.0;
+    bool seconds_given = false;  // --seconds was on the command line
     std::uint64_t seed = 1;
     std::string out;
     bool list = false;
@@ -37,6 +42,10 @@ struct SimOptions {
     std::optional<double> start_heading_deg;
     std::vector<std::string> gaps;  // --gap T:D, repeatable (parseSimGaps)
 };
+
+// The motion of `sim --trajectory PATH`: the file read, checked and interpolated (tracker/sim/trajectory.hpp),
+// turned by start_heading_rad about +Y. kNotFound / kIo when it cannot be read, kParse naming the line otherwise.
+Expected<tracker::sim::HeadMotion> trajectoryMotion(const std::string& path, double start_heading_rad);
 
 // Writes the log (or lists the scenarios), messages on stderr; returns the exit code.
 int runSim(const SimOptions& o);

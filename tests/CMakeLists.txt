@@ -1,5 +1,6 @@
 # Test executables, one per area (tests/<area>/CMakeLists.txt). Labels: unit (fast, always), slow (long replays),
-# gl (OSMesa golden images), broad (needs ../shared/data/broad; registered only when it exists).
+# gl (OSMesa golden images), broad (needs ../shared/data/broad; registered only when it exists), headmotion (needs
+# ../shared/data/headmotion, likewise).
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 

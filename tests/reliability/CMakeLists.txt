@@ -32,6 +32,21 @@ if(TARGET riftlab)
     riftlab_add_tests(riftlab_bad_input_tests LABELS "unit" SOURCES test_bad_inputs.cpp LIBS riftlab_log)
     target_compile_definitions(riftlab_bad_input_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
     add_dependencies(riftlab_bad_input_tests riftlab)
+    # `sim --trajectory` through the binary (issue 29, point 1).
+    riftlab_add_tests(riftlab_sim_trajectory_tests LABELS "unit" SOURCES test_sim_trajectory.cpp LIBS riftlab_log)
+    target_compile_definitions(riftlab_sim_trajectory_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
+    add_dependencies(riftlab_sim_trajectory_tests riftlab)
+    # Point 2: the predictors on the 10 shared head-motion traces through `sim --trajectory` (only with the data).
+    if(RIFTLAB_HAVE_HEADMOTION)
+        find_package(nlohmann_json 3 REQUIRED)
+        riftlab_add_tests(riftlab_headmotion_prediction_tests LABELS "headmotion"
+                          SOURCES test_headmotion_prediction.cpp LIBS nlohmann_json::nlohmann_json)
+        target_compile_definitions(riftlab_headmotion_prediction_tests PRIVATE
+            RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>" RIFTLAB_HEADMOTION_DIR="${RIFTLAB_HEADMOTION_DIR}")
+        add_dependencies(riftlab_headmotion_prediction_tests riftlab)
+    else()
+        message(STATUS "riftlab: riftlab_headmotion_prediction_tests left out (no traces at ${RIFTLAB_HEADMOTION_DIR})")
+    endif()
 endif()
 
 # Through the whole device path (reader thread on the emulated bus): also run by the TSan stage.

@@ -5,6 +5,7 @@
 
 #include "tracker/math.hpp"
 #include "tracker/sim/random.hpp"
+#include "tracker/sim/trajectory.hpp"
 #include "tracker/units.hpp"
 
 namespace riftlab::tracker::sim {
@@ -216,6 +217,9 @@ Eigen::Quaterniond HeadMotion::worldFromTorso(double t) const {
 }
 
 Eigen::Quaterniond HeadMotion::worldFromHead(double t) const {
+    if (head_trajectory) {
+        return (quatFromAxisAngle(Eigen::Vector3d::UnitY(), start_heading_rad) * head_trajectory->at(t)).normalized();
+    }
     return (worldFromTorso(t) * yawPitchRoll(head_yaw.value(t), head_pitch.value(t), head_roll.value(t)))
         .normalized();
 }

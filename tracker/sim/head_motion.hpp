@@ -16,6 +16,8 @@
 
 namespace riftlab::tracker::sim {
 
+class OrientationSpline;  // trajectory.hpp
+
 // A scalar moved between keyframes by minimum-jerk segments (zero velocity and acceleration at every keyframe):
 // x(s) = x0 + (x1 - x0) (10 s^3 - 15 s^4 + 6 s^5). Peak rate 1.875 D/T, peak acceleration 5.774 D/T^2.
 // A keyframe may carry a rate instead of zero (a steady pan): the segments next to it are then quintic Hermite
@@ -69,6 +71,10 @@ public:
     // s, time of the closest pass of a magnet carried past the head (the magnetometer model's pulse); < 0: none.
     double magnet_time_s = -1.0;
     BodyGeometry body;
+    // A recorded head orientation (`sim --trajectory`, trajectory.hpp): when set, world_from_head is
+    // R_y(start_heading_rad) * head_trajectory->at(t) and the head tracks are unused; the torso and the seat stay
+    // as their tracks say (still, unless set), so the eye moves by the neck model only.
+    std::shared_ptr<const OrientationSpline> head_trajectory;
 
     Eigen::Quaterniond worldFromTorso(double t_s) const;
     Eigen::Quaterniond worldFromHead(double t_s) const;
