@@ -16,6 +16,8 @@ add_library(riftlab_app_config STATIC config_table.cpp config_validate.cpp confi
 target_include_directories(riftlab_app_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riftlab_app_config PUBLIC riftlab_app_io riftlab_tracker riftlab_render_math nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE riftlab_warnings)
+# SHA-256 for the provenance of evaluation results (issue 29).
+target_sources(riftlab_app_config PRIVATE sha256.cpp)
 
 add_library(riftlab_app_lib STATIC
     cli.cpp cmd_demo.cpp cmd_render.cpp cmd_record.cpp cmd_sim.cpp cmd_info.cpp cmd_calibrate.cpp

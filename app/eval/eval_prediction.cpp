@@ -1,5 +1,6 @@
 #include "app/eval/eval_prediction.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -82,12 +83,36 @@ int setUp(const EvalPredictionOptions& o, Setup& s) {
             std::cerr << "riftlab eval prediction: horizons must be in (0, 1000] ms\n";
             return kExitUsage;
         }
+        // The predictor clamps to its limit: a longer horizon would be scored as a shorter one under its name.
+        if (h * 1e-3 > config.prediction.max_horizon_s * (1.0 + 1e-12)) {
+            std::cerr << "riftlab eval prediction: --horizon-ms " << h << " is over predict.max_horizon_s ("
+                      << config.prediction.max_horizon_s * 1e3
+                      << " ms), to which the predictor clamps it: shorten the horizon or raise the limit (--set "
+                         "predict.max_horizon_s=S, at most 1 s)\n";
+            return kExitUsage;
+        }
         s.ep.horizons_s.push_back(h * 1e-3);
     }
     s.ep.movement_only = o.movement_only;
     s.ep.skip_start_s = o.skip_start_s;
     s.ep.rest_speed_rad_s = o.rest_speed_rad_s;
     return kExitOk;
+}
+
+// A log whose samples are further apart than half the shortest horizon (fewer than two per horizon: a 1 Hz log,
+// t_s written in ms, a decimated file) is scored, but the figures say little: a warning on stderr with the rate.
+void warnImplausibleRate(const eval::OrientationTrack& track, const std::vector<double>& horizons_s) {
+    const auto& t = track.samples.t_s;
+    if (t.size() < 2 || horizons_s.empty()) return;
+    std::vector<double> dt(t.size() - 1);
+    for (std::size_t i = 1; i < t.size(); ++i) dt[i - 1] = t[i] - t[i - 1];
+    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+    const double median_dt = dt[dt.size() / 2];
+    const double shortest = *std::min_element(horizons_s.begin(), horizons_s.end());
+    if (!(median_dt > 0.5 * shortest)) return;
+    std::cerr << "riftlab eval prediction: warning: " << track.name << ": median sample rate " << 1.0 / median_dt
+              << " Hz (one sample every " << median_dt * 1e3 << " ms) is implausible for a " << shortest * 1e3
+              << " ms horizon (fewer than 2 samples per horizon; t_s in ms instead of s?)\n";
 }
 
 struct Pass {
@@ -121,6 +146,7 @@ std::optional<Pass> runPass(const EvalPredictionOptions& o, const Setup& s, cons
             std::cerr << "riftlab eval prediction: " << track.error().message << "\n";
             return std::nullopt;
         }
+        if (first_pass) warnImplausibleRate(track.value(), s.ep.horizons_s);
         const auto t0 = std::chrono::steady_clock::now();
         ev.add(track.value());
         eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -5,6 +5,7 @@ riftlab_add_tests(riftlab_app_tests LABELS "unit"
     SOURCES test_config.cpp test_progress.cpp test_ui_model.cpp test_source.cpp test_parallel_eval.cpp
         test_toasts.cpp test_live_comparison.cpp test_replay_transport.cpp test_hud.cpp
     LIBS riftlab_app_lib)
+riftlab_add_tests(riftlab_sha256_tests LABELS "unit" SOURCES test_sha256.cpp LIBS riftlab_app_config)
 # Every field of the params structs in AppConfig has a row in the config table or a listed exclusion (issue 21).
 riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES test_config_fields.cpp LIBS riftlab_app_config)
 # Installed layout (issue 19): the data-dir lookup and the demo's output folder (unit); `riftlab --version` and the
