@@ -35,6 +35,7 @@ target_sources(riftlab_app_lib PRIVATE demo_output.cpp)  # the demo's output fol
 # and sim's.
 target_sources(riftlab_app_lib PRIVATE eval/eval_orientation.cpp eval/eval_position.cpp eval/eval_prediction.cpp
     eval/eval_stability.cpp run_calibrate.cpp run_record.cpp run_sim.cpp)
+target_sources(riftlab_app_lib PRIVATE eval/provenance.cpp)  # the eval commands' provenance (issue 29)
 # The demo loop (issue 21): DemoSession, its display (headless, one window, HMD + desktop window), frames.csv.
 target_sources(riftlab_app_lib PRIVATE demo/demo_session.cpp demo/demo_display.cpp demo/frame_log.cpp demo/replay_setup.cpp
     demo/render_view.cpp)

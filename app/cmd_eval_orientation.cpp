@@ -33,6 +33,7 @@ void addEvalOrientationCommand(CLI::App& eval, CommandContext& ctx) {
         ->check(finiteNonNegative());
     sub->callback([opts, &ctx] {
         if (ctx.parse_only) return;
+        opts->identity = ctx.identity;
         ctx.exit_code = runEvalOrientation(*opts);
     });
 }

@@ -28,9 +28,15 @@ void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
     sub->add_option("--rest-speed", o->rest_speed_rad_s, "Still below this |omega| (rest jitter), rad/s")
         ->capture_default_str()->check(finitePositive());
     sub->add_option("--set", o->sets,
-                    "Predictor parameter, KEY=VALUE (predict.* keys of `riftlab demo --print-config`; repeatable)");
+                    "Parameter, KEY=VALUE (the predict.* and fusion.* keys of `riftlab demo --print-config`; "
+                    "repeatable; other keys are errors)");
+    sub->add_option("--config", o->config_path,
+                    "Config file (the one the UI saves): its predict.* and fusion.* parameters, before --set")
+        ->type_name("FILE");
+    sub->add_flag("--force", o->force, "Replace the files of an existing, non-empty --out folder");
     sub->callback([o, &ctx] {
         if (ctx.parse_only) return;
+        o->identity = ctx.identity;
         ctx.exit_code = runEvalPrediction(*o);
     });
 }

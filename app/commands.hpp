@@ -6,6 +6,8 @@
 #include <cmath>
 #include <string>
 
+#include "app/run_identity.hpp"
+
 namespace riftlab::app {
 
 inline constexpr int kExitOk = 0;
@@ -33,6 +35,7 @@ struct CommandContext {
     int exit_code = kExitOk;
     // Parse the command line only: every check of the options runs, no command (the option-parser fuzz target).
     bool parse_only = false;
+    RunIdentity identity;  // version and command line, for the eval commands' provenance (main() fills it)
 };
 
 void addDemoCommand(CLI::App& app, CommandContext& ctx);

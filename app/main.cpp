@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
                ")\ndata: " + (data ? data->root.string() + " (" + data->found_by + ")" : data.error().message);
     });
     CommandContext ctx;
+    ctx.identity.version = std::string(kVersion) + " (git " + kGitRevision + ")";
+    ctx.identity.command_line.assign(argv, argv + argc);
     buildCli(app, ctx);
     return parseAndRun(app, ctx, std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr);
 }

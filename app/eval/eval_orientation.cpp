@@ -9,6 +9,7 @@
 
 #include "app/commands.hpp"
 #include "app/config.hpp"
+#include "app/eval/provenance.hpp"
 #include "app/eval/read_logs.hpp"
 #include "app/progress.hpp"
 #include "tracker/eval/orientation_eval.hpp"
@@ -78,21 +79,15 @@ int runEvalOrientation(const EvalOrientationOptions& o) {
         std::cerr << "riftlab eval orientation: --correction tilt+yaw needs the magnetometer (drop --mag off)\n";
         return kExitUsage;
     }
-    AppConfig config;
-    if (!o.config_path.empty()) {
-        auto loaded = loadConfig(o.config_path, false);
-        if (!loaded) {
-            std::cerr << "riftlab eval orientation: " << loaded.error().message << "\n";
-            return kExitUsage;
-        }
-        config = *loaded;
+    // The filter's parameters, with the stored magnetometer fit: the only ones it uses (others in --set are errors).
+    const std::vector<std::string> used = {"fusion.", "mag_calibration."};
+    auto loaded = evalConfig(o.config_path, o.sets, used, "eval orientation");
+    if (!loaded) {
+        std::cerr << "riftlab eval orientation: " << loaded.error().message << "\n";
+        return kExitUsage;
     }
-    for (const std::string& s : o.sets) {
-        if (auto ok = setFromText(config, s); !ok) {
-            std::cerr << "riftlab eval orientation: " << ok.error().message << "\n";
-            return kExitUsage;
-        }
-    }
+    const AppConfig& config = *loaded;
+    if (!o.json) std::cout << parametersText(config, used, o.config_path);
     const FusionParams params = eval::paramsForCorrection(c, trackerParams(config).fusion);
 
     std::vector<eval::OrientationErrors> per_file;
@@ -133,6 +128,17 @@ int runEvalOrientation(const EvalOrientationOptions& o) {
         j["mag"] = c == eval::Correction::kTiltYaw ? "on" : "off";
         j["correction"] = c == eval::Correction::kNone ? "none" : c == eval::Correction::kTilt ? "tilt" : "tilt+yaw";
         if (o.start_before_movement_s) j["start_before_movement_s"] = *o.start_before_movement_s;
+        auto inputs = inputsJson(o.files);
+        if (!inputs) {
+            std::cerr << "riftlab eval orientation: " << inputs.error().message << "\n";
+            return kExitFailure;
+        }
+        const nlohmann::json options = {
+            {"mag", j["mag"]},
+            {"correction", j["correction"]},
+            {"start_before_movement_s",
+             o.start_before_movement_s ? nlohmann::json(*o.start_before_movement_s) : nlohmann::json(nullptr)}};
+        j["provenance"] = provenanceJson(o.identity, o.config_path, parametersJson(config, used), options, *inputs);
         std::cout << j.dump(2) << "\n";
         return kExitOk;
     }

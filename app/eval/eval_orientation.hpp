@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "app/run_identity.hpp"
+
 namespace riftlab::app {
 
 struct EvalOrientationOptions {
@@ -19,6 +21,7 @@ struct EvalOrientationOptions {
     // s: each log cut to start this long before its first movement sample, time re-zeroed
     // (tracker/log/log_cut.hpp); none: whole logs
     std::optional<double> start_before_movement_s;
+    RunIdentity identity;  // for the provenance in the JSON
 };
 
 // Prints the table (or JSON) on stdout, errors on stderr; returns the exit code.

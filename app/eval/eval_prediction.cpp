@@ -16,6 +16,7 @@
 #include "app/atomic_file.hpp"
 #include "app/commands.hpp"
 #include "app/config.hpp"
+#include "app/eval/provenance.hpp"
 #include "app/eval/read_logs.hpp"
 #include "app/parallel_eval.hpp"
 #include "app/plot/png_plot.hpp"
@@ -54,18 +55,27 @@ std::size_t busiestWindow(const eval::PredictionSeries& s, std::size_t none_inde
     return best;
 }
 
+// The parameters eval prediction uses: the predictors' and the filter's (whose later estimate is the truth), with
+// the stored magnetometer fit.
+const std::vector<std::string> kUsedPrefixes = {"predict.", "fusion.", "mag_calibration."};
+
 struct Setup {
     std::vector<eval::PredictorConfig> configs;
     eval::PredictionEvalParams ep;
+    AppConfig config;              // --config, then --set
+    tracker::FusionParams fusion;  // the filter's, from the config (with its stored magnetometer fit)
 };
 
 // The predictors and the evaluation's parameters from the options; kExitUsage after a message when one is wrong.
 int setUp(const EvalPredictionOptions& o, Setup& s) {
-    AppConfig config;
-    if (auto ok = applySettings(config, o.sets); !ok) {
-        std::cerr << "riftlab eval prediction: " << ok.error().message << "\n";
+    auto loaded = evalConfig(o.config_path, o.sets, kUsedPrefixes, "eval prediction");
+    if (!loaded) {
+        std::cerr << "riftlab eval prediction: " << loaded.error().message << "\n";
         return kExitUsage;
     }
+    s.config = *loaded;
+    const AppConfig& config = s.config;
+    s.fusion = trackerParams(config).fusion;
     for (const std::string& n : o.predictors) {
         const auto kind = tracker::predictorFromName(n);
         if (!kind) {
@@ -115,9 +125,15 @@ void warnImplausibleRate(const eval::OrientationTrack& track, const std::vector<
               << " ms horizon (fewer than 2 samples per horizon; t_s in ms instead of s?)\n";
 }
 
+struct FileResults {
+    std::string name;
+    std::vector<eval::PredictionResult> results;
+};
+
 struct Pass {
     std::vector<eval::PredictionResult> results;
     std::vector<std::uint32_t> floors;  // empty when the p99 is exact, else the floors of a second pass
+    std::vector<FileResults> per_file;  // the first pass only: each file alone (exact)
 };
 
 struct FirstFile {
@@ -136,10 +152,11 @@ std::optional<Pass> runPass(const EvalPredictionOptions& o, const Setup& s, cons
                       {.quiet = nfiles < 2 || !first_pass, .unit = "files"});
     const auto filtered = readLogs<eval::OrientationTrack>(
         o.files,
-        [](tracker::log::ImuLogColumns log, const std::string&) -> Expected<eval::OrientationTrack> {
-            return filterLog(std::move(log), tracker::FusionParams{});
+        [&s](tracker::log::ImuLogColumns log, const std::string&) -> Expected<eval::OrientationTrack> {
+            return filterLog(std::move(log), s.fusion);
         },
         1, 2, true);
+    std::vector<FileResults> per_file;
     for (std::size_t i = 0; i < nfiles; ++i) {
         auto track = filtered->next();
         if (!track) {
@@ -149,6 +166,11 @@ std::optional<Pass> runPass(const EvalPredictionOptions& o, const Setup& s, cons
         if (first_pass) warnImplausibleRate(track.value(), s.ep.horizons_s);
         const auto t0 = std::chrono::steady_clock::now();
         ev.add(track.value());
+        if (first_pass) {
+            ParallelPredictionEvaluator one(s.configs, s.ep);  // keeps every error: exact
+            one.add(track.value());
+            per_file.push_back({o.files[i], one.results()});
+        }
         eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (i == 0 && first_pass) {
             first.name = track.value().name;
@@ -159,7 +181,7 @@ std::optional<Pass> runPass(const EvalPredictionOptions& o, const Setup& s, cons
     }
     progress.finish();
     const auto t0 = std::chrono::steady_clock::now();
-    Pass pass{ev.results(), {}};
+    Pass pass{ev.results(), {}, std::move(per_file)};
     eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!ev.exact()) pass.floors = ev.p99Floors();
     return pass;
@@ -187,46 +209,74 @@ int checkResults(const EvalPredictionOptions& o, const eval::PredictionEvalParam
     return kExitOk;
 }
 
-void printResults(const EvalPredictionOptions& o, const eval::PredictionEvalParams& ep,
-                  const std::vector<eval::PredictionResult>& results, double eval_s) {
-    if (o.json) {
-        nlohmann::json j;
-        j["results"] = nlohmann::json::array();
-        for (const auto& r : results) {
-            const double ms = r.horizon_s * 1e3;
-            nlohmann::json e;
-            e["predictor"] = r.predictor;
-            if (std::abs(ms - std::round(ms)) < 1e-9)
-                e["horizon_ms"] = static_cast<long>(std::lround(ms));
-            else
-                e["horizon_ms"] = ms;
-            e["mean_deg"] = r.mean_deg;
-            e["p99_deg"] = r.p99_deg;
-            e["worst_deg"] = r.worst_deg;
-            e["rest_jitter_deg"] = r.rest_jitter_deg;
-            j["results"].push_back(e);
-        }
-        std::cout << j.dump() << "\n";
-    } else {
-        std::cout << "prediction error, pooled over " << o.files.size() << " file(s); truth = the filter's own "
-                  << "estimate at t + horizon" << (ep.movement_only ? "; movement samples only" : "") << "\n";
-        std::cout << std::left << std::setw(14) << "predictor" << std::right << std::setw(8) << "h [ms]"
-                  << std::setw(11) << "mean [deg]" << std::setw(10) << "p99 [deg]" << std::setw(12) << "worst [deg]"
-                  << std::setw(13) << "jitter [deg]" << std::setw(10) << "samples"
-                  << "\n";
-        for (const auto& r : results) {
-            std::cout << std::left << std::setw(14) << r.predictor << std::right << std::fixed << std::setprecision(0)
-                      << std::setw(8) << r.horizon_s * 1e3 << std::setprecision(4) << std::setw(11) << r.mean_deg
-                      << std::setw(10) << r.p99_deg << std::setw(12) << r.worst_deg << std::setw(13)
-                      << r.rest_jitter_deg << std::setw(10) << r.count << "\n";
-        }
-        std::cout << std::defaultfloat << "evaluation time: " << eval_s << " s\n";
+nlohmann::json resultsJson(const std::vector<eval::PredictionResult>& results) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& r : results) {
+        const double ms = r.horizon_s * 1e3;
+        nlohmann::json e;
+        e["predictor"] = r.predictor;
+        if (std::abs(ms - std::round(ms)) < 1e-9)
+            e["horizon_ms"] = static_cast<long>(std::lround(ms));
+        else
+            e["horizon_ms"] = ms;
+        e["mean_deg"] = r.mean_deg;
+        e["p99_deg"] = r.p99_deg;
+        e["worst_deg"] = r.worst_deg;
+        e["rest_jitter_deg"] = r.rest_jitter_deg;
+        e["count"] = r.count;
+        a.push_back(e);
     }
+    return a;
+}
+
+// Everything a run produced and what made it: provenance, the pooled figures ("results"), each file's ("files").
+nlohmann::json reportJson(const nlohmann::json& provenance, const std::vector<eval::PredictionResult>& pooled,
+                          const std::vector<FileResults>& per_file) {
+    nlohmann::json j;
+    j["provenance"] = provenance;
+    j["results"] = resultsJson(pooled);
+    j["files"] = nlohmann::json::array();
+    for (const auto& f : per_file) j["files"].push_back({{"name", f.name}, {"results", resultsJson(f.results)}});
+    return j;
+}
+
+void printTable(const std::vector<eval::PredictionResult>& results) {
+    std::cout << std::left << std::setw(14) << "predictor" << std::right << std::setw(8) << "h [ms]" << std::setw(11)
+              << "mean [deg]" << std::setw(10) << "p99 [deg]" << std::setw(12) << "worst [deg]" << std::setw(13)
+              << "jitter [deg]" << std::setw(10) << "samples"
+              << "\n";
+    for (const auto& r : results) {
+        std::cout << std::left << std::setw(14) << r.predictor << std::right << std::fixed << std::setprecision(0)
+                  << std::setw(8) << r.horizon_s * 1e3 << std::setprecision(4) << std::setw(11) << r.mean_deg
+                  << std::setw(10) << r.p99_deg << std::setw(12) << r.worst_deg << std::setw(13) << r.rest_jitter_deg
+                  << std::setw(10) << r.count << "\n";
+    }
+    std::cout << std::defaultfloat;
+}
+
+void printResults(const EvalPredictionOptions& o, const Setup& s, const nlohmann::json& report,
+                  const std::vector<eval::PredictionResult>& results, const std::vector<FileResults>& per_file,
+                  double eval_s) {
+    if (o.json) {
+        std::cout << report.dump() << "\n";
+        return;
+    }
+    std::cout << parametersText(s.config, kUsedPrefixes, o.config_path);
+    std::cout << "prediction error, pooled over " << o.files.size() << " file(s); truth = the filter's own "
+              << "estimate at t + horizon" << (s.ep.movement_only ? "; movement samples only" : "") << "\n";
+    printTable(results);
+    if (per_file.size() > 1) {
+        for (const auto& f : per_file) {
+            std::cout << "file " << f.name << "\n";
+            printTable(f.results);
+        }
+    }
+    std::cout << "evaluation time: " << eval_s << " s\n";
 }
 
 // results.csv, and Fig. 9: the error over the busiest window of the first file at the first horizon (CSV and PNG).
 int writeFiles(const EvalPredictionOptions& o, const Setup& s, const std::vector<eval::PredictionResult>& results,
-               const FirstFile& first) {
+               const std::vector<FileResults>& per_file, const nlohmann::json& report, const FirstFile& first) {
     const auto& configs = s.configs;
     const auto& series = first.series;
     const double h = s.ep.horizons_s.front();
@@ -236,12 +286,19 @@ int writeFiles(const EvalPredictionOptions& o, const Setup& s, const std::vector
         std::cerr << "riftlab eval prediction: cannot create " << o.out << ": " << ec.message() << "\n";
         return kExitFailure;
     }
+    // The provenance on the first line (one JSON object after "# provenance "), then the pooled rows and each file's.
     std::ostringstream results_csv;
-    results_csv << "predictor,horizon_ms,mean_deg,p99_deg,worst_deg,rest_jitter_deg,count,rest_count\n";
-    for (const auto& r : results) {
-        results_csv << r.predictor << "," << r.horizon_s * 1e3 << "," << r.mean_deg << "," << r.p99_deg << ","
-                    << r.worst_deg << "," << r.rest_jitter_deg << "," << r.count << "," << r.rest_count << "\n";
-    }
+    results_csv << "# provenance " << report.at("provenance").dump() << "\n";
+    results_csv << "file,predictor,horizon_ms,mean_deg,p99_deg,worst_deg,rest_jitter_deg,count,rest_count\n";
+    const auto rows = [&results_csv](const std::string& file, const std::vector<eval::PredictionResult>& rs) {
+        for (const auto& r : rs) {
+            results_csv << file << "," << r.predictor << "," << r.horizon_s * 1e3 << "," << r.mean_deg << ","
+                        << r.p99_deg << "," << r.worst_deg << "," << r.rest_jitter_deg << "," << r.count << ","
+                        << r.rest_count << "\n";
+        }
+    };
+    rows("pooled", results);
+    for (const auto& f : per_file) rows(f.name, f.results);
     // Fig. 9: error over a 3-s window of the first file at the first horizon.
     std::size_t none_index = 0;
     for (std::size_t k = 0; k < configs.size(); ++k)
@@ -279,11 +336,12 @@ int writeFiles(const EvalPredictionOptions& o, const Setup& s, const std::vector
     Expected<void> wrote = plot::writeLinePlot(stem.str() + ".png", ps, po);
     if (wrote) wrote = writeFileAtomic(stem.str() + ".csv", csv.str());
     if (wrote) wrote = writeFileAtomic(o.out + "/results.csv", results_csv.str());
+    if (wrote) wrote = writeFileAtomic(o.out + "/results.json", report.dump(2) + "\n");
     if (!wrote) {
         std::cerr << "riftlab eval prediction: " << wrote.error().message << "\n";
         return kExitFailure;
     }
-    if (!o.json) std::cout << "wrote " << o.out << "/results.csv, " << stem.str() << ".csv/.png\n";
+    if (!o.json) std::cout << "wrote " << o.out << "/results.csv, results.json, " << stem.str() << ".csv/.png\n";
     return kExitOk;
 }
 
@@ -296,6 +354,7 @@ int runEvalPrediction(const EvalPredictionOptions& o) {
     double eval_s = 0.0;
     auto pass = runPass(o, s, {}, true, first, eval_s);
     if (!pass) return kExitFailure;
+    const std::vector<FileResults> first_pass_files = std::move(pass->per_file);
     if (!pass->floors.empty()) {
         // The tail proved too little for an exact p99: the files once more, with exact floors.
         const std::vector<std::uint32_t> floors = pass->floors;
@@ -304,9 +363,27 @@ int runEvalPrediction(const EvalPredictionOptions& o) {
     }
     const std::vector<eval::PredictionResult> results = std::move(pass->results);
     if (const int rc = checkResults(o, s.ep, results); rc != kExitOk) return rc;
-    printResults(o, s.ep, results, eval_s);
-    if (o.no_files || o.files.empty()) return kExitOk;
-    return writeFiles(o, s, results, first);
+    const bool write = !o.no_files && !o.files.empty();
+    if (write) {
+        if (auto free = checkOutFolder(o.out, o.force); !free) {
+            std::cerr << "riftlab eval prediction: " << free.error().message << "\n";
+            return kExitUsage;
+        }
+    }
+    auto inputs = inputsJson(o.files);
+    if (!inputs) {
+        std::cerr << "riftlab eval prediction: " << inputs.error().message << "\n";
+        return kExitFailure;
+    }
+    const nlohmann::json options = {{"horizons_ms", o.horizons_ms},     {"predictors", o.predictors},
+                                    {"skip_start_s", o.skip_start_s},   {"rest_speed_rad_s", o.rest_speed_rad_s},
+                                    {"movement_only", o.movement_only}, {"plot_window_s", o.plot_window_s}};
+    const nlohmann::json report =
+        reportJson(provenanceJson(o.identity, o.config_path, parametersJson(s.config, kUsedPrefixes), options, *inputs),
+                   results, first_pass_files);
+    printResults(o, s, report, results, first_pass_files, eval_s);
+    if (!write) return kExitOk;
+    return writeFiles(o, s, results, first_pass_files, report, first);
 }
 
 }  // namespace riftlab::app

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "app/run_identity.hpp"
+
 namespace riftlab::app {
 
 struct EvalPredictionOptions {
@@ -19,10 +21,14 @@ struct EvalPredictionOptions {
     double skip_start_s = 0.5;
     double rest_speed_rad_s = 0.05;
     std::vector<std::string> sets;
+    std::string config_path;  // --config FILE (the file the UI saves); empty: the defaults
+    bool force = false;       // --force: replace the files of an existing, non-empty --out folder
+    RunIdentity identity;     // for the provenance
 };
 
-// Prints the table (or JSON) on stdout and writes results.csv and the Fig. 9 series and plot, errors on stderr;
-// returns the exit code.
+// Prints the parameters and the table (or one JSON object: provenance, pooled results, per-file results) on stdout
+// and writes results.csv, results.json (the same provenance and figures) and the Fig. 9 series and plot, errors on
+// stderr; returns the exit code.
 int runEvalPrediction(const EvalPredictionOptions& o);
 
 }  // namespace riftlab::app

@@ -37,12 +37,13 @@ if(TARGET riftlab)
     target_compile_definitions(riftlab_sim_trajectory_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
     add_dependencies(riftlab_sim_trajectory_tests riftlab)
     # Points 3-4: evaluations one can repeat, no silent clamps.
-    riftlab_add_tests(riftlab_eval_repeatable_tests LABELS "unit" SOURCES test_eval_repeatable.cpp)
+    find_package(nlohmann_json 3 REQUIRED)
+    riftlab_add_tests(riftlab_eval_repeatable_tests LABELS "unit" SOURCES test_eval_repeatable.cpp
+                      LIBS nlohmann_json::nlohmann_json)
     target_compile_definitions(riftlab_eval_repeatable_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
     add_dependencies(riftlab_eval_repeatable_tests riftlab)
     # Point 2: the predictors on the 10 shared head-motion traces through `sim --trajectory` (only with the data).
     if(RIFTLAB_HAVE_HEADMOTION)
-        find_package(nlohmann_json 3 REQUIRED)
         riftlab_add_tests(riftlab_headmotion_prediction_tests LABELS "headmotion"
                           SOURCES test_headmotion_prediction.cpp LIBS nlohmann_json::nlohmann_json)
         target_compile_definitions(riftlab_headmotion_prediction_tests PRIVATE

@@ -8,6 +8,8 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -31,7 +33,7 @@ riftlab::test::Run rl(const std::string& args) {
     return riftlab::test::runShell("cd '" + dir().string() + "' && " + RIFTLAB_APP_EXE + " " + args);
 }
 
-[[maybe_unused]] std::string slurp(const fs::path& p) {
+std::string slurp(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     std::ostringstream s;
     s << in.rdbuf();
@@ -85,4 +87,122 @@ TEST_CASE("eval prediction: a log with fewer than 2 samples per horizon gets a w
     const auto fine = rl("eval prediction " + simLog() + " --horizon-ms 20 --no-files");
     CHECK(fine.exit_code == 0);
     CHECK(fine.output.find("warning") == std::string::npos);
+}
+
+namespace {
+
+// The leaves of a nested config object as "a.b.c" keys.
+void flatten(const nlohmann::json& j, const std::string& prefix, std::set<std::string>& out) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+        if (it->is_object())
+            flatten(*it, key, out);
+        else
+            out.insert(key);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("eval prediction: --config, the parameters printed, provenance, per-file figures, same bytes twice",
+          "[eval][provenance]") {
+    // The file the UI saves, with one predictor parameter changed.
+    auto saved = rl("demo --config ui.json --set predict.adaptive.jerk_gain=0.3 --save-config");
+    INFO(saved.output);
+    REQUIRE(saved.exit_code == 0);
+    const std::string log = simLog();
+    REQUIRE(rl("sim --scenario nod --seconds 3 --seed 4 --out nod3.csv").exit_code == 0);
+    const std::string cmd = "eval prediction " + log + " nod3.csv --config ui.json --horizon-ms 20,40 --json --out r";
+    auto first = rl(cmd + " --force");
+    INFO(first.output);
+    REQUIRE(first.exit_code == 0);
+    const auto j = nlohmann::json::parse(first.output);
+    const auto& prov = j.at("provenance");
+    CHECK_FALSE(prov.at("riftlab_version").get<std::string>().empty());
+    CHECK(prov.at("command_line").size() > 5);
+    CHECK(prov.at("config_file") == "ui.json");
+    CHECK(prov.at("parameters").at("predict.adaptive.jerk_gain") == 0.3);
+    // Every predict.*, fusion.* and mag_calibration.* parameter of the saved config, and nothing else.
+    std::set<std::string> keys, used;
+    flatten(nlohmann::json::parse(slurp(dir() / "ui.json")), "", keys);
+    for (const auto& k : keys) {
+        if (k.rfind("predict.", 0) == 0 || k.rfind("fusion.", 0) == 0 || k.rfind("mag_calibration.", 0) == 0)
+            used.insert(k);
+    }
+    std::set<std::string> listed;
+    for (auto it = prov.at("parameters").begin(); it != prov.at("parameters").end(); ++it) listed.insert(it.key());
+    CHECK(listed == used);
+    CHECK(used.size() > 50);
+    // Each input's name, size and SHA-256 (checked against sha256sum).
+    REQUIRE(prov.at("inputs").size() == 2);
+    for (const auto& in : prov.at("inputs")) {
+        const std::string name = in.at("name");
+        CHECK(in.at("size_bytes") == fs::file_size(dir() / name));
+        const auto sum = riftlab::test::runShell("cd '" + dir().string() + "' && sha256sum " + name);
+        CHECK(sum.output.substr(0, 64) == in.at("sha256").get<std::string>());
+    }
+    // Per-file figures beside the pooled ones.
+    REQUIRE(j.at("files").size() == 2);
+    CHECK(j.at("files")[1].at("name") == "nod3.csv");
+    CHECK(j.at("files")[0].at("results").size() == j.at("results").size());
+    // The files carry the same; a second identical run gives the same bytes.
+    const std::string csv = slurp(dir() / "r/results.csv"), json = slurp(dir() / "r/results.json");
+    CHECK(csv.rfind("# provenance {", 0) == 0);
+    CHECK(csv.find("\npooled,adaptive,20,") != std::string::npos);
+    CHECK(csv.find("\nnod3.csv,adaptive,40,") != std::string::npos);
+    CHECK(nlohmann::json::parse(json).at("provenance") == prov);
+    auto second = rl(cmd + " --force");
+    REQUIRE(second.exit_code == 0);
+    CHECK(second.output == first.output);
+    CHECK(slurp(dir() / "r/results.csv") == csv);
+    CHECK(slurp(dir() / "r/results.json") == json);
+    // The table mode prints how many parameters it used and those not at their defaults, naming the config file.
+    auto table = rl("eval prediction " + log + " --config ui.json --horizon-ms 20 --no-files");
+    const std::string heading = "parameters: " + std::to_string(used.size()) +
+                                " (predict.*, fusion.*, mag_calibration.*; config ui.json, then --set), 1 not at "
+                                "their defaults (";
+    CHECK(table.output.find(heading) != std::string::npos);
+    CHECK(table.output.find("  predict.adaptive.jerk_gain = 0.3\n") != std::string::npos);
+    CHECK(table.output.find("  fusion.mag_enabled") == std::string::npos);
+}
+
+TEST_CASE("eval prediction: an existing --out folder is not replaced without --force, unused --set keys are errors",
+          "[eval][provenance]") {
+    const std::string log = simLog();
+    REQUIRE(rl("eval prediction " + log + " --horizon-ms 20 --out kept").exit_code == 0);
+    const std::string before = slurp(dir() / "kept/results.csv");
+    auto again = rl("eval prediction " + log + " --horizon-ms 40 --out kept");
+    INFO(again.output);
+    CHECK(again.exit_code == 2);
+    CHECK(again.output.find("--out kept exists and is not empty") != std::string::npos);
+    CHECK(slurp(dir() / "kept/results.csv") == before);
+    CHECK(rl("eval prediction " + log + " --horizon-ms 40 --out kept --force").exit_code == 0);
+    CHECK(slurp(dir() / "kept/results.csv") != before);
+
+    auto unused = rl("eval prediction " + log + " --no-files --set display.correction_max_deg_s=30");
+    INFO(unused.output);
+    CHECK(unused.exit_code == 2);
+    CHECK(unused.output.find("eval prediction does not use 'display.correction_max_deg_s' (it uses the predict.*, "
+                             "fusion.*, mag_calibration.* parameters)") != std::string::npos);
+    auto unknown = rl("eval prediction " + log + " --no-files --set fusion.x=1");
+    CHECK(unknown.exit_code == 2);
+    CHECK(rl("eval prediction " + log + " --no-files --horizon-ms 20 --set fusion.mag_enabled=false").exit_code == 0);
+}
+
+TEST_CASE("eval orientation: prints its parameters, provenance in the JSON, unused --set keys are errors",
+          "[eval][provenance]") {
+    const std::string log = simLog();
+    const auto table = rl("eval orientation " + log + " --set fusion.mag_tau_s=20");
+    INFO(table.output);
+    REQUIRE(table.exit_code == 0);
+    CHECK(table.output.find("(fusion.*, mag_calibration.*; defaults, then --set), 1 not at their defaults (") !=
+          std::string::npos);
+    CHECK(table.output.find("  fusion.mag_tau_s = 20 s\n") != std::string::npos);
+    const auto j = nlohmann::json::parse(rl("eval orientation " + log + " --json").output);
+    CHECK(j.at("provenance").at("inputs")[0].at("name") == log);
+    CHECK(j.at("provenance").at("inputs")[0].at("sha256").get<std::string>().size() == 64);
+    CHECK(j.at("provenance").at("parameters").contains("fusion.mag_enabled"));
+    const auto unused = rl("eval orientation " + log + " --set predict.method=none");
+    CHECK(unused.exit_code == 2);
+    CHECK(unused.output.find("eval orientation does not use 'predict.method'") != std::string::npos);
 }
