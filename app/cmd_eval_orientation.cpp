@@ -31,6 +31,11 @@ void addEvalOrientationCommand(CLI::App& eval, CommandContext& ctx) {
                     "Cut each log to start this many s before its first movement sample (the movement column), "
                     "time re-zeroed: accuracy without the initial rest")
         ->check(finiteNonNegative());
+    sub->add_option("--skip-start-s", opts->skip_start_s,
+                    "Leave the first S s of each log unscored (the filter's start-up, e.g. its search for north; it "
+                    "still runs over them)")
+        ->capture_default_str()
+        ->check(finiteNonNegative());
     sub->callback([opts, &ctx] {
         if (ctx.parse_only) return;
         opts->identity = ctx.identity;

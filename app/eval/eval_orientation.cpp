@@ -42,7 +42,7 @@ struct FileScore {
 // One log filtered and scored (on the thread that read it); an error naming the file where there is nothing to
 // compare with, nothing scored (a multi-file mean would turn NaN) or a non-finite error.
 Expected<FileScore> scoreLog(const tracker::log::ImuLogColumns& log, const std::string& path,
-                             const tracker::FusionParams& params) {
+                             const tracker::FusionParams& params, double skip_start_s) {
     using tracker::log::GroundTruthFrame;
     Eigen::Quaterniond enu_from_gt = Eigen::Quaterniond::Identity();
     if (log.gt_frame == GroundTruthFrame::kWorld) {
@@ -51,10 +51,12 @@ Expected<FileScore> scoreLog(const tracker::log::ImuLogColumns& log, const std::
         return makeError(ErrorCode::kInvalidArgument,
                          path + ": no ground-truth orientation (gt_qw..gt_qz columns) to compare with");
     }
-    const tracker::eval::OrientationRun r = tracker::eval::runOrientationEval(log.records(), params, enu_from_gt);
+    const tracker::eval::OrientationRun r =
+        tracker::eval::runOrientationEval(log.records(), params, enu_from_gt, 10.0, skip_start_s);
     if (r.errors.samples == 0) {
         return makeError(ErrorCode::kInvalidArgument, path + ": no movement samples with ground truth to score (" +
-                                                          std::to_string(log.size()) + " samples in the log)");
+                                                          std::to_string(log.size()) + " samples in the log" +
+                                                          (skip_start_s > 0.0 ? ", after --skip-start-s" : "") + ")");
     }
     if (!std::isfinite(r.errors.total_deg) || !std::isfinite(r.errors.heading_deg) ||
         !std::isfinite(r.errors.inclination_deg)) {
@@ -102,7 +104,7 @@ int runEvalOrientation(const EvalOrientationOptions& o) {
                     return makeError(cut.error().code, path + ": --start-before-movement: " + cut.error().message);
                 }
             }
-            return scoreLog(log, path, params);
+            return scoreLog(log, path, params, o.skip_start_s);
         });
     for (std::size_t i = 0; i < o.files.size(); ++i) {
         auto score = scores->next();
@@ -128,6 +130,7 @@ int runEvalOrientation(const EvalOrientationOptions& o) {
         j["mag"] = c == eval::Correction::kTiltYaw ? "on" : "off";
         j["correction"] = c == eval::Correction::kNone ? "none" : c == eval::Correction::kTilt ? "tilt" : "tilt+yaw";
         if (o.start_before_movement_s) j["start_before_movement_s"] = *o.start_before_movement_s;
+        j["skip_start_s"] = o.skip_start_s;
         auto inputs = inputsJson(o.files);
         if (!inputs) {
             std::cerr << "riftlab eval orientation: " << inputs.error().message << "\n";
@@ -136,6 +139,7 @@ int runEvalOrientation(const EvalOrientationOptions& o) {
         const nlohmann::json options = {
             {"mag", j["mag"]},
             {"correction", j["correction"]},
+            {"skip_start_s", o.skip_start_s},
             {"start_before_movement_s",
              o.start_before_movement_s ? nlohmann::json(*o.start_before_movement_s) : nlohmann::json(nullptr)}};
         j["provenance"] = provenanceJson(o.identity, o.config_path, parametersJson(config, used), options, *inputs);
@@ -149,6 +153,7 @@ int runEvalOrientation(const EvalOrientationOptions& o) {
     if (o.start_before_movement_s) {
         std::printf("; logs cut to start %g s before the first movement, time re-zeroed", *o.start_before_movement_s);
     }
+    if (o.skip_start_s > 0.0) std::printf("; the first %g s of each log not scored", o.skip_start_s);
     std::printf(")\n");
     std::printf("%-44s %9s %11s %15s %17s %9s\n", "file", "total", "heading", "inclination", "total_aligned",
                 "samples");

@@ -21,7 +21,8 @@ struct EvalOrientationOptions {
     // s: each log cut to start this long before its first movement sample, time re-zeroed
     // (tracker/log/log_cut.hpp); none: whole logs
     std::optional<double> start_before_movement_s;
-    RunIdentity identity;  // for the provenance in the JSON
+    double skip_start_s = 0.0;  // s, movement samples this long after each log's first are not scored (start-up)
+    RunIdentity identity;       // for the provenance in the JSON
 };
 
 // Prints the table (or JSON) on stdout, errors on stderr; returns the exit code.

@@ -52,8 +52,8 @@ std::string parametersText(const AppConfig& config, const std::vector<std::strin
     std::ostringstream s;
     s << "parameters: " << n << " (" << joined(prefixes) << "; "
       << (config_path.empty() ? std::string("defaults") : "config " + config_path) << ", then --set), " << n_changed
-      << " not at their defaults (every value is in the provenance: --json, results.json)" << (n_changed > 0 ? ":" : "")
-      << "\n"
+      << " not at their defaults (every value is in the provenance: --json, and the results files)"
+      << (n_changed > 0 ? ":" : "") << "\n"
       << changed.str();
     return s.str();
 }

@@ -206,3 +206,21 @@ TEST_CASE("eval orientation: prints its parameters, provenance in the JSON, unus
     CHECK(unused.exit_code == 2);
     CHECK(unused.output.find("eval orientation does not use 'predict.method'") != std::string::npos);
 }
+
+TEST_CASE("eval orientation --skip-start-s: the first seconds of each log are not scored, the filter still runs",
+          "[eval][orientation]") {
+    REQUIRE(rl("sim --scenario look_around --seconds 12 --seed 1 --out la12.csv").exit_code == 0);
+    const auto all = nlohmann::json::parse(rl("eval orientation la12.csv --json").output);
+    const auto skipped = nlohmann::json::parse(rl("eval orientation la12.csv --json --skip-start-s 6").output);
+    const long n_all = all.at("files")[0].at("samples"), n_skipped = skipped.at("files")[0].at("samples");
+    CHECK(n_skipped < n_all);
+    CHECK(n_skipped > 0);
+    CHECK(skipped.at("skip_start_s") == 6.0);
+    CHECK(skipped.at("provenance").at("options").at("skip_start_s") == 6.0);
+    // The start-up (north not found yet) is what is left out: the heading error after 6 s is smaller.
+    CHECK(skipped.at("files")[0].at("heading_deg").get<double>() < all.at("files")[0].at("heading_deg").get<double>());
+    const auto too_long = rl("eval orientation la12.csv --skip-start-s 100");
+    CHECK(too_long.exit_code == 1);
+    CHECK(too_long.output.find("after --skip-start-s") != std::string::npos);
+    CHECK(rl("eval orientation la12.csv --skip-start-s -1").exit_code == 2);
+}

@@ -52,22 +52,27 @@ struct OrientationRun {
 // (std::optional<Eigen::Quaterniond>) and .movement (bool), e.g. riftlab_log's LogRecord) and scores it.
 // enu_from_gt: identity for ENU ground truth (BROAD), enuFromWorld() for ground truth in riftlab's world frame.
 // align_fit_s: the heading offset of the aligned total is fitted on the samples with ground truth (movement or not)
-// of the first align_fit_s seconds after the first sample. Default 10 s.
+// of the first align_fit_s seconds after the first sample. Default 10 s. skip_start_s: movement samples of the first
+// skip_start_s seconds after the log's first sample are not scored (the filter's start-up, e.g. its search for
+// north; the filter still runs over them). Default 0.
 template <typename Records>
 OrientationRun runOrientationEval(const Records& records, const FusionParams& params,
                                   const Eigen::Quaterniond& enu_from_gt = Eigen::Quaterniond::Identity(),
-                                  double align_fit_s = 10.0) {
+                                  double align_fit_s = 10.0, double skip_start_s = 0.0) {
     Fusion fusion(params);
     std::vector<Eigen::Quaterniond> q_err, fit;
     q_err.reserve(records.size());
-    double t0 = 0.0;
+    double t0 = 0.0, t_first = 0.0;
+    bool first = true;
     for (const auto& r : records) {
+        if (first) t_first = r.sample.t_s;
+        first = false;
         fusion.update(r.sample);
         if (!fusion.initialized() || !r.gt_orientation) continue;
         if (fit.empty() && q_err.empty()) t0 = fusion.timeS();
         const Eigen::Quaterniond e = errorQuatEnu(fusion.worldFromImu(), *r.gt_orientation, enu_from_gt);
         if (fusion.timeS() - t0 < align_fit_s && e.coeffs().allFinite()) fit.push_back(e);
-        if (r.movement) q_err.push_back(e);
+        if (r.movement && r.sample.t_s - t_first >= skip_start_s) q_err.push_back(e);
     }
     return OrientationRun{orientationErrorsFromErrorQuats(q_err, &fit), fusion.diagnostics()};
 }
