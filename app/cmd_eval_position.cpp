@@ -16,8 +16,15 @@ void addEvalPositionCommand(CLI::App& evalcmd, CommandContext& ctx) {
     sub->add_option("--out", o->out, "Folder for the error series (CSV) and the Fig. 11 plots (PNG)")
         ->capture_default_str();
     sub->add_flag("--no-files", o->no_files, "Write no CSV/PNG files");
+    sub->add_option("--config", o->config_path,
+                    "Config file: its fusion.*, mag_calibration.*, torso.* and neck.* "
+                    "parameters, before --set")
+        ->type_name("FILE");
+    sub->add_option("--set", o->sets, "KEY=VALUE on top (fusion.*, mag_calibration.*, torso.*, neck.*; repeatable)");
+    sub->add_flag("--force", o->force, "Replace the files of an existing, non-empty --out folder");
     sub->callback([o, &ctx] {
         if (ctx.parse_only) return;
+        o->identity = ctx.identity;
         ctx.exit_code = runEvalPosition(*o);
     });
 }

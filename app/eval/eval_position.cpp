@@ -11,6 +11,8 @@
 
 #include "app/atomic_file.hpp"
 #include "app/commands.hpp"
+#include "app/config.hpp"
+#include "app/eval/provenance.hpp"
 #include "app/eval/read_logs.hpp"
 #include "app/plot/png_plot.hpp"
 #include "tracker/eval/position_eval.hpp"
@@ -23,7 +25,7 @@ namespace {
 namespace eval = tracker::eval;
 
 // Reads and scores every file; an exit code other than kExitOk after a message on stderr.
-int scoreFiles(const EvalPositionOptions& o, std::vector<eval::PositionEvalResult>& results) {
+int scoreFiles(const EvalPositionOptions& o, const AppConfig& config, std::vector<eval::PositionEvalResult>& results) {
     const auto logs = readLogs(o.files, 1);
     for (const std::string& f : o.files) {
         auto log = logs->next();
@@ -45,6 +47,10 @@ int scoreFiles(const EvalPositionOptions& o, std::vector<eval::PositionEvalResul
             return kExitFailure;
         }
         eval::PositionEvalParams pp;
+        const tracker::TrackerParams tp = trackerParams(config);
+        pp.fusion = tp.fusion;
+        pp.torso = tp.torso;
+        pp.neck = tp.neck;
         if (log->mag_unit != "gauss") pp.fusion.mag_enabled = false;
         results.push_back(eval::evaluatePosition(log->name, samples, gt, pp));
         const auto& r = results.back();
@@ -57,9 +63,11 @@ int scoreFiles(const EvalPositionOptions& o, std::vector<eval::PositionEvalResul
     return kExitOk;
 }
 
-void printResults(const EvalPositionOptions& o, const std::vector<eval::PositionEvalResult>& results) {
+void printResults(const EvalPositionOptions& o, const std::vector<eval::PositionEvalResult>& results,
+                  const nlohmann::json& provenance) {
     if (o.json) {
         nlohmann::json j;
+        j["provenance"] = provenance;
         j["files"] = nlohmann::json::array();
         for (const auto& r : results) {
             j["files"].push_back({{"name", r.name},
@@ -120,9 +128,29 @@ int writeFiles(const EvalPositionOptions& o, const std::vector<eval::PositionEva
 }  // namespace
 
 int runEvalPosition(const EvalPositionOptions& o) {
+    const std::vector<std::string> used = {"fusion.", "mag_calibration.", "torso.", "neck."};
+    auto config = evalConfig(o.config_path, o.sets, used, "eval position");
+    if (!config) {
+        std::cerr << "riftlab eval position: " << config.error().message << "\n";
+        return kExitUsage;
+    }
     std::vector<eval::PositionEvalResult> results;
-    if (const int rc = scoreFiles(o, results); rc != kExitOk) return rc;
-    printResults(o, results);
+    if (const int rc = scoreFiles(o, *config, results); rc != kExitOk) return rc;
+    if (!o.no_files) {
+        if (auto free = checkOutFolder(o.out, o.force); !free) {
+            std::cerr << "riftlab eval position: " << free.error().message << "\n";
+            return kExitUsage;
+        }
+    }
+    auto inputs = inputsJson(o.files);
+    if (!inputs) {
+        std::cerr << "riftlab eval position: " << inputs.error().message << "\n";
+        return kExitFailure;
+    }
+    if (!o.json) std::cout << parametersText(*config, used, o.config_path);
+    const nlohmann::json provenance =
+        provenanceJson(o.identity, o.config_path, parametersJson(*config, used), nlohmann::json::object(), *inputs);
+    printResults(o, results, provenance);
     if (o.no_files) return kExitOk;
     return writeFiles(o, results);
 }

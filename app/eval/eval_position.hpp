@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "app/run_identity.hpp"
+
 namespace riftlab::app {
 
 struct EvalPositionOptions {
@@ -13,6 +15,10 @@ struct EvalPositionOptions {
     bool json = false;
     bool no_files = false;
     std::string out = "eval-position";
+    std::string config_path;        // --config FILE: fusion.*, mag_calibration.*, torso.*, neck.* (empty: defaults)
+    std::vector<std::string> sets;  // --set KEY=VALUE on top; other keys are errors
+    bool force = false;             // replace the files of an existing, non-empty --out folder
+    RunIdentity identity;           // for the provenance in the JSON
 };
 
 // Prints the table (or JSON) on stdout and writes the CSV/PNG files, errors on stderr; returns the exit code.

@@ -224,3 +224,21 @@ TEST_CASE("eval orientation --skip-start-s: the first seconds of each log are no
     CHECK(too_long.output.find("after --skip-start-s") != std::string::npos);
     CHECK(rl("eval orientation la12.csv --skip-start-s -1").exit_code == 2);
 }
+
+TEST_CASE("eval position: --config and --set (unused keys are errors), provenance, the --out folder kept",
+          "[eval][provenance]") {
+    REQUIRE(rl("sim --scenario seated --seconds 4 --seed 1 --out seated4.csv").exit_code == 0);
+    const auto j = nlohmann::json::parse(rl("eval position seated4.csv --no-files --json").output);
+    CHECK(j.at("provenance").at("inputs")[0].at("name") == "seated4.csv");
+    CHECK(j.at("provenance").at("parameters").contains("torso.torso_length_m"));
+    const auto set = rl("eval position seated4.csv --no-files --set torso.torso_length_m=0.5");
+    INFO(set.output);
+    CHECK(set.exit_code == 0);
+    CHECK(set.output.find("  torso.torso_length_m = 0.5 m\n") != std::string::npos);
+    const auto unused = rl("eval position seated4.csv --no-files --set predict.method=none");
+    CHECK(unused.exit_code == 2);
+    CHECK(unused.output.find("eval position does not use 'predict.method'") != std::string::npos);
+    REQUIRE(rl("eval position seated4.csv --out pos").exit_code == 0);
+    CHECK(rl("eval position seated4.csv --out pos").exit_code == 2);
+    CHECK(rl("eval position seated4.csv --out pos --force").exit_code == 0);
+}
