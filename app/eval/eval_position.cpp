@@ -136,20 +136,13 @@ int runEvalPosition(const EvalPositionOptions& o) {
     }
     std::vector<eval::PositionEvalResult> results;
     if (const int rc = scoreFiles(o, *config, results); rc != kExitOk) return rc;
-    if (!o.no_files) {
-        if (auto free = checkOutFolder(o.out, o.force); !free) {
-            std::cerr << "riftlab eval position: " << free.error().message << "\n";
-            return kExitUsage;
-        }
-    }
-    auto inputs = inputsJson(o.files);
-    if (!inputs) {
-        std::cerr << "riftlab eval position: " << inputs.error().message << "\n";
-        return kExitFailure;
-    }
+    nlohmann::json inputs;
+    if (const int rc = checkOutAndHashInputs("riftlab eval position: ", !o.no_files, o.out, o.force, o.files, inputs);
+        rc != kExitOk)
+        return rc;
     if (!o.json) std::cout << parametersText(*config, used, o.config_path);
     const nlohmann::json provenance =
-        provenanceJson(o.identity, o.config_path, parametersJson(*config, used), nlohmann::json::object(), *inputs);
+        provenanceJson(o.identity, o.config_path, parametersJson(*config, used), nlohmann::json::object(), inputs);
     printResults(o, results, provenance);
     if (o.no_files) return kExitOk;
     return writeFiles(o, results);

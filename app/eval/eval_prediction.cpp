@@ -364,22 +364,15 @@ int runEvalPrediction(const EvalPredictionOptions& o) {
     const std::vector<eval::PredictionResult> results = std::move(pass->results);
     if (const int rc = checkResults(o, s.ep, results); rc != kExitOk) return rc;
     const bool write = !o.no_files && !o.files.empty();
-    if (write) {
-        if (auto free = checkOutFolder(o.out, o.force); !free) {
-            std::cerr << "riftlab eval prediction: " << free.error().message << "\n";
-            return kExitUsage;
-        }
-    }
-    auto inputs = inputsJson(o.files);
-    if (!inputs) {
-        std::cerr << "riftlab eval prediction: " << inputs.error().message << "\n";
-        return kExitFailure;
-    }
+    nlohmann::json inputs;
+    if (const int rc = checkOutAndHashInputs("riftlab eval prediction: ", write, o.out, o.force, o.files, inputs);
+        rc != kExitOk)
+        return rc;
     const nlohmann::json options = {{"horizons_ms", o.horizons_ms},     {"predictors", o.predictors},
                                     {"skip_start_s", o.skip_start_s},   {"rest_speed_rad_s", o.rest_speed_rad_s},
                                     {"movement_only", o.movement_only}, {"plot_window_s", o.plot_window_s}};
     const nlohmann::json report =
-        reportJson(provenanceJson(o.identity, o.config_path, parametersJson(s.config, kUsedPrefixes), options, *inputs),
+        reportJson(provenanceJson(o.identity, o.config_path, parametersJson(s.config, kUsedPrefixes), options, inputs),
                    results, first_pass_files);
     printResults(o, s, report, results, first_pass_files, eval_s);
     if (!write) return kExitOk;

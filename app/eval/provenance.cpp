@@ -1,8 +1,10 @@
 #include "app/eval/provenance.hpp"
 
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 
+#include "app/commands.hpp"
 #include "app/sha256.hpp"
 
 namespace riftlab::app {
@@ -113,6 +115,23 @@ Expected<void> checkOutFolder(const std::string& out, bool force) {
                      "--out " + out +
                          " exists and is not empty (an earlier run's results?): nothing was replaced; "
                          "pass --force to replace its files, or give another --out");
+}
+
+int checkOutAndHashInputs(const std::string& who, bool write, const std::string& out, bool force,
+                          const std::vector<std::string>& files, nlohmann::json& inputs) {
+    if (write) {
+        if (auto free = checkOutFolder(out, force); !free) {
+            std::cerr << who << free.error().message << "\n";
+            return kExitUsage;
+        }
+    }
+    auto hashed = inputsJson(files);
+    if (!hashed) {
+        std::cerr << who << hashed.error().message << "\n";
+        return kExitFailure;
+    }
+    inputs = std::move(*hashed);
+    return kExitOk;
 }
 
 }  // namespace riftlab::app

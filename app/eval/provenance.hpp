@@ -35,4 +35,10 @@ nlohmann::json provenanceJson(const RunIdentity& id, const std::string& config_p
 // An existing, non-empty output folder is replaced only with force: kInvalidArgument otherwise, naming it.
 Expected<void> checkOutFolder(const std::string& out, bool force);
 
+// What an eval command does once it has its figures: when it will write files, checkOutFolder(out, force) (exit 2
+// after a message), then inputsJson(files) into `inputs` (exit 1 after a message); messages start with `who`.
+// Returns 0 (kExitOk) when both went through.
+int checkOutAndHashInputs(const std::string& who, bool write, const std::string& out, bool force,
+                          const std::vector<std::string>& files, nlohmann::json& inputs);
+
 }  // namespace riftlab::app
