@@ -16,6 +16,8 @@ add_library(riftlab_app_config STATIC config_table.cpp config_validate.cpp confi
 target_include_directories(riftlab_app_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riftlab_app_config PUBLIC riftlab_app_io riftlab_tracker riftlab_render_math nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE riftlab_warnings)
+# SHA-256 for the provenance of evaluation results (issue 29).
+target_sources(riftlab_app_config PRIVATE sha256.cpp)
 
 add_library(riftlab_app_lib STATIC
     cli.cpp cmd_demo.cpp cmd_render.cpp cmd_record.cpp cmd_sim.cpp cmd_info.cpp cmd_calibrate.cpp
@@ -34,6 +36,7 @@ target_sources(riftlab_app_lib PRIVATE demo_output.cpp)  # the demo's output fol
 # and sim's.
 target_sources(riftlab_app_lib PRIVATE eval/eval_orientation.cpp eval/eval_position.cpp eval/eval_prediction.cpp
     eval/eval_stability.cpp run_calibrate.cpp run_record.cpp run_sim.cpp)
+target_sources(riftlab_app_lib PRIVATE eval/provenance.cpp)  # the eval commands' provenance (issue 29)
 # The demo loop (issue 21): DemoSession, its display (headless, one window, HMD + desktop window), frames.csv.
 target_sources(riftlab_app_lib PRIVATE demo/demo_session.cpp demo/demo_display.cpp demo/frame_log.cpp demo/replay_setup.cpp
     demo/render_view.cpp)

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
                ")\ndata: " + (data ? data->root.string() + " (" + data->found_by + ")" : data.error().message);
     });
     CommandContext ctx;
+    ctx.identity.version = std::string(kVersion) + " (git " + kGitRevision + ")";
+    ctx.identity.command_line.assign(argv, argv + argc);
     buildCli(app, ctx);
     installOutputSignalCleanup();  // temporary files removed on a signal that ends the process (issue 27)
     const int rc = parseAndRun(app, ctx, std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr);

@@ -42,6 +42,26 @@ if(TARGET riftlab)
         target_compile_definitions(riftlab_output_tests PRIVATE RIFTLAB_BENCH_EXE="$<TARGET_FILE:riftlab-bench>")
         add_dependencies(riftlab_output_tests riftlab-bench)
     endif()
+    # `sim --trajectory` through the binary (issue 29, point 1).
+    riftlab_add_tests(riftlab_sim_trajectory_tests LABELS "unit" SOURCES test_sim_trajectory.cpp LIBS riftlab_log)
+    target_compile_definitions(riftlab_sim_trajectory_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
+    add_dependencies(riftlab_sim_trajectory_tests riftlab)
+    # Points 3-4: evaluations one can repeat, no silent clamps.
+    find_package(nlohmann_json 3 REQUIRED)
+    riftlab_add_tests(riftlab_eval_repeatable_tests LABELS "unit" SOURCES test_eval_repeatable.cpp
+                      LIBS nlohmann_json::nlohmann_json)
+    target_compile_definitions(riftlab_eval_repeatable_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
+    add_dependencies(riftlab_eval_repeatable_tests riftlab)
+    # Point 2: the predictors on the 10 shared head-motion traces through `sim --trajectory` (only with the data).
+    if(RIFTLAB_HAVE_HEADMOTION)
+        riftlab_add_tests(riftlab_headmotion_prediction_tests LABELS "headmotion"
+                          SOURCES test_headmotion_prediction.cpp LIBS nlohmann_json::nlohmann_json)
+        target_compile_definitions(riftlab_headmotion_prediction_tests PRIVATE
+            RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>" RIFTLAB_HEADMOTION_DIR="${RIFTLAB_HEADMOTION_DIR}")
+        add_dependencies(riftlab_headmotion_prediction_tests riftlab)
+    else()
+        message(STATUS "riftlab: riftlab_headmotion_prediction_tests left out (no traces at ${RIFTLAB_HEADMOTION_DIR})")
+    endif()
 endif()
 
 # Through the whole device path (reader thread on the emulated bus): also run by the TSan stage.
