@@ -732,6 +732,17 @@ Eigen::Vector3d Fusion::onlineHardIronStep(const Eigen::Vector3d& m, double dt) 
         // The applied model explains the window's readings (whether or not the head turned enough to fit a new one).
         st.mag_model_fits = st.mag_online.time_s >= p.mag_online.min_time_s &&
                             e.prior_residual_rel <= p.mag_online.max_residual_rel;
+        // A window the readings no longer fit for half its length while the field is undisturbed now (a magnet
+        // passed before the first fit) is started afresh rather than waited out: the fit cannot stay stuck. (While
+        // the field is disturbed, e.g. a magnet fixed to the head, the window is kept.)
+        const bool misfit = st.mag_online.time_s >= p.mag_online.min_time_s &&
+                            e.residual_rel > p.mag_online.max_residual_rel && !st.mag_disturbed;
+        st.mag_online_misfit_s = misfit ? st.mag_online_misfit_s + p.mag_online_solve_interval_s : 0.0;
+        if (st.mag_online_misfit_s > 0.5 * p.mag_online.tau_s) {
+            st.mag_online = calibration::OnlineHardIronState{};
+            st.mag_online_misfit_s = 0.0;
+            ++diag_.mag_online_restarts;
+        }
         const bool significant =
             st.mag_online_applied || e.hard_iron_imu.norm() > p.mag_online_min_offset_rel * e.field_world.norm();
         if (e.usable && significant) {

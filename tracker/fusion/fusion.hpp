@@ -245,6 +245,7 @@ struct FusionState {
     calibration::OnlineHardIronState mag_online;        // sums of the on-line hard-iron fit
     Eigen::Vector3d mag_online_hard_iron = Eigen::Vector3d::Zero();  // mag unit, the applied on-line offset
     bool mag_online_applied = false;
+    double mag_online_misfit_s = 0.0;  // s the on-line fit's window has not fitted the readings
     bool mag_model_fits = false;     // the last on-line solve found the readings consistent with one earth field
                                      // under the applied offset
     bool mag_startup_done = false;   // the start-up 1/n heading is complete
@@ -268,6 +269,7 @@ struct FusionDiagnostics {
     long mag_fields_accepted = 0;  // reference fields accepted (first one included)
     long mag_auto_fits = 0;     // 4-point hard-iron fits applied
     long mag_online_resets = 0; // yaw reference restarts after a change of the on-line offset
+    long mag_online_restarts = 0;  // on-line fit windows started afresh after half a window of misfit
     double mag_online_spread = 0.0;        // rotation spread of the on-line fit's window (0..1)
     double mag_online_residual_rel = 0.0;  // its RMS residual / field norm
     bool mag_online_usable = false;        // the last solve passed its tests
