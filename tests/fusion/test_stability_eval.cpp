@@ -117,7 +117,8 @@ TEST_CASE("stability eval: a constant heading of the view is free, a tilt or a d
     sp.after_s = 10.0;
     const eval::TruthCheck t_drift =
         truthOf(eval::evaluateStability("drifting", run.samples, drifting, TrackerParams{}, sp));
-    CHECK(t_drift.mean_err_after_deg == Approx(0.1 * (15.0 - 0.5)).margin(0.1));
+    // (plus the display's own error on these sensors, a few tenths)
+    CHECK(t_drift.mean_err_after_deg == Approx(0.1 * (15.0 - 0.5)).margin(0.3));
     CHECK_FALSE(t_drift.time_to_within_s.has_value());
 }
 

@@ -192,12 +192,12 @@ TEST_CASE("eval prediction: an existing --out folder is not replaced without --f
 TEST_CASE("eval orientation: prints its parameters, provenance in the JSON, unused --set keys are errors",
           "[eval][provenance]") {
     const std::string log = simLog();
-    const auto table = rl("eval orientation " + log + " --set fusion.mag_tau_s=20");
+    const auto table = rl("eval orientation " + log + " --set fusion.mag_tau_s=25");
     INFO(table.output);
     REQUIRE(table.exit_code == 0);
     CHECK(table.output.find("(fusion.*, mag_calibration.*; defaults, then --set), 1 not at their defaults (") !=
           std::string::npos);
-    CHECK(table.output.find("  fusion.mag_tau_s = 20 s\n") != std::string::npos);
+    CHECK(table.output.find("  fusion.mag_tau_s = 25 s\n") != std::string::npos);
     const auto j = nlohmann::json::parse(rl("eval orientation " + log + " --json").output);
     CHECK(j.at("provenance").at("inputs")[0].at("name") == log);
     CHECK(j.at("provenance").at("inputs")[0].at("sha256").get<std::string>().size() == 64);

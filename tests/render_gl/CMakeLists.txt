@@ -38,7 +38,7 @@ if(TARGET riftlab-bench)
             head -n 1 "$f" | grep -q '^frame,t_s,scene_left_ms,' &&
             test "$(grep -Ec '^[0-9]+(,[0-9]+[.][0-9]+){8}$' "$f")" = 3 && test "$(wc -l < "$f")" = 4 &&
             { err="$("$0" render --frames 3 --csv "$1/no/such/dir/x.csv" 2>&1 >/dev/null)"; test $? = 1; } &&
-            printf '%s\n' "$err" | grep -q 'cannot write .*no/such/dir/x.csv']=]
+            printf '%s\n' "$err" | grep -q 'no/such/dir/x.csv: cannot write']=]
             $<TARGET_FILE:riftlab-bench> ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(bench_render_writes_per_frame_csv PROPERTIES LABELS "gl" TIMEOUT 120)
 endif()

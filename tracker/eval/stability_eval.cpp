@@ -172,6 +172,9 @@ StabilityResult evaluateStability(const std::string& name, const std::vector<Imu
             scored.push_back({t, shown, truth_world_from_head[i].normalized()});
         }
         if (!was_initialized) continue;
+        // A reconnect's re-acquisition is not a correction of the view (the head turned unseen and the display keeps
+        // its offset to the filter): the limiter's check leaves those samples out.
+        if (tracker.fusion().diagnostics().reacquiring) continue;
         const double dt = tracker.fusion().diagnostics().dt_s;
         const Eigen::Vector3d omega = tracker.fusion().angularVelocityImu();
         const Eigen::Quaterniond integrated = before * quatFromRotationVector(omega * dt);
