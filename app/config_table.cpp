@@ -269,6 +269,8 @@ std::vector<ParamDescriptor> fusionFilterRows() {
                        "steady sd of the bias learned at rest"),
         RIFTLAB_DOUBLE("fusion.bias_mag_interval_s", fusion.bias_mag_interval_s, "s", 0.05, 60,
                        "interval of the heading residual's means whose slope gives the bias about up"),
+        RIFTLAB_DOUBLE("fusion.bias_update_interval_s", fusion.bias_update_interval_s, "s", 0, 1,
+                       "the bias update runs at most this often, on the summed interval (0: every sample)"),
         RIFTLAB_DOUBLE("fusion.bias_sigma_mag_rad_s", fusion.bias_sigma_mag_rad_s, "rad/s", 1e-5, 0.5,
                        "sd of one such slope"),
     };
@@ -334,7 +336,7 @@ std::vector<ParamDescriptor> fusionYawRows() {
         RIFTLAB_DOUBLE("fusion.max_dt_s", fusion.max_dt_s, "s", 0.001, 1,
                        "a longer gap in the samples is a reconnect: the orientation is taken again"),
         RIFTLAB_DOUBLE("fusion.gap_reacquire_s", fusion.gap_reacquire_s, "s", 0, 60,
-                       "after a reconnect, the display keeps its offset to the filter this long"),
+                       "after a reconnect, the display keeps its offset to the filter this long (the re-acquisition)"),
         RIFTLAB_DOUBLE("fusion.correction_interval_s", fusion.correction_interval_s, "s", 0, 1,
                        "the tilt and yaw corrections run at most this often, on the summed interval (0: every sample)"),
         // --- magnetometer calibration (written by `riftlab calibrate`) ---

@@ -118,15 +118,20 @@ TEST_CASE("an injected tilt error decays as the gain predicts", "[fusion]") {
 TEST_CASE("with the default averaging an injected tilt error is removed within a few time constants", "[fusion]") {
     SimImu sim;
     sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(0.8 * std::sin(0.7 * t), 0.3 * std::sin(1.3 * t)); };
+    // 5 s of motion, then a 5 deg tilt error injected.
+    const auto injected = [&](bool motion_bias) {
+        FusionParams p;
+        p.mag_enabled = false;
+        p.motion_bias_enabled = motion_bias;
+        Fusion f(p);
+        for (long i = 0; i <= 5000; ++i) f.update(sim.sample(i));
+        FusionState st = f.state();
+        st.world_from_imu = quatFromAxisAngle(Eigen::Vector3d::UnitX(), 5.0 * kDegToRad) * st.world_from_imu;
+        f.setState(st);
+        return f;
+    };
     // The averaging alone (the bias in motion off: below, what it adds).
-    FusionParams p;
-    p.mag_enabled = false;
-    p.motion_bias_enabled = false;
-    Fusion f(p);
-    for (long i = 0; i <= 5000; ++i) f.update(sim.sample(i));
-    FusionState st = f.state();
-    st.world_from_imu = quatFromAxisAngle(Eigen::Vector3d::UnitX(), 5.0 * kDegToRad) * st.world_from_imu;
-    f.setState(st);
+    Fusion f = injected(false);
     for (long i = 5001; i <= 8000; ++i) f.update(sim.sample(i));
     const double after3 = tiltErrorRad(f, sim.world_from_imu(8.0));
     for (long i = 8001; i <= 25000; ++i) f.update(sim.sample(i));
@@ -135,13 +140,7 @@ TEST_CASE("with the default averaging an injected tilt error is removed within a
     CHECK(after20 < 0.1 * kDegToRad);
     // With the bias in motion (the default) part of the removal is read as drift, a bias that the tilt residual then
     // takes back: bounded, and gone within a minute.
-    FusionParams d;
-    d.mag_enabled = false;
-    Fusion g(d);
-    for (long i = 0; i <= 5000; ++i) g.update(sim.sample(i));
-    FusionState sg = g.state();
-    sg.world_from_imu = quatFromAxisAngle(Eigen::Vector3d::UnitX(), 5.0 * kDegToRad) * sg.world_from_imu;
-    g.setState(sg);
+    Fusion g = injected(true);
     double worst_bias = 0.0;
     for (long i = 5001; i <= 65000; ++i) {
         g.update(sim.sample(i));
@@ -604,16 +603,16 @@ TEST_CASE("simulated-head estimate equals the recorded one to 1e-12", "[fusion]"
         double q[4];  // w, x, y, z
     };
     const std::vector<Checkpoint> expected = {
-        {3000, {0.92067943484019288, 0.033389309388819934, -0.38878418697800321, 0.0090215429242203864}},
-        {6000, {0.86485455858581095, 0.029674057220196427, 0.50078830847184097, -0.018897431554230036}},
-        {9000, {0.93076759056014791, 0.021898075386196616, -0.36494194890984999, 0.0030887834365550702}},
-        {12000, {0.99143530060277474, 0.015221015835705204, -0.12966717337111208, -0.0032847443676327723}},
-        {15000, {0.95923907245772999, 0.021952160066345622, -0.28173554523162164, 0.0018939619573810588}},
-        {18000, {0.87900012152549178, -0.018344364220576798, 0.47638618372818475, 0.0088585897528814014}},
-        {21000, {0.88830567891765888, 0.011846098216540084, 0.45904257814448796, -0.0072527381134801045}},
-        {24000, {0.89037990697905089, 0.029915410877671907, 0.45389714221219613, -0.017494963035054177}},
-        {27000, {0.91493394672894945, 0.00026196783209207351, -0.40358767089932485, -0.0035772047608184821}},
-        {30000, {0.88773118667466833, -0.018352436662790225, -0.45980399212292422, -0.013297259174166427}},
+        {3000, {0.92060913644903153, 0.033403453798004121, -0.38895071276573673, 0.0089649428307357008}},
+        {6000, {0.86497600301135646, 0.029847978378078704, 0.50056546229144683, -0.018969195085454058}},
+        {9000, {0.93066355432695058, 0.021908813249621909, -0.36520791755686105, 0.0029205313389037953}},
+        {12000, {0.99139746466750323, 0.015223479861798827, -0.12995224957978629, -0.0034242577147684935}},
+        {15000, {0.95917327371112771, 0.021993521641450749, -0.28195689362929971, 0.0017961455957096635}},
+        {18000, {0.87908676478066206, -0.0182513586528604, 0.47623062232302182, 0.0088171569466065462}},
+        {21000, {0.88841192717539719, 0.011932270363071552, 0.45883394971285202, -0.0072989839966631689}},
+        {24000, {0.89050661730347791, 0.029993720851506991, 0.45364159041009744, -0.017539917285903442}},
+        {27000, {0.91478798464537225, 0.00027666627334093193, -0.40391762530100417, -0.0036631373750983039}},
+        {30000, {0.88752679384975575, -0.01831863675445022, -0.46019745077483543, -0.013376249346303687}},
     };
     auto motion = sim::makeScenario("fast_back_and_forth", 30.0, 7);
     REQUIRE(motion.ok());

@@ -124,7 +124,9 @@ void tiltHeadingShift(FusionState& st, const Eigen::Quaterniond& corr) {
     const Eigen::Vector3d& f = st.yaw_field_world;
     if (f.x() == 0.0 && f.z() == 0.0) return;
     const Eigen::Vector3d g = corr * f;
-    st.yaw_corr_sum_rad -= std::remainder(headingOf(g) - headingOf(f), 2.0 * kPi);
+    // The heading's change to first order (a tilt correction is a small rotation): d atan2(x, -z).
+    const double h2 = f.x() * f.x() + f.z() * f.z();
+    st.yaw_corr_sum_rad -= ((g.x() - f.x()) * (-f.z()) + (g.z() - f.z()) * f.x()) / h2;
     st.yaw_field_world = g;
 }
 
@@ -300,7 +302,7 @@ void Fusion::update(const ImuSample& s) {
     diag_.reference_count = static_cast<int>(state_.mag_references.size());
     if (params_.rest_bias_enabled || params_.motion_bias_enabled) {
         state_.bias_corr_dt_s += dt;
-        if (state_.bias_corr_dt_s >= params_.correction_interval_s) biasStep(state_.bias_corr_dt_s);
+        if (state_.bias_corr_dt_s >= params_.bias_update_interval_s) biasStep(state_.bias_corr_dt_s);
     }
 }
 
@@ -372,15 +374,21 @@ void Fusion::biasStep(double dt) {
     // Low-passes of R and R b: the tilt loop's (the accel average's Butterworth) and the yaw loop's (1st order).
     const Eigen::Matrix3d r = st.world_from_imu.toRotationMatrix();
     const Eigen::Vector3d rb = r * st.gyro_bias_imu;
-    double b0 = 1.0, a1 = 0.0, a2 = 0.0;  // the accel average's Butterworth (updateCoefficients) for this interval
-    if (p.accel_lowpass_tau_s > 0.0) {
-        const double fc = kSqrt2 / (2.0 * kPi * p.accel_lowpass_tau_s);
-        const double wc = std::tan(kPi * std::min(fc * dt, 0.49));
-        const double d = wc * wc + kSqrt2 * wc + 1.0;
-        b0 = wc * wc / d;
-        a1 = 2.0 * (wc * wc - 1.0) / d;
-        a2 = (1.0 - kSqrt2 * wc + wc * wc) / d;
+    // The accel average's Butterworth (updateCoefficients) for this interval, cached for the usual one.
+    if (!(std::abs(dt - coef_.bias_dt) <= 1e-9 * coef_.bias_dt)) {
+        coef_.bias_dt = dt;
+        coef_.bias_b0 = 1.0;
+        coef_.bias_a1 = coef_.bias_a2 = 0.0;
+        if (p.accel_lowpass_tau_s > 0.0) {
+            const double fc = kSqrt2 / (2.0 * kPi * p.accel_lowpass_tau_s);
+            const double wc = std::tan(kPi * std::min(fc * dt, 0.49));
+            const double d = wc * wc + kSqrt2 * wc + 1.0;
+            coef_.bias_b0 = wc * wc / d;
+            coef_.bias_a1 = 2.0 * (wc * wc - 1.0) / d;
+            coef_.bias_a2 = (1.0 - kSqrt2 * wc + wc * wc) / d;
+        }
     }
+    const double b0 = coef_.bias_b0, a1 = coef_.bias_a1, a2 = coef_.bias_a2;
     if (!st.bias_lp_ready) {  // started in the steady state at the current value
         st.bias_r_lp[0] = r;
         st.bias_r_lp[1] = (1.0 - b0) * r;
@@ -969,7 +977,7 @@ void Fusion::magStep(const ImuSample& s, double dt) {
     // The bias about up only from a field the model explains (else the heading a reading gives changes with the
     // orientation, which would read as drift).
     if (!diag_.reacquiring && (st.mag_model_fits || !p.mag_online_hard_iron)) {
-        yawResidualStep(err, st.world_from_imu.toRotationMatrix().row(1).transpose(), dt);
+        yawResidualStep(err, st.world_from_imu.conjugate() * kUpWorld, dt);
     } else if (st.yaw_eu_prev_valid || st.yaw_eu_n > 0) {
         resetYawResidual();
     }

@@ -99,6 +99,9 @@ struct FusionParams {
     // drifts at the remaining bias (its slope between means over bias_mag_interval_s, s, default 1); sd of one such
     // slope, rad/s, default 0.5 deg/s.
     double bias_mag_interval_s = 1.0;
+    // s, the bias update runs at most this often, on the summed interval (the residuals are summed in between),
+    // default 0.1 (a tenth of the cost of every 10 ms; the figures of docs/orientation.md the same or better).
+    double bias_update_interval_s = 0.1;
     double bias_sigma_mag_rad_s = 0.5 * kDegToRad;
     double bias_sigma_rest_rad_s = 0.03 * kDegToRad;   // rad/s, steady sd at rest, default 0.03 deg/s
 
@@ -139,10 +142,11 @@ struct FusionParams {
     // A gap in the samples longer than max_dt_s (s, default 0.1: an unplug and replug, a stalled reader) is a
     // reconnect: the head may have turned any amount, so the orientation is taken again (tilt from the accelerometer,
     // its average restarted; the heading re-found from the magnetometer with the 1/n gains from n = 1 once north is
-    // known); the bias, calibration and field are kept. For gap_reacquire_s after it (s, default 0.5) the
-    // corrections are the re-acquisition (FusionDiagnostics::reacquiring), not drift.
+    // known); the bias, calibration and field are kept. For gap_reacquire_s after it (s, default 0.02: the re-taken
+    // tilt and the first reading's heading; the 1/n mean after it is a correction) the corrections are the
+    // re-acquisition (FusionDiagnostics::reacquiring), not drift.
     double max_dt_s = 0.1;
-    double gap_reacquire_s = 0.5;
+    double gap_reacquire_s = 0.02;
     // s, the tilt and yaw corrections run at most this often (on the accumulated dt; the accel average is updated
     // every sample), default 0.01 (100 Hz); 0 = every sample. Saves most of their cost at 1 kHz.
     double correction_interval_s = 0.01;
@@ -363,6 +367,8 @@ private:
         double rest_mag_sin_sq = 0.0;          // sin^2 of rest_mag_threshold_rad (0: no mag test)
         double rest_bias_change_sq = 0.0;      // (rad/s)^2
         bool accel_spike_check = false;        // accel_reject_spike_m_s2 is finite
+        double bias_dt = -1.0;                 // s, the bias update's interval the next three are for
+        double bias_b0 = 1.0, bias_a1 = 0.0, bias_a2 = 0.0;
     };
     Coefficients coef_;
 };
