@@ -17,10 +17,10 @@ void addSimCommand(CLI::App& app, CommandContext& ctx) {
         ->excludes(scenario)
         ->type_name("FILE");
     CLI::Option* seconds = sub->add_option("--seconds", o->seconds,
-                                           "Length, s (at most 86400; with --trajectory: "
-                                           "at most the trace's, which is the default)")
+                                           "Length, s (at most 3600, what one log the reader takes holds; "
+                                           "with --trajectory: at most the trace's, which is the default)")
                                ->capture_default_str()
-                               ->check(finiteNumber(0.0, 86400.0, true, "in (0, 86400] s"));
+                               ->check(finiteNumber(0.0, 3600.0, true, "in (0, 3600] s"));
     sub->add_option("--seed", o->seed, "Random seed (motion and sensor errors)")->capture_default_str();
     sub->add_option("--out", o->out, "Output CSV (riftlab log format with gt_* columns)");
     sub->add_flag("--list", o->list, "List the scenarios and exit");

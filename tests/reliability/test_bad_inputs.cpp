@@ -294,7 +294,9 @@ TEST_CASE("bad inputs: numeric options refuse NaN, infinity and overflow with ex
                      {"record", "--source", "emulator", "--out", "r.csv", "--seconds", "3601"},
                      2,
                      "record several takes"});
-    cases.push_back({"sim --seconds 1e300", {"sim", "--out", "s.csv", "--seconds", "1e300"}, 2, "86400"});
+    cases.push_back({"sim --seconds 1e300", {"sim", "--out", "s.csv", "--seconds", "1e300"}, 2, "3600"});
+    // Issue 27 item 8 for sim too: over an hour its log would pass the reader's 2 GiB.
+    cases.push_back({"sim --seconds over an hour", {"sim", "--out", "s.csv", "--seconds", "3601"}, 2, "3600"});
     cases.push_back({"--seconds 0", {"sim", "--out", "s.csv", "--seconds", "0"}, 2, "--seconds"});
     cases.push_back({"--seed not a number", {"sim", "--out", "s.csv", "--seed", "x"}, 2, "--seed"});
     report(runCases("options", cases));
