@@ -23,7 +23,7 @@ void addCalibrateCommand(CLI::App& app, CommandContext& ctx) {
                     "Config file to update (default: $XDG_CONFIG_HOME/riftlab/config.json or "
                     "~/.config/riftlab/config.json)");
     sub->add_flag("--dry-run", opts->dry_run, "Fit and print, but leave the config file alone");
-    sub->add_option("--seed", opts->seed, "Seed of the simulated head")->capture_default_str();
+    sub->add_option("--seed", opts->seed, "Seed of the simulated head")->capture_default_str()->check(seedNumber());
     sub->add_flag("--quiet", opts->quiet, "No progress bar");
     sub->callback([opts, sub, &ctx] {
         if (ctx.parse_only) return;

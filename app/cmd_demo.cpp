@@ -41,7 +41,7 @@ void addDemoCommand(CLI::App& app, CommandContext& ctx) {
                     "With --replay: move the horizon over N values, re-evaluating the whole log each time, and "
                     "print the times")
         ->check(CLI::NonNegativeNumber);
-    sub->add_option("--seed", opts->seed, "Seed of the simulated head")->capture_default_str();
+    sub->add_option("--seed", opts->seed, "Seed of the simulated head")->capture_default_str()->check(seedNumber());
     sub->add_option("--seconds", opts->seconds, "Length of the simulated head's run, s (at most 86400)")
         ->check(finiteNumber(0.0, 86400.0, true, "in (0, 86400] s"))
         ->capture_default_str();

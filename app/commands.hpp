@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "app/run_identity.hpp"
@@ -27,6 +28,21 @@ inline CLI::Validator finiteNumber(double lo = -1e300, double hi = 1e300, bool l
             return std::string();
         },
         "FINITE");
+}
+// A seed: a whole number 0 to 2^64 - 1, written in decimal digits (CLI11 would wrap "-1" to 2^64 - 1 and take
+// "1e3" or "0x10" as other numbers than meant): exit 2 naming the range.
+inline CLI::Validator seedNumber() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            static const std::string kMax = "18446744073709551615";
+            const std::size_t first = text.find_first_not_of('0');
+            const std::string digits = first == std::string::npos ? "0" : text.substr(first);
+            const bool ok = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos &&
+                            (digits.size() < kMax.size() || (digits.size() == kMax.size() && digits <= kMax));
+            if (!ok) return "'" + text.substr(0, 40) + "' is not a seed (a whole number 0 to " + kMax + ")";
+            return std::string();
+        },
+        "SEED");
 }
 inline CLI::Validator finitePositive() { return finiteNumber(0.0, 1e300, true, "a positive number"); }
 inline CLI::Validator finiteNonNegative() { return finiteNumber(0.0, 1e300, false, "zero or a positive number"); }

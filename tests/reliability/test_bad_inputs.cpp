@@ -299,6 +299,10 @@ TEST_CASE("bad inputs: numeric options refuse NaN, infinity and overflow with ex
     cases.push_back({"sim --seconds over an hour", {"sim", "--out", "s.csv", "--seconds", "3601"}, 2, "3600"});
     cases.push_back({"--seconds 0", {"sim", "--out", "s.csv", "--seconds", "0"}, 2, "--seconds"});
     cases.push_back({"--seed not a number", {"sim", "--out", "s.csv", "--seed", "x"}, 2, "--seed"});
+    // Issue 27: seeds neither wrap nor clamp.
+    cases.push_back({"--seed -1", {"sim", "--out", "s.csv", "--seed", "-1"}, 2, "not a seed"});
+    cases.push_back({"--seed 2^64", {"sim", "--out", "s.csv", "--seed", "18446744073709551616"}, 2, "not a seed"});
+    cases.push_back({"demo --seed 1e3", {"demo", "--headless", "--frames", "1", "--seed", "1e3"}, 2, "not a seed"});
     report(runCases("options", cases));
 }
 

@@ -196,8 +196,8 @@ struct FusionState {
     // mag_tau_s), world frame.
     Eigen::Matrix3d bias_p = Eigen::Matrix3d::Zero();
     bool bias_ready = false;
-    Eigen::Matrix3d bias_r_lp[3];
-    Eigen::Vector3d bias_rb_lp[3];
+    Eigen::Matrix3d bias_r_lp[3] = {Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero()};
+    Eigen::Vector3d bias_rb_lp[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     bool bias_lp_ready = false;
     // The yaw residual: the heading error plus every yaw correction since the anchor (rad), averaged over
     // bias_mag_interval_s with the up row of R and the time; the previous interval's mean to take the slope from.
