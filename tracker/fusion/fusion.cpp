@@ -370,6 +370,7 @@ void Fusion::biasStep(double dt) {
     for (int i = 0; i < 3; ++i) {
         if (st.bias_p(i, i) < p0) st.bias_p(i, i) += v;
     }
+    st.bias_p_max3_sq = 9.0 * st.bias_p.diagonal().maxCoeff();
 
     // Low-passes of R and R b: the tilt loop's (the accel average's Butterworth) and the yaw loop's (1st order).
     const Eigen::Matrix3d r = st.world_from_imu.toRotationMatrix();
@@ -473,6 +474,7 @@ void Fusion::biasStep(double dt) {
     st.gyro_bias_imu = clipBias(b + k * e, clip);
     st.bias_p -= k * h * st.bias_p;
     st.bias_p = 0.5 * (st.bias_p + st.bias_p.transpose()).eval();
+    st.bias_p_max3_sq = 9.0 * st.bias_p.diagonal().maxCoeff();
     diag_.bias_sd_rad_s = st.bias_p.diagonal().cwiseMax(0.0).cwiseSqrt();
 }
 
@@ -591,7 +593,7 @@ void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
                  (accel - st.rest_acc_lp).squaredNorm() < coef_.rest_accel_threshold_sq &&
                  st.rest_gyro_lp.cwiseAbs().maxCoeff() < params_.bias_clip_rad_s &&
                  (st.rest_gyro_lp - st.gyro_bias_imu).squaredNorm() <
-                     std::max(coef_.rest_bias_change_sq, 9.0 * st.bias_p.diagonal().maxCoeff());
+                     std::max(coef_.rest_bias_change_sq, st.bias_p_max3_sq);
     if (still && st.rest_mag_ready && coef_.rest_mag_sin_sq > 0.0) {
         if (st.rest_time_s == 0.0) st.rest_mag_start = st.rest_mag_lp;
         // sin^2 of the angle between the low-passed field now and at the rest's start, without a square root.

@@ -100,7 +100,7 @@ struct FusionParams {
     // slope, rad/s, default 0.5 deg/s.
     double bias_mag_interval_s = 1.0;
     // s, the bias update runs at most this often, on the summed interval (the residuals are summed in between),
-    // default 0.1 (a tenth of the cost of every 10 ms; the figures of docs/orientation.md the same or better).
+    // default 0.1 (docs/orientation.md, "Cost").
     double bias_update_interval_s = 0.1;
     double bias_sigma_mag_rad_s = 0.5 * kDegToRad;
     double bias_sigma_rest_rad_s = 0.03 * kDegToRad;   // rad/s, steady sd at rest, default 0.03 deg/s
@@ -112,8 +112,7 @@ struct FusionParams {
     double mag_current_tau_s = 0.05;        // s, low-pass of norm and dip before comparing them, default 0.05
     double mag_ref_tau_s = 20.0;            // s, how fast the undisturbed reference norm/dip follow, default 20
     double mag_new_time_s = 20.0;           // s, of steady motion before a new field is accepted, default 20
-    // s, the same for the very first field, default 2 (BROAD cut to start moving at once: 6.17 deg 9D against 5.91
-    // at 5 s, whole files the same; the simulated DK1's view 2.89 against 3.38 deg after 30 s: docs/orientation.md)
+    // s, the same for the very first field, default 2 (docs/orientation.md, "Cross-validated defaults")
     double mag_new_first_time_s = 2.0;
     double mag_new_min_gyro_rad_s = 20.0 * kDegToRad;  // rad/s, motion needed to count that time, default 20 deg/s
     double mag_max_rejection_time_s = 60.0; // s, after this much rejection a steady new field is taken faster
@@ -195,6 +194,7 @@ struct FusionState {
     // tilt residual (2nd-order, accel_lowpass_tau_s; [0] output, [1], [2] states) and the yaw residual (1st-order,
     // mag_tau_s), world frame.
     Eigen::Matrix3d bias_p = Eigen::Matrix3d::Zero();
+    double bias_p_max3_sq = 0.0;  // (3 sd)^2 of the least certain axis, (rad/s)^2, for the rest test per sample
     bool bias_ready = false;
     Eigen::Matrix3d bias_r_lp[3] = {Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero()};
     Eigen::Vector3d bias_rb_lp[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
