@@ -47,6 +47,8 @@ fi
 
 echo "=============== summary ($(( $(date +%s) - t_start )) s in all)"
 printf '%s\n' "${results[@]}"
-# The Release run's ctest line closes the log (CI reads it); stages that failed make the exit code non-zero.
+# The Release run's failed tests by name, then its ctest line, close the log (CI reads the tail); stages that failed
+# make the exit code non-zero.
+sed -n '/The following tests FAILED:/,$p' build/ctest-release.log 2>/dev/null | grep -E "^\s+[0-9]+ - " || true
 grep -E "tests passed, [0-9]+ tests failed out of" build/ctest-release.log 2>/dev/null | tail -1
 [ $failed -eq 0 ]

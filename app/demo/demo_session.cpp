@@ -208,9 +208,13 @@ Expected<void> DemoSession::State::openOutput() {
     headless = display->headless();
     frames = o.frames >= 0 ? o.frames : (headless ? config.app.headless_frames : 0);
     if (headless && frames == 0) {
+        std::string why;  // a window that could not open says why
+        for (const std::string& l : display->lines()) {
+            if (l.rfind("output: no window", 0) == 0) why = " (" + l + ")";
+        }
         return makeError(ErrorCode::kInvalidArgument,
                          "--frames 0 means until the window is closed; a headless run needs a count of frames (1 or "
-                         "more)");
+                         "more)" + why);
     }
     if (!o.screenshot_dir.empty() && frames == 0) {
         return makeError(ErrorCode::kInvalidArgument,

@@ -82,7 +82,7 @@ Expected<HmdMonitorChoice> chooseHmdMonitor(const std::vector<MonitorInfo>& moni
 namespace {
 
 std::string g_last_glfw_error;
-int g_glfw_users = 0;  // windows alive (plus a listMonitors call in progress)
+int g_glfw_users = 0;  // windows alive, plus one for listMonitors once it has run
 
 void onGlfwError(int code, const char* description) {
     g_last_glfw_error = "GLFW error " + std::to_string(code) + ": " + (description ? description : "?");
@@ -183,7 +183,15 @@ private:
 
 std::vector<MonitorInfo> listMonitors() {
     std::vector<MonitorInfo> out;
-    if (!displayAvailable() || !acquireGlfw()) return out;
+    // GLFW stays initialised from the first listing on (until the process ends): a window is nearly always
+    // created next, and closing the only X connection in between makes an X server with no other client reset,
+    // so the window's connection, opened during the reset, fails (seen on Xvfb under load).
+    static bool kept = false;
+    if (!displayAvailable()) return out;
+    if (!kept) {
+        if (!acquireGlfw()) return out;
+        kept = true;
+    }
     int count = 0;
     GLFWmonitor** monitors = glfwGetMonitors(&count);
     GLFWmonitor* primary = glfwGetPrimaryMonitor();
@@ -201,7 +209,6 @@ std::vector<MonitorInfo> listMonitors() {
         m.primary = monitors[i] == primary;
         out.push_back(m);
     }
-    releaseGlfw();
     return out;
 }
 
