@@ -214,7 +214,8 @@ Expected<void> DemoSession::State::openOutput() {
         }
         return makeError(ErrorCode::kInvalidArgument,
                          "--frames 0 means until the window is closed; a headless run needs a count of frames (1 or "
-                         "more)" + why);
+                         "more)" +
+                             why);
     }
     if (!o.screenshot_dir.empty() && frames == 0) {
         return makeError(ErrorCode::kInvalidArgument,

@@ -758,12 +758,14 @@ Eigen::Vector3d Fusion::onlineHardIronStep(const Eigen::Vector3d& m, double dt) 
         if (e.usable && significant) {
             const double change = (e.hard_iron_imu - st.mag_online_hard_iron).norm();
             if (st.north_sums_ready) {
-                // The magnetometer's model changes where north appears, not the head: the heading the first north
-                // readings give under the new offset, against the one they were booked under, moves the frame.
-                const Eigen::Vector3d v_old = st.north_sum_rm - st.north_sum_r * st.north_booked_offset;
+                // The magnetometer's model changes where north appears, not the head: the frame takes the heading
+                // of the first north readings' mean field under the new offset. (Not the change of that heading
+                // from the old offset: under a wrong offset the booked 1/n mean of the readings' headings differs
+                // from their mean field's heading by degrees, and that difference would stay in the view.)
                 const Eigen::Vector3d v_new = st.north_sum_rm - st.north_sum_r * e.hard_iron_imu;
-                diag_.yaw_north_rad += wrapPi(headingOf(v_new) - headingOf(v_old));
-                st.north_booked_offset = e.hard_iron_imu;
+                const double north_rad = wrapPi(headingOf(v_new) - st.north_ref_heading_rad);
+                diag_.yaw_north_rad += wrapPi(north_rad - st.north_booked_rad);
+                st.north_booked_rad = north_rad;
             }
             // The headings the readings give change: beyond a fifth of the restart's threshold the yaw residual
             // takes a new anchor (smaller steps move it far less than a reading's noise).
@@ -930,7 +932,8 @@ void Fusion::magStep(const ImuSample& s, double dt) {
             st.north_readings = 0;
             st.north_sum_r.setZero();
             st.north_sum_rm.setZero();
-            st.north_booked_offset = st.mag_online_applied ? st.mag_online_hard_iron : Eigen::Vector3d::Zero();
+            st.north_booked_rad = 0.0;
+            st.north_ref_heading_rad = r.heading_rad;
         }
         st.mag_north_defined = true;
         st.mag_references.push_back(r);
@@ -968,6 +971,7 @@ void Fusion::magStep(const ImuSample& s, double dt) {
         // The first north: its readings' turn is the frame's (booked for the display), and their sums are kept to
         // book it again when the offset changes.
         diag_.yaw_north_rad += k * err;
+        st.north_booked_rad += k * err;
         const Eigen::Matrix3d r_fit = (st.mag_fit_from_world * st.world_from_imu).toRotationMatrix();
         st.north_sum_r += r_fit;
         st.north_sum_rm += r_fit * m_static;

@@ -220,10 +220,12 @@ struct FusionState {
 
     int north_readings = 0;            // readings used since north was taken (booked as the frame's choice)
     // The north readings in the fit frame (yaw corrections left out): sum R, sum R m, m after the static
-    // calibration; with the online offset they were booked under, to rebook the frame when that offset changes.
+    // calibration, to rebook the frame when the on-line offset changes; the yaw booked so far and the reference
+    // heading it was booked against.
     Eigen::Matrix3d north_sum_r = Eigen::Matrix3d::Zero();
     Eigen::Vector3d north_sum_rm = Eigen::Vector3d::Zero();
-    Eigen::Vector3d north_booked_offset = Eigen::Vector3d::Zero();
+    double north_booked_rad = 0.0;
+    double north_ref_heading_rad = 0.0;
     bool north_sums_ready = false;     // the first north's readings are complete
     double reacquire_left_s = 0.0;     // s of re-acquisition left after a gap
 
