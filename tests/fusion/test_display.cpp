@@ -6,6 +6,8 @@
 #include "tests/fusion/sim_imu.hpp"
 #include "tracker/fusion/display_orientation.hpp"
 #include "tracker/fusion/fusion.hpp"
+#include "tracker/sim/head_motion.hpp"
+#include "tracker/sim/imu_model.hpp"
 #include "tracker/tracker.hpp"
 
 using namespace riftlab;
@@ -139,4 +141,44 @@ TEST_CASE("finding north is not read as bias", "[display][fusion]") {
                                    << " deg/s");
     CHECK(largest_yaw_step > 30.0 * kDegToRad);  // the correction did happen
     CHECK(worst_bias < 0.02 * kDegToRad);
+}
+
+TEST_CASE("a hard-iron re-fit moves the view's heading origin to where the absolute estimate converges", "[display]") {
+    // The simulated DK1 with its board field (uncalibrated hard iron) as the only sensor error beyond noise: north is
+    // first taken under a wrong offset, then the on-line fit applies and the origin is rebooked. The view, heading
+    // aligned once at 0.5 s, must then be as right as the absolute estimate (the booked 1/n mean of headings under
+    // the wrong offset left a constant 3.0 deg here before).
+    auto motion = sim::makeScenario("fast_back_and_forth", 60.0, 1);
+    REQUIRE(motion.ok());
+    sim::ImuModelParams p;
+    p.gyro.bias_rad_s = p.gyro.bias_tempco_rad_s_c = p.gyro.scale_error = p.gyro.cross_axis = 0.0;
+    p.accel.bias_m_s2 = p.accel.scale_error = p.accel.cross_axis = 0.0;
+    p.mag.soft_iron = 0.0;
+    sim::SimulatedImu imu(std::move(*motion), p, 1);
+    Tracker tracker;
+    double align_rad = 0.0;
+    bool aligned = false;
+    double display_sum = 0.0, absolute_sum = 0.0;
+    long n = 0;
+    for (long i = 0; i < 60000; ++i) {
+        const ImuSample s = imu.next();
+        tracker.addSample(s);
+        const Eigen::Quaterniond truth = imu.truth().world_from_head;
+        const Eigen::Quaterniond shown = tracker.displayWorldFromHead();
+        if (!aligned && s.t_s >= 0.5) {
+            align_rad = yawOf(canonical(truth * shown.conjugate()));
+            aligned = true;
+        }
+        if (s.t_s < 30.0) continue;
+        display_sum += angleBetween(quatFromAxisAngle(kUpWorld, align_rad) * shown, truth);
+        absolute_sum += angleBetween(tracker.absoluteWorldFromHead(), truth);
+        ++n;
+    }
+    REQUIRE(n > 0);
+    const double display_deg = display_sum / n * kRadToDeg, absolute_deg = absolute_sum / n * kRadToDeg;
+    INFO("after 30 s: display " << display_deg << " deg, absolute " << absolute_deg << " deg; re-fits "
+                                << tracker.fusion().diagnostics().mag_online_resets);
+    CHECK(tracker.fusion().diagnostics().mag_online_resets >= 1);  // the re-fit did happen
+    CHECK(absolute_deg < 1.0);
+    CHECK(display_deg < absolute_deg + 0.3);
 }
