@@ -61,4 +61,7 @@ target_link_libraries(riftlab_app_lib PUBLIC riftlab_plot)
 
 # The DK1 over hidapi and the DK1 emulator: --source device|emulator|raw:FILE, riftlab info and record (issue 4).
 target_sources(riftlab_app_lib PRIVATE sources/device_source.cpp)
+# Whether this user can open the DK1 (riftlab info) and the udev help naming the installed rule (issue 28 item 3).
+target_sources(riftlab_app_lib PRIVATE dk1_access.cpp)
+target_compile_definitions(riftlab_app_lib PRIVATE RIFTLAB_UDEV_RULE="${RIFTLAB_UDEV_RULE}")
 target_link_libraries(riftlab_app_lib PUBLIC riftlab_hid_real riftlab_hid_emu)

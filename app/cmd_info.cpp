@@ -1,13 +1,17 @@
 // riftlab info: what the DK1 reports (USB strings, serial, ranges, config, keep-alive, display info, factory
 // calibration) and the optics derived from it, after riftlab's open sequence, then the monitors and which one the
-// demo takes for the Rift's panel. --source emulator shows the emulator.
+// demo takes for the Rift's panel. --source emulator shows the emulator. First of all the DK1's hidraw node(s) and
+// whether this user can open them (app/dk1_access.hpp): permission denied (the udev step), busy, or no DK1 at all.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/dk1_access.hpp"
 #include "app/platform/window.hpp"
 #include "app/sources/device_source.hpp"
+#include "tracker/hid/hid_api_real.hpp"
 
 namespace riftlab::app {
 
@@ -109,6 +113,22 @@ void addInfoCommand(CLI::App& app, CommandContext& ctx) {
         if (ctx.parse_only) return;
         tracker::hid::DeviceParams p;
         p.report_rate_hz = *rate;
+        if (*source == "device") {  // before riftlab opens it: the probe must find it free
+            const std::vector<Dk1Node> nodes = probeDk1Nodes(tracker::hid::realHidApi());
+            std::fputs(describeDk1Nodes(nodes, tracker::hid::realHidApi().name).c_str(), stdout);
+            std::fflush(stdout);
+            const bool any_opens = std::any_of(nodes.begin(), nodes.end(), [](const Dk1Node& n) {
+                return n.oculus && n.access == NodeAccess::kOpens;
+            });
+            if (!any_opens) {  // said above, with what to do; the open would only repeat it
+                printMonitors(tracker::hid::DeviceInfo{}, *hmd_monitor);
+                std::fflush(stdout);
+                std::cerr << "riftlab info: " << (nodes.empty() ? "no DK1 found" : "no DK1 that this user can open")
+                          << " (see the hidraw node line above)\n";
+                ctx.exit_code = kExitFailure;
+                return;
+            }
+        }
         Expected<std::unique_ptr<DeviceSource>> s =
             *source == "emulator" ? DeviceSource::openEmulatorScenario("rest", 10.0, 1, false, p)
                                   : DeviceSource::openDevice(p);

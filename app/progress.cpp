@@ -29,6 +29,14 @@ std::string rateText(double rate) {
     return buf;
 }
 
+// Carriage return, the line, and blanks over whatever a longer previous line (last_width) left behind.
+void redrawLine(std::ostream& out, const std::string& line, std::size_t& last_width) {
+    out << '\r' << line;
+    if (line.size() < last_width) out << std::string(last_width - line.size(), ' ');
+    out.flush();
+    last_width = line.size();
+}
+
 }  // namespace
 
 bool stderrIsTerminal() { return ::isatty(::fileno(stderr)) == 1; }
@@ -105,12 +113,7 @@ void Progress::set(std::int64_t done) {
 }
 
 void Progress::draw() {
-    const std::string line = formatProgressLine(label_, done_, total_, elapsedS(), options_);
-    // Carriage return, the line, and blanks over whatever a longer previous line left behind.
-    *out_ << '\r' << line;
-    if (line.size() < last_width_) *out_ << std::string(last_width_ - line.size(), ' ');
-    out_->flush();
-    last_width_ = line.size();
+    redrawLine(*out_, formatProgressLine(label_, done_, total_, elapsedS(), options_), last_width_);
     drawn_ = true;
 }
 
@@ -122,6 +125,75 @@ void Progress::finish() {
         out_->flush();
     }
     finished_ = true;
+}
+
+std::string formatBytes(std::uintmax_t bytes) {
+    char buf[32];
+    const double b = static_cast<double>(bytes);
+    if (bytes < 1024) {
+        std::snprintf(buf, sizeof buf, "%ju B", bytes);
+    } else if (b < 1024.0 * 1024.0) {
+        std::snprintf(buf, sizeof buf, "%.1f KiB", b / 1024.0);
+    } else if (b < 1024.0 * 1024.0 * 1024.0) {
+        std::snprintf(buf, sizeof buf, "%.2f MiB", b / (1024.0 * 1024.0));
+    } else {
+        std::snprintf(buf, sizeof buf, "%.2f GiB", b / (1024.0 * 1024.0 * 1024.0));
+    }
+    return buf;
+}
+
+std::string formatRecordStatus(const RecordStatus& s) {
+    char buf[256];
+    char rate[32] = "-";
+    if (std::isfinite(s.rate_hz)) std::snprintf(rate, sizeof rate, "%.0f", s.rate_hz);
+    std::snprintf(buf, sizeof buf, "record  %.1f s / %.0f s  %s samples/s  %lld samples  lost %lld  %s", s.elapsed_s,
+                  s.total_s, rate, static_cast<long long>(s.samples), static_cast<long long>(s.lost),
+                  formatBytes(s.bytes).c_str());
+    return buf;
+}
+
+RecordProgress::RecordProgress(std::ostream& out, bool terminal, double line_period_s, double min_redraw_s)
+    : out_(&out),
+      terminal_(terminal),
+      line_period_s_(line_period_s > 0.0 ? line_period_s : 10.0),
+      min_redraw_s_(min_redraw_s),
+      next_line_s_(line_period_s_) {}
+
+RecordProgress::~RecordProgress() { finish(); }
+
+void RecordProgress::update(const RecordStatus& s) {
+    if (finished_ || !std::isfinite(s.elapsed_s)) return;
+    if (terminal_) {
+        last_ = s;
+        if (s.elapsed_s - last_draw_s_ + 1e-9 < min_redraw_s_) {
+            pending_ = true;
+            return;
+        }
+        draw(s);
+        return;
+    }
+    if (s.elapsed_s + 1e-9 < next_line_s_) return;
+    while (next_line_s_ <= s.elapsed_s + 1e-9) next_line_s_ += line_period_s_;
+    *out_ << formatRecordStatus(s) << '\n';
+    out_->flush();
+    ++lines_;
+}
+
+void RecordProgress::draw(const RecordStatus& s) {
+    last_draw_s_ = s.elapsed_s;
+    pending_ = false;
+    redrawLine(*out_, formatRecordStatus(s) + "  (" + kRecordStopHint + ")", last_width_);
+    drawn_ = true;
+}
+
+void RecordProgress::finish() {
+    if (finished_) return;
+    finished_ = true;
+    if (terminal_ && pending_) draw(last_);  // the last state, not one up to min_redraw_s old
+    if (terminal_ && drawn_) {
+        *out_ << '\n';
+        out_->flush();
+    }
 }
 
 }  // namespace riftlab::app

@@ -69,4 +69,54 @@ private:
 // True when stderr is a terminal.
 bool stderrIsTerminal();
 
+// `riftlab record`'s progress (issue 28 item 6). Times in s of recording time (the device's clock: wall time for a
+// DK1, emulated time for the stepped emulator), sizes in bytes.
+struct RecordStatus {
+    double elapsed_s = 0.0;
+    double total_s = 0.0;      // --seconds
+    std::int64_t samples = 0;  // written to the log
+    double rate_hz = 0.0;      // samples/s over the last second or so (NaN: not known yet)
+    std::int64_t lost = 0;     // lost samples (the device's counter)
+    std::uintmax_t bytes = 0;  // the log (and raw file) written so far
+};
+
+// "12.3 KiB", "4.50 MiB", "812 B".
+std::string formatBytes(std::uintmax_t bytes);
+// "record  12.0 s / 60 s  1000 samples/s  12000 samples  lost 0  1.20 MiB" (the status without the hint).
+std::string formatRecordStatus(const RecordStatus& s);
+
+inline constexpr const char* kRecordStopHint = "Ctrl-C stops and keeps the data";
+
+// Draws the status: on a terminal redrawn in place (at most every min_redraw_s, with the Ctrl-C hint; finish() draws
+// the last state and ends the line), otherwise one plain line every line_period_s of recording time (10 s), so a log
+// or a pipe gets a line to read but no carriage returns.
+class RecordProgress {
+public:
+    RecordProgress(std::ostream& out, bool terminal, double line_period_s = 10.0, double min_redraw_s = 0.25);
+    ~RecordProgress();  // finish()
+    RecordProgress(const RecordProgress&) = delete;
+    RecordProgress& operator=(const RecordProgress&) = delete;
+
+    void update(const RecordStatus& s);
+    // Ends an in-place line (so what follows starts on a line of its own). Further updates draw nothing.
+    void finish();
+    long linesWritten() const { return lines_; }
+
+private:
+    void draw(const RecordStatus& s);
+
+    std::ostream* out_;
+    bool terminal_;
+    double line_period_s_;
+    double min_redraw_s_;
+    double next_line_s_;
+    double last_draw_s_ = -1e9;
+    std::size_t last_width_ = 0;
+    long lines_ = 0;
+    bool drawn_ = false;
+    bool finished_ = false;
+    bool pending_ = false;  // a newer status than the one drawn
+    RecordStatus last_;
+};
+
 }  // namespace riftlab::app

@@ -1,5 +1,8 @@
 #include "app/run_record.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +12,7 @@
 #include "app/atomic_file.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
+#include "app/progress.hpp"
 #include "app/sources/device_source.hpp"
 #include "tracker/hid/raw_log.hpp"
 #include "tracker/log/imu_log.hpp"
@@ -49,6 +53,7 @@ public:
     }
     long written() const { return written_; }
     long droppedTime() const { return dropped_time_; }
+    int fd() const { return stream_.fd(); }
 
 private:
     StreamOutput stream_;
@@ -57,6 +62,12 @@ private:
     long written_ = 0;
     long dropped_time_ = 0;
 };
+
+// Bytes in the file behind fd so far (0 when it cannot be told).
+std::uintmax_t fileBytes(int fd) {
+    struct stat st {};
+    return fd >= 0 && ::fstat(fd, &st) == 0 && st.st_size > 0 ? static_cast<std::uintmax_t>(st.st_size) : 0;
+}
 
 int fail(const Error& e) {
     std::cerr << "riftlab record: " << e.message << "\n";
@@ -206,7 +217,16 @@ int recordLive(const RecordOptions& o) {
         raw = std::move(*w);
     }
     installInterruptHandlers();
-    std::cerr << "riftlab record: " << dev.description() << ", " << o.seconds << " s to " << o.out << "\n";
+    std::cerr << "riftlab record: " << dev.description() << ", " << o.seconds << " s to " << o.out << " ("
+              << kRecordStopHint << ")\n";
+    // Progress on stderr (issue 28 item 6): in place on a terminal, a plain line every 10 s of recording otherwise.
+    RecordProgress progress(std::cerr, stderrIsTerminal());
+    const auto failLive = [&](const Error& e) {  // the error on a line of its own
+        progress.finish();
+        return fail(e);
+    };
+    double rate_mark_t = 0.0, rate_hz = std::numeric_limits<double>::quiet_NaN();
+    long rate_mark_n = 0;
     std::vector<tracker::dk1::Dk1Sample> batch;
     std::vector<tracker::hid::RawReport> raws;
     const double start = dev.nowS();
@@ -228,24 +248,41 @@ int recordLive(const RecordOptions& o) {
         }
         return {};
     };
+    const auto report = [&](double elapsed) {
+        if (elapsed - rate_mark_t >= 1.0) {  // samples/s over the last second or so
+            rate_hz = static_cast<double>(rec.written() - rate_mark_n) / (elapsed - rate_mark_t);
+            rate_mark_t = elapsed;
+            rate_mark_n = rec.written();
+        }
+        RecordStatus st;
+        st.elapsed_s = elapsed;
+        st.total_s = o.seconds;
+        st.samples = rec.written();
+        st.rate_hz = rate_hz;
+        st.lost = dev.device().counters().lost_samples;
+        st.bytes = fileBytes(rec.fd()) + (raw ? fileBytes(raw_stream.fd()) : 0);
+        progress.update(st);
+    };
     while (!interruptSignal()) {
         const double now = dev.live() ? dev.nowS() : (step_t += 0.05);
         if (now - start >= o.seconds) break;
         if (dev.live()) dev.device().waitForSamples(0.05);
-        if (auto ok = step(now); !ok) return fail(ok.error());
+        if (auto ok = step(now); !ok) return failLive(ok.error());
+        report(now - start);
     }
     if (interruptSignal()) {
         // The reader thread stopped first, then everything it queued drained: the CSV and the raw file end at the
         // same report.
         dev.device().stop();
-        if (auto ok = step(dev.live() ? dev.nowS() : step_t); !ok) return fail(ok.error());
+        if (auto ok = step(dev.live() ? dev.nowS() : step_t); !ok) return failLive(ok.error());
     }
+    progress.finish();
     const auto c = dev.device().counters();
     if (raw) {
-        if (auto ok = raw->close(); !ok) return fail(ok.error());
-        if (auto ok = raw_stream.commit(); !ok) return fail(ok.error());
+        if (auto ok = raw->close(); !ok) return failLive(ok.error());
+        if (auto ok = raw_stream.commit(); !ok) return failLive(ok.error());
     }
-    if (auto ok = rec.finish(); !ok) return fail(ok.error());
+    if (auto ok = rec.finish(); !ok) return failLive(ok.error());
     std::cout << "recorded " << rec.written() << " samples (" << c.packets << " reports, lost " << c.lost_samples
               << ", reconnects " << c.reconnects << ", queue overruns " << c.queue_overruns
               << (rec.droppedTime() > 0

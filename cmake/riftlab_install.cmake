@@ -2,7 +2,8 @@
 # Layout under the prefix (GNUInstallDirs):
 #   bin/riftlab, bin/riftlab-bench
 #   share/riftlab/{shaders,assets}    found at run time as <executable>/../share/riftlab (render/data_dir.hpp)
-#   lib/udev/rules.d/90-riftlab-dk1.rules   (udev reads /usr/lib and /usr/local/lib/udev/rules.d)
+#   lib/udev/rules.d/70-riftlab-dk1.rules   (RIFTLAB_UDEV_RULE; udev reads /usr/lib and /usr/local/lib/udev/rules.d;
+#                                           below 73: systemd applies uaccess in 73-seat-late.rules)
 #   share/doc/riftlab/                README.md, docs/, copyright, changelog.gz
 #   share/man/man1/riftlab.1.gz, riftlab-<subcommand>[-<subcommand>].1.gz, riftlab-bench.1.gz (help2man, when found)
 include(GNUInstallDirs)
@@ -45,9 +46,9 @@ if(RIFTLAB_MAN_PAGES)
             OUTPUT ${RIFTLAB_MAN_DIR}/stamp
             COMMAND ${CMAKE_COMMAND} -DRIFTLAB=$<TARGET_FILE:riftlab> ${bench_arg} -DHELP2MAN=${RIFTLAB_HELP2MAN}
                     -DGZIP=${RIFTLAB_GZIP} -DVERSION=${PROJECT_VERSION} -DOUT_DIR=${RIFTLAB_MAN_DIR}
-                    -P ${PROJECT_SOURCE_DIR}/cmake/riftlab_manpages.cmake
+                    -DUDEV_RULE=${RIFTLAB_UDEV_RULE} -P ${PROJECT_SOURCE_DIR}/cmake/riftlab_manpages.cmake
             DEPENDS riftlab $<$<TARGET_EXISTS:riftlab-bench>:riftlab-bench>
-                    ${PROJECT_SOURCE_DIR}/cmake/riftlab_manpages.cmake
+                    ${PROJECT_SOURCE_DIR}/cmake/riftlab_manpages.cmake ${PROJECT_SOURCE_DIR}/cmake/riftlab_man_sections.cmake
             COMMENT "Generating man pages from --help (help2man)"
             VERBATIM)
         add_custom_target(riftlab_man ALL DEPENDS ${RIFTLAB_MAN_DIR}/stamp)
@@ -63,7 +64,7 @@ if(TARGET riftlab-bench)
 endif()
 install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/riftlab/shaders)
 install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/riftlab/assets PATTERN udev EXCLUDE)
-install(FILES assets/udev/90-riftlab-dk1.rules DESTINATION lib/udev/rules.d)
+install(FILES assets/udev/${RIFTLAB_UDEV_RULE} DESTINATION lib/udev/rules.d)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 # Debian's copyright and changelog.gz (policy 12.5, 12.7); the changelog's date honours SOURCE_DATE_EPOCH.

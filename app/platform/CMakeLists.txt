@@ -14,4 +14,6 @@ if(RIFTLAB_WITH_GLFW)
     find_package(glfw3 3.3 REQUIRED)
     target_link_libraries(riftlab_platform PUBLIC glfw)
     target_compile_definitions(riftlab_platform PUBLIC RIFTLAB_HAVE_GLFW)
+    # app/keys.hpp's GLFW codes against GLFW's own (compile-time checks only).
+    target_sources(riftlab_platform PRIVATE keys_glfw.cpp)
 endif()

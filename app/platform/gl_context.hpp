@@ -10,14 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "app/keys.hpp"
 #include "render/gl_loader.hpp"
 #include "tracker/expected.hpp"
 
 namespace riftlab::app::platform {
 
-// The keys the demo acts on. A window queues every press (GLFW's key callback), so a tap shorter than a frame is
-// never lost; key repeat is not queued.
-enum class Key { kF1, kH, kR, kEscape, kSpace };
+// The keys the demo acts on: app/keys.hpp's table (names, GLFW codes, what each does). A window queues every press
+// (GLFW's key callback), so a tap shorter than a frame is never lost; key repeat is not queued.
+using ::riftlab::app::Key;
 struct KeyEvent {
     Key key = Key::kF1;
 };

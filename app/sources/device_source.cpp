@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app/atomic_file.hpp"
+#include "app/dk1_access.hpp"
 #include "tracker/hid/hid_api_real.hpp"
 #include "tracker/hid/raw_log.hpp"
 #include "tracker/sim/head_motion.hpp"
@@ -15,7 +16,7 @@ using tracker::hid::Dk1Device;
 
 Expected<std::unique_ptr<DeviceSource>> DeviceSource::openDevice(const tracker::hid::DeviceParams& params) {
     auto dev = Dk1Device::open(tracker::hid::realHidApi(), params);
-    if (!dev) return dev.error();
+    if (!dev) return withUdevAccessHelp(dev.error());  // the help names the rule riftlab installs
     std::unique_ptr<DeviceSource> s(new DeviceSource());
     s->device_ = std::move(*dev);
     s->device_->start();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/keys.hpp"
 #include "tracker/units.hpp"
 
 namespace riftlab::app::ui {
@@ -50,12 +51,29 @@ HudPlacement placeHud(const HudLayout& layout, const HudEyeView& eye) {
     return p;
 }
 
-std::vector<std::string> hudLines(const HudFigures& f) {
+std::vector<std::string> hudKeyLines() {
+    constexpr std::size_t kMaxChars = 20;
+    std::vector<std::string> lines;
+    for (const KeyBinding& b : kDemoKeys) {
+        const std::string entry = std::string(b.name) + " " + b.short_action;
+        if (!lines.empty() && lines.back().size() + 2 + entry.size() <= kMaxChars) {
+            lines.back() += "  " + entry;
+        } else {
+            lines.push_back(entry);
+        }
+    }
+    return lines;
+}
+
+std::vector<std::string> hudLines(const HudFigures& f, bool show_keys) {
     std::vector<std::string> lines;
     lines.push_back((f.predictor.empty() ? std::string("--") : f.predictor) + "  " + figure("%.0f ms", f.horizon_ms));
     lines.push_back("error " + figure("%.2f deg", f.error_deg));
     lines.push_back("age " + figure("%.1f ms", f.sample_age_ms) + "  " + figure("%.0f fps", f.fps));
     if (!f.note.empty()) lines.push_back(f.note);
+    if (show_keys || f.show_keys) {
+        for (std::string& l : hudKeyLines()) lines.push_back(std::move(l));
+    }
     return lines;
 }
 
@@ -114,10 +132,15 @@ const ImDrawData* Hud::build(const HudEyeView& eye) {
     dl.AddRectFilled(ImVec2(top_left.x - pad, top_left.y - pad),
                      ImVec2(top_left.x + block_w + pad, top_left.y + block_h + pad), IM_COL32(0, 0, 0, 170),
                      0.5f * pad);
+    const std::size_t figure_lines = hudLines(HudFigures{figures_.predictor, 0, 0, 0, 0, figures_.note}).size();
     for (std::size_t i = 0; i < lines.size(); ++i) {
-        const bool note = !figures_.note.empty() && i + 1 == lines.size();
+        const bool note = !figures_.note.empty() && i + 1 == figure_lines;
+        const bool key = i >= figure_lines;  // the key help, dimmer
         dl.AddText(font_, place.font_px, ImVec2(top_left.x, top_left.y + place.font_px * static_cast<float>(i)),
-                   note ? IM_COL32(255, 190, 70, 255) : IM_COL32(235, 245, 255, 255), lines[i].c_str());
+                   note  ? IM_COL32(255, 190, 70, 255)
+                   : key ? IM_COL32(170, 200, 230, 255)
+                         : IM_COL32(235, 245, 255, 255),
+                   lines[i].c_str());
     }
     dl.PopClipRect();
     dl.PopTextureID();

@@ -37,6 +37,9 @@ struct HudFigures {
     double sample_age_ms = std::numeric_limits<double>::quiet_NaN();  // ms
     double fps = std::numeric_limits<double>::quiet_NaN();
     std::string note;  // an extra line ("end of log", "paused"), "" for none
+    // The key help below the figures (app/keys.hpp's table: "F1 UI  H HUD", ...): the tuning UI's checkbox "keys on
+    // the HUD" (TuningUi::hudKeysVisible()); the loop sets it with the other figures.
+    bool show_keys = false;
 };
 
 struct HudLayout {
@@ -64,8 +67,11 @@ struct HudPlacement {
 };
 HudPlacement placeHud(const HudLayout& layout, const HudEyeView& eye);
 
-// The text lines for the figures (what build() draws), e.g. "adaptive  40 ms".
-std::vector<std::string> hudLines(const HudFigures& f);
+// The text lines for the figures (what build() draws), e.g. "adaptive  40 ms"; with show_keys (or
+// f.show_keys) the key help after them, a few keys a line (at most about 20 characters: 23 deg on the panel).
+std::vector<std::string> hudLines(const HudFigures& f, bool show_keys = false);
+// The key help's lines alone.
+std::vector<std::string> hudKeyLines();
 
 class Hud {
 public:

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "app/keys.hpp"
 #include "app/ui/live_comparison.hpp"
 #include "app/ui/plot_widget.hpp"
 #include "app/ui/replay_panel.hpp"
@@ -127,8 +128,8 @@ TuningUi::TuningUi(const AppConfig& config, std::string config_path)
         PlotSeries("newest sample age", "ms", w),
         PlotSeries("prediction horizon", "ms", w),
         PlotSeries("packet rate", "Hz", w),
-        PlotSeries("lost samples (total)", "", w),
-        PlotSeries("display correction (line: bound)", "deg/s", w),
+        PlotSeries("lost samples (total)", "samples", w),
+        PlotSeries("display correction (red: its bound then)", "deg/s", w),
         PlotSeries("filter correction (tilt + yaw, not shown)", "deg/s", w),
     };
 }
@@ -155,9 +156,10 @@ void TuningUi::addLive(const LiveSample& s) {
         s.angular_speed_deg_s, s.prediction_error_deg,     s.sample_age_ms,          s.horizon_ms, s.packet_rate_hz,
         s.lost_samples,        s.display_correction_deg_s, s.filter_correction_deg_s};
     for (int i = 0; i < kSeriesCount; ++i) {
-        if (std::isfinite(values[i])) series_[static_cast<std::size_t>(i)].add(s.t_s, values[i]);
+        // The display correction keeps its bound per sample (drawn as it was then, not today's across the history).
+        const double ref = i == kDisplayCorrection ? s.display_bound_deg_s : std::numeric_limits<double>::quiet_NaN();
+        if (std::isfinite(values[i])) series_[static_cast<std::size_t>(i)].add(s.t_s, values[i], ref);
     }
-    if (std::isfinite(s.display_bound_deg_s)) display_bound_deg_s_ = s.display_bound_deg_s;
 }
 
 bool TuningUi::drawSection(const char* title, const std::vector<std::string>& prefixes, bool open_by_default) {
@@ -235,11 +237,12 @@ void TuningUi::drawPlots(float x, float y, float w, float h) {
             char title[160];
             std::snprintf(title, sizeof title, "%s: %.3g %s", s.label().c_str(), st.last, s.unit().c_str());
             if (s.size() == 0) std::snprintf(title, sizeof title, "%s: no data", s.label().c_str());
-            if (i == kDisplayCorrection && std::isfinite(display_bound_deg_s_)) axis.reference = display_bound_deg_s_;
+            axis.log_scale = i == kError;  // the predictors' errors span decades: each readable on a log axis
+            axis.time_labels = i + 1 == series_.size();
             std::vector<PlotLine> lines;
             if (i == kError && comparison_ != nullptr) {
                 comparison_->setPlotWindowS(config_.app.plot_window_s);
-                std::snprintf(title, sizeof title, "prediction error (deg), thick: shown");
+                std::snprintf(title, sizeof title, "prediction error (deg, log), thick: shown");
                 static const ImU32 kColors[] = {IM_COL32(160, 160, 160, 255), IM_COL32(90, 170, 250, 255),
                                                 IM_COL32(250, 170, 60, 255), IM_COL32(110, 220, 110, 255)};
                 const auto& cs = comparison_->predictors();
@@ -271,6 +274,8 @@ UiActions TuningUi::draw(float display_w_px, float display_h_px) {
         ImGui::Text("frame %ld, %.1f fps", status_.frame, status_.fps);
         ImGui::SameLine();
         ImGui::Checkbox("HUD in the headset", &hud_visible_);
+        ImGui::TextWrapped("%s", keysLine().c_str());  // app/keys.hpp: the keys the windows act on
+        ImGui::Checkbox("keys on the HUD", &hud_keys_visible_);
         if (ImGui::Button("Recenter (R)")) actions.recenter = true;
         ImGui::SameLine();
         if (ImGui::Button("Save config")) actions.save_config = true;

@@ -81,6 +81,9 @@ public:
     // sets it); H and the checkbox flip it.
     bool hudVisible() const { return hud_visible_; }
     void setHudVisible(bool visible) { hud_visible_ = visible; }
+    // Whether the HUD lists the keys (checkbox "keys on the HUD" under the panel's Keys line; HudFigures::show_keys).
+    bool hudKeysVisible() const { return hud_keys_visible_; }
+    void setHudKeysVisible(bool visible) { hud_keys_visible_ = visible; }
 
     // Live comparison (optional): the prediction-error plot then shows every predictor with its mean.
     void setComparison(LiveComparison* comparison) { comparison_ = comparison; }
@@ -99,7 +102,6 @@ private:
     AppConfig config_;
     std::string config_path_;
     std::vector<PlotSeries> series_;
-    double display_bound_deg_s_ = std::numeric_limits<double>::quiet_NaN();  // the newest bound, for its line
     MagWizard wizard_;
     UiStatus status_;
     std::string message_shown_;  // status_.message already pushed as a toast
@@ -107,6 +109,7 @@ private:
     ReplayPanel* replay_ = nullptr;
     LiveComparison* comparison_ = nullptr;
     bool hud_visible_ = true;
+    bool hud_keys_visible_ = false;
 };
 
 // One widget for one parameter, from its descriptor (checkbox, slider with the range and unit, combo for names,

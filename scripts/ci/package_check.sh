@@ -7,7 +7,8 @@
 #      the checkout), `render --headless --pose yaw=30,pitch=-10,roll=5` at the golden size (320x200) must match
 #      tests/render_gl/golden/ypr_30_-10_5.png within the golden tests' thresholds (riftlab_golden_compare), and
 #      `demo --headless --frames 5` must write its 5 frames into a fresh riftlab-demo/<date>-<time>/ there;
-#   4. the man pages and the udev rule are in the package.
+#   4. the man pages (with their FILES, ENVIRONMENT, EXAMPLES and SEE ALSO sections) and the udev rule are in the
+#      package; the rule's name sorts before systemd's 73-seat-late.rules (where TAG+="uaccess" is applied).
 # Usage: bash scripts/ci/package_check.sh [BUILD_DIR]     (default: build; needs riftlab_golden_compare built there)
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
@@ -54,7 +55,25 @@ frames=(riftlab-demo/*/frame_*.png)
 echo "demo frames: ${frames[*]}"
 
 for f in usr/share/man/man1/riftlab.1.gz usr/share/man/man1/riftlab-demo.1.gz usr/share/man/man1/riftlab-bench.1.gz \
-    usr/lib/udev/rules.d/90-riftlab-dk1.rules usr/share/doc/riftlab/copyright usr/share/doc/riftlab/changelog.gz; do
+    usr/share/doc/riftlab/copyright usr/share/doc/riftlab/changelog.gz; do
     [ -f "$root/$f" ] || { echo "package: $f missing"; exit 1; }
 done
+echo "--- the udev rule"
+rules=("$root"/usr/lib/udev/rules.d/*)
+[ "${#rules[@]}" -eq 1 ] && [ -f "${rules[0]}" ] || { echo "package: expected one udev rule: ${rules[*]}"; exit 1; }
+rule="$(basename "${rules[0]}")"
+first="$(printf '%s\n' "$rule" 73-seat-late.rules | LC_ALL=C sort | head -n 1)"
+[ "$first" = "$rule" ] && [ "$rule" != 73-seat-late.rules ] ||
+    { echo "package: udev rule $rule sorts after 73-seat-late.rules: its TAG+=\"uaccess\" would never apply"; exit 1; }
+grep -q 'TAG+="uaccess"' "${rules[0]}" && grep -q 'GROUP="plugdev"' "${rules[0]}" ||
+    { echo "package: $rule lacks uaccess or the plugdev fallback"; exit 1; }
+echo "udev rule: /usr/lib/udev/rules.d/$rule (sorts before 73-seat-late.rules)"
+echo "--- the man pages' sections"
+for page in "$root"/usr/share/man/man1/*.1.gz; do
+    for section in FILES ENVIRONMENT EXAMPLES "SEE ALSO"; do
+        zcat "$page" | grep -q "^\.SH \"\{0,1\}$section\"\{0,1\}\$" ||
+            { echo "package: $(basename "$page") has no $section section"; exit 1; }
+    done
+done
+echo "man pages: $(ls "$root"/usr/share/man/man1 | wc -l), each with FILES, ENVIRONMENT, EXAMPLES, SEE ALSO"
 echo "package: the unpacked package runs from $root and matches the golden image"

@@ -3,7 +3,8 @@
 # window whose screenshot (imagemagick `import -window root`) must show the stereo scene and the panels.
 riftlab_add_tests(riftlab_app_tests LABELS "unit"
     SOURCES test_config.cpp test_progress.cpp test_ui_model.cpp test_source.cpp test_parallel_eval.cpp
-        test_toasts.cpp test_live_comparison.cpp test_replay_transport.cpp test_hud.cpp
+        test_toasts.cpp test_live_comparison.cpp test_replay_transport.cpp test_hud.cpp test_dk1_access.cpp
+        test_keys.cpp test_plot_axes.cpp
     LIBS riftlab_app_lib)
 riftlab_add_tests(riftlab_sha256_tests LABELS "unit" SOURCES test_sha256.cpp LIBS riftlab_app_config)
 # Every field of the params structs in AppConfig has a row in the config table or a listed exclusion (issue 21).
@@ -23,6 +24,40 @@ add_test(NAME riftlab_missing_data_dir_is_a_clear_error
         printf '%s\n' "$err" | grep -q 'tried RIFTLAB_DATA_DIR=/nonexistent/riftlab-data (no such folder)']=]
         $<TARGET_FILE:riftlab> ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(riftlab_version_names_revision_and_data_dir PROPERTIES LABELS "unit" TIMEOUT 60)
+# Issue 28 item 3: `cmake --install` puts the udev rule under a name that sorts before systemd's 73-seat-late.rules
+# (where TAG+="uaccess" is applied), and only that one.
+add_test(NAME riftlab_install_udev_rule_before_73
+    COMMAND sh -c [=[p="$1/udev-install" && rm -rf "$p" && "$0" --install "$2" --prefix "$p" >/dev/null &&
+        cd "$p/lib/udev/rules.d" && ls && test "$(ls | wc -l)" = 1 && n="$(ls)" &&
+        test "$(printf '%s\n' "$n" 73-seat-late.rules | LC_ALL=C sort | head -n 1)" = "$n" &&
+        test "$n" != 73-seat-late.rules && grep -q 'TAG+="uaccess"' "$n" && grep -q 'GROUP="plugdev"' "$n"]=]
+        ${CMAKE_COMMAND} ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(riftlab_install_udev_rule_before_73 PROPERTIES LABELS "unit" TIMEOUT 120)
+# Issue 28 item 3: `riftlab info` names the DK1's hidraw node(s) and whether they open; with no DK1 it says so.
+add_test(NAME riftlab_info_names_the_hidraw_node
+    COMMAND sh -c [=[out="$(env -u DISPLAY -u WAYLAND_DISPLAY "$0" info 2>&1)"; rc=$?; printf '%s\n' "$out" &&
+        printf '%s\n' "$out" | grep -q '^hidraw node: ' &&
+        if printf '%s\n' "$out" | grep -q '^hidraw node: *none: no DK1 on the USB bus'; then test $rc = 1; fi]=]
+        $<TARGET_FILE:riftlab>)
+set_tests_properties(riftlab_info_names_the_hidraw_node PROPERTIES LABELS "unit" TIMEOUT 60)
+# Issue 28 item 6: `riftlab record` with stderr not a terminal writes a plain progress line every 10 s of recording
+# (elapsed, samples/s, samples, lost, size) and no carriage return; the first line says Ctrl-C keeps the data.
+add_test(NAME riftlab_record_progress_lines_when_not_a_terminal
+    COMMAND sh -c [=[d="$1/record_progress" && rm -rf "$d" && mkdir -p "$d" &&
+        "$0" record --source emulator --seconds 25 --out "$d/take.csv" 2>"$d/err" >"$d/out" &&
+        cat "$d/err" "$d/out" && grep -q 'Ctrl-C stops and keeps the data' "$d/err" &&
+        test "$(grep -c '^record  ' "$d/err")" = 2 &&
+        grep -Eq '^record  10[.]0 s / 25 s  [0-9]+ samples/s  [0-9]+ samples  lost [0-9]+  [0-9.]+ [KM]iB$' "$d/err" &&
+        grep -q '^record  20[.]0 s / 25 s' "$d/err" && test "$(tr -cd '\r' <"$d/err" | wc -c)" = 0 &&
+        grep -q '^recorded ' "$d/out" && test -s "$d/take.csv"]=] $<TARGET_FILE:riftlab> ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(riftlab_record_progress_lines_when_not_a_terminal PROPERTIES LABELS "unit" TIMEOUT 120)
+# Issue 28 item 4: every generated man page has FILES, ENVIRONMENT (RIFTLAB_DATA_DIR), EXAMPLES, SEE ALSO and the
+# udev step; riftlab-demo's lists the keys (from `demo --help`, i.e. app/keys.hpp's table).
+if(TARGET riftlab_man)
+    add_test(NAME riftlab_man_pages_have_the_sections
+        COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_man_pages.sh ${RIFTLAB_MAN_DIR} ${RIFTLAB_UDEV_RULE})
+    set_tests_properties(riftlab_man_pages_have_the_sections PROPERTIES LABELS "unit" TIMEOUT 60)
+endif()
 # Issue 26: `riftlab eval stability` judges the displayed orientation against the truth; the tests assert
 # properties, not the filter's accuracy. Each script runs under sh -c with vals KEY defined: the KEY's values in the
 # JSON in $out, one a line (the files' in order, then the pooled one).

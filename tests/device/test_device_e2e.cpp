@@ -516,7 +516,7 @@ TEST_CASE("raw report files: malformed lines are errors with file and line", "[d
 }
 
 TEST_CASE("the shipped udev rule is the one the permission error prints", "[device]") {
-    std::FILE* f = std::fopen(RIFTLAB_SOURCE_DIR "/assets/udev/90-riftlab-dk1.rules", "r");
+    std::FILE* f = std::fopen(RIFTLAB_SOURCE_DIR "/assets/udev/70-riftlab-dk1.rules", "r");
     REQUIRE(f != nullptr);
     char line[512];
     std::string rule;
