@@ -114,7 +114,7 @@ void drawPlot(const char* id, const std::vector<PlotLine>& lines, const PlotAxis
     if (std::isfinite(axis.hi)) hi = axis.hi;
     const float line_h = ImGui::GetTextLineHeight();
     const AxisScale scale =
-        axis.log_scale ? logAxis(std::isfinite(axis.lo) ? axis.lo : min_pos, hi)
+        axis.log_scale ? logAxis(std::isfinite(axis.lo) ? axis.lo : min_pos, hi, 3)
                        : linearAxis(lo, hi > lo ? hi : lo + 1.0, std::max(2, static_cast<int>(height_px / 16.0f)));
     float axis_w = ImGui::CalcTextSize("0.05 deg").x + 6.0f;  // the widest tick label, at least this (aligned plots)
     for (double t : scale.ticks)
@@ -197,9 +197,9 @@ void drawPlot(const char* id, const std::vector<PlotLine>& lines, const PlotAxis
     for (const PlotLine& l : lines) {
         if (l.legend.empty() && !std::isfinite(l.mean)) continue;
         if (l.legend.empty()) {
-            std::snprintf(text, sizeof text, "mean %.3g %s", l.mean, axis.unit.c_str());
+            std::snprintf(text, sizeof text, "mean %s", formatTick(l.mean, axis.unit).c_str());
         } else if (std::isfinite(l.mean)) {
-            std::snprintf(text, sizeof text, "%s  mean %.3g %s", l.legend.c_str(), l.mean, axis.unit.c_str());
+            std::snprintf(text, sizeof text, "%s  mean %s", l.legend.c_str(), formatTick(l.mean, axis.unit).c_str());
         } else {
             std::snprintf(text, sizeof text, "%s", l.legend.c_str());
         }

@@ -52,7 +52,8 @@ AxisScale linearAxis(double lo, double hi, int max_ticks = 5);
 // ticks at each decade and, when it spans one decade, at 2 and 5 x between. lo <= 0 or non-finite: one decade below
 // hi.
 AxisScale logAxis(double lo, double hi, int max_decades = 4);
-// "0.05 deg", "20 ms", "1500 Hz", "0 samples" (3 significant digits, no exponent below 10^6).
+// "0.05 deg", "20 ms", "1500 Hz", "0 samples" (3 significant digits, no exponent below 10^6): tick labels, the
+// legend's means and the plot titles' current values.
 std::string formatTick(double v, const std::string& unit);
 
 // Evenly spaced ticks at 1, 2 or 5 times a power of ten covering [lo, hi] (at most about max_ticks).

@@ -227,7 +227,10 @@ void TuningUi::drawPlots(float x, float y, float w, float h) {
         std::snprintf(window_label, sizeof window_label, "last %.0f s (dashed: mean)", config_.app.plot_window_s);
         ImGui::TextUnformatted(window_label);
         const float line_h = ImGui::GetTextLineHeightWithSpacing();
-        const float plot_h = std::max(28.0f, (h - 60.0f) / static_cast<float>(series_.size()) - 8.0f - line_h);
+        // The prediction error (every predictor, log axis) gets two slots of the height, the others one each.
+        const float slot_h = (h - 60.0f - static_cast<float>(series_.size()) * (8.0f + line_h) - 2.0f * line_h) /
+                             static_cast<float>(series_.size() + 1);
+        const float plot_h = std::max(28.0f, slot_h);
         for (std::size_t i = 0; i < series_.size(); ++i) {
             PlotSeries& s = series_[i];
             s.setWindowS(config_.app.plot_window_s);
@@ -235,7 +238,7 @@ void TuningUi::drawPlots(float x, float y, float w, float h) {
             PlotAxis axis;
             axis.unit = s.unit();
             char title[160];
-            std::snprintf(title, sizeof title, "%s: %.3g %s", s.label().c_str(), st.last, s.unit().c_str());
+            std::snprintf(title, sizeof title, "%s: %s", s.label().c_str(), formatTick(st.last, s.unit()).c_str());
             if (s.size() == 0) std::snprintf(title, sizeof title, "%s: no data", s.label().c_str());
             axis.log_scale = i == kError;  // the predictors' errors span decades: each readable on a log axis
             axis.time_labels = i + 1 == series_.size();
@@ -256,7 +259,7 @@ void TuningUi::drawPlots(float x, float y, float w, float h) {
                 lines.push_back({&s, IM_COL32(230, 230, 230, 255), "", s.size() ? st.mean : std::nan(""), 1.0f});
             }
             axis.title = title;
-            drawPlot(s.label().c_str(), lines, axis, plot_h);
+            drawPlot(s.label().c_str(), lines, axis, i == kError ? 2.0f * plot_h : plot_h);
         }
     }
     ImGui::End();
