@@ -92,7 +92,10 @@ stereo test scene, in a window or headless (OSMesa), with a tuning UI. Without
 a headset it runs on a built-in DK1 emulator fed by a simulated head.
 
 This package installs the riftlab and riftlab-bench programs, their shaders
-and scene, and a udev rule that gives the user at the seat access to the DK1.")
+and scene, man pages, and a udev rule (70-riftlab-dk1.rules) that gives the
+user at the seat and the plugdev group access to the DK1. After installing,
+replug the DK1 and run `riftlab info`: it names the DK1's hidraw node and
+says whether it opens, and what to do when it does not.")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
