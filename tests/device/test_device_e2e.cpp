@@ -394,7 +394,7 @@ TEST_CASE("open errors: no device, permission denied (with the udev rule), busy"
     auto denied = Dk1Device::open(emulatedHidApi());
     REQUIRE_FALSE(denied);
     CHECK(denied.error().code == ErrorCode::kPermissionDenied);
-    CHECK_THAT(denied.error().message, Catch::Contains("90-riftlab-dk1.rules") && Catch::Contains("udevadm"));
+    CHECK_THAT(denied.error().message, Catch::Contains("70-riftlab-dk1.rules") && Catch::Contains("udevadm"));
 
     bus->setOpenFailure(EBUSY);
     auto busy = Dk1Device::open(emulatedHidApi());

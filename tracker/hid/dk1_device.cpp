@@ -75,11 +75,11 @@ Error classifyOpenFailure(const HidApi& api, const std::string& path) {
 
 std::string udevHelp() {
     return "riftlab needs read/write access to the DK1's hidraw node. Install the udev rule shipped in "
-           "assets/udev/90-riftlab-dk1.rules:\n"
+           "assets/udev/70-riftlab-dk1.rules:\n"
            "    SUBSYSTEM==\"hidraw\", ATTRS{idVendor}==\"2833\", ATTRS{idProduct}==\"0001\", MODE=\"0660\", "
            "GROUP=\"plugdev\", TAG+=\"uaccess\"\n"
            "with:\n"
-           "    sudo cp assets/udev/90-riftlab-dk1.rules /etc/udev/rules.d/\n"
+           "    sudo cp assets/udev/70-riftlab-dk1.rules /etc/udev/rules.d/\n"
            "    sudo udevadm control --reload-rules && sudo udevadm trigger\n"
            "then unplug and replug the DK1 (or log out and in for the uaccess tag).";
 }

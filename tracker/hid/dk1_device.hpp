@@ -78,7 +78,7 @@ struct RawReport {
     std::array<std::uint8_t, 64> bytes{};
 };
 
-// The udev rule riftlab ships (assets/udev/90-riftlab-dk1.rules) and how to install it; printed on EACCES.
+// The udev rule riftlab ships (assets/udev/70-riftlab-dk1.rules) and how to install it; printed on EACCES.
 std::string udevHelp();
 
 class Dk1Device {
