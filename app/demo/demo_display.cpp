@@ -29,6 +29,7 @@ void placeOnDesktop(platform::WindowOptions& w, const std::vector<platform::Moni
 
 Expected<std::unique_ptr<DemoDisplay>> DemoDisplay::open(const DisplayOptions& o) {
     std::unique_ptr<DemoDisplay> d(new DemoDisplay());
+    d->options_ = o;
     d->headless_ = o.headless || !platform::displayAvailable();
     d->desktop_period_s_ = o.desktop_fps > 0.0 ? 1.0 / o.desktop_fps : 0.0;
     d->desktop_threaded_ = o.desktop_thread;
@@ -64,6 +65,7 @@ Expected<void> DemoDisplay::openWindows(const DisplayOptions& o) {
     w.height_px = o.window_height_px;
     w.title = "riftlab demo";
     w.fullscreen_monitor = hmd;
+    w.keep_on_monitor = true;  // full screen: never iconified or moved off by a window manager
     const bool two = hmd >= 0 && monitors.size() > 1 && o.two_windows;
     if (two) w.title = "riftlab demo (HMD)";
     auto window = platform::createWindow(w);
@@ -75,9 +77,16 @@ Expected<void> DemoDisplay::openWindows(const DisplayOptions& o) {
                                   : "output: window " + size(hmd_->width(), hmd_->height()));
         return {};
     }
+    if (auto ok = openDesktopWindow(monitors, hmd); !ok) return ok;
+    lines_.push_back(twoWindowsLine(monitors[hmd]));
+    hmd_->makeCurrent();
+    return {};
+}
+
+Expected<void> DemoDisplay::openDesktopWindow(const std::vector<platform::MonitorInfo>& monitors, int hmd) {
     platform::WindowOptions dw;
-    dw.width_px = o.window_width_px;
-    dw.height_px = o.window_height_px;
+    dw.width_px = options_.window_width_px;
+    dw.height_px = options_.window_height_px;
     dw.title = "riftlab demo (tuning)";
     dw.swap_interval = 0;  // never waits for a vertical blank: the HMD window's swap is the only one that does
     dw.share = hmd_.get();
@@ -86,16 +95,99 @@ Expected<void> DemoDisplay::openWindows(const DisplayOptions& o) {
     if (!desktop) return desktop.error();
     desktop_ = std::move(*desktop);
     ui_ = desktop_.get();
-    const platform::MonitorInfo& m = monitors[hmd];
-    lines_.push_back("output: HMD window full screen on " + m.name + " (" + size(m.width_px, m.height_px) + " at " +
-                     std::to_string(m.refresh_hz) + " Hz, swap interval 1), desktop window " +
-                     size(desktop_->width(), desktop_->height()) + " (tuning UI, mirror and plots, swap interval 0, " +
-                     "redrawn at most " +
-                     std::to_string(static_cast<int>(1.0 / std::max(1e-9, desktop_period_s_) + 0.5)) +
-                     " times a second, " + (desktop_threaded_ ? "on its own thread)" : "on the loop's thread)"));
-    hmd_->makeCurrent();
+    hmd_name_ = monitors[hmd].name;
     return {};
 }
+
+std::string DemoDisplay::twoWindowsLine(const platform::MonitorInfo& m) const {
+    return "output: HMD window full screen on " + m.name + " (" + size(m.width_px, m.height_px) + " at " +
+           std::to_string(m.refresh_hz) + " Hz, swap interval 1), desktop window " +
+           size(desktop_->width(), desktop_->height()) + " (tuning UI, mirror and plots, swap interval 0, " +
+           "redrawn at most " + std::to_string(static_cast<int>(1.0 / std::max(1e-9, desktop_period_s_) + 0.5)) +
+           " times a second, " + (desktop_threaded_ ? "on its own thread)" : "on the loop's thread)");
+}
+
+// The desktop window's thread and the mirror's framebuffer (the HMD context current on this thread).
+Expected<void> DemoDisplay::startDesktop() {
+    hmd_->makeCurrent();  // the desktop window current nowhere, for its thread
+    auto thread = platform::DesktopThread::start(*desktop_, *hmd_, desktop_threaded_);
+    if (!thread) return thread.error();
+    desktop_thread_ = std::move(*thread);
+    GLuint id = 0;
+    glGenFramebuffers(1, &id);
+    mirror_read_ = render::GlFramebuffer(id);
+    return {};
+}
+
+void DemoDisplay::stopDesktop() {
+    desktop_thread_.reset();  // its drawing done, the desktop window current nowhere
+    hmd_->makeCurrent();
+    if (mirror_ready_ != nullptr) glDeleteSync(mirror_ready_);
+    mirror_ready_ = nullptr;
+    mirror_[0].reset();
+    mirror_[1].reset();
+    mirror_read_.reset();
+}
+
+std::string DemoDisplay::checkMonitors() {
+    if (headless_ || !platform::takeMonitorsChanged()) return "";
+    const std::vector<platform::MonitorInfo> monitors = platform::listMonitors();
+    int hmd = -1;
+    if (options_.fullscreen_on_rift || !options_.hmd_monitor.empty()) {
+        auto choice =
+            platform::chooseHmdMonitor(monitors, options_.panel_width_px, options_.panel_height_px,
+                                       options_.panel_width_mm, options_.panel_height_mm, options_.hmd_monitor);
+        if (choice) hmd = choice->index;
+    }
+    const bool two = hmd >= 0 && monitors.size() > 1 && options_.two_windows;
+    std::string line;
+    if (desktop_ && !two) {  // the Rift's monitor went away: one window on the desktop, the UI over the view
+        stopDesktop();
+        ui_->shutdownUi();
+        desktop_.reset();
+        const int x = monitors.empty() ? 40 : monitors[0].x + 40, y = monitors.empty() ? 40 : monitors[0].y + 40;
+        if (auto ok = platform::placeWindow(*hmd_, -1, x, y, options_.window_width_px, options_.window_height_px);
+            !ok) {
+            line = ok.error().message + "; ";
+        }
+        ui_ = hmd_.get();
+        ui_->initUi();
+        line = "monitors: the Rift's monitor " + hmd_name_ + " went away: one window " +
+               size(options_.window_width_px, options_.window_height_px) + " with the UI over the distorted view" +
+               (line.empty() ? "" : " (" + line + ")");
+        hmd_name_.clear();
+    } else if (!desktop_ && two) {  // the Rift's monitor came: the HMD window full screen there, a desktop window
+        ui_->shutdownUi();
+        if (auto ok = platform::placeWindow(*hmd_, hmd, 0, 0, 0, 0); !ok) {
+            ui_->initUi();
+            return "monitors: the Rift's monitor " + monitors[hmd].name + " came, but: " + ok.error().message;
+        }
+        Expected<void> ok = openDesktopWindow(monitors, hmd);
+        if (ok) ok = startDesktop();
+        if (!ok) {  // one window, full screen on the Rift
+            desktop_thread_.reset();
+            desktop_.reset();
+            ui_ = hmd_.get();
+            ui_->initUi();
+            hmd_->makeCurrent();
+            return "monitors: the Rift's monitor " + monitors[hmd].name +
+                   " came; no desktop window: " + ok.error().message;
+        }
+        ui_->initUi();
+        line = "monitors: the Rift's monitor came: " + twoWindowsLine(monitors[hmd]).substr(8);
+    } else if (desktop_) {  // two windows before and after: the HMD window (back) full screen on the Rift's monitor
+        if (auto ok = platform::placeWindow(*hmd_, hmd, 0, 0, 0, 0); !ok) return "monitors: " + ok.error().message;
+        line = "monitors: changed; the HMD window full screen on " + monitors[hmd].name;
+        hmd_name_ = monitors[hmd].name;
+    } else {
+        line = "monitors: changed (" + std::to_string(monitors.size()) + "); no Rift monitor besides another";
+    }
+    hmd_->makeCurrent();
+    lines_.push_back(line);
+    return line;
+}
+
+long DemoDisplay::hmdRestores() const { return hmd_ ? platform::windowRestores(*hmd_) : 0; }
 
 Expected<void> DemoDisplay::openHeadless(const DisplayOptions& o) {
     desktop_.reset();
@@ -120,24 +212,12 @@ Expected<void> DemoDisplay::startUi() {
     imgui_ = true;
     if (auto ok = backend_.init(); !ok) return ok;
     ui_->initUi();
-    if (desktop_) {
-        auto thread = platform::DesktopThread::start(*desktop_, *hmd_, desktop_threaded_);
-        if (!thread) return thread.error();
-        desktop_thread_ = std::move(*thread);
-        GLuint id = 0;
-        glGenFramebuffers(1, &id);
-        mirror_read_ = render::GlFramebuffer(id);
-    }
+    if (desktop_) return startDesktop();
     return {};
 }
 
 DemoDisplay::~DemoDisplay() {
-    desktop_thread_.reset();  // its drawing done, the desktop window current nowhere
-    if (hmd_) hmd_->makeCurrent();
-    if (mirror_ready_ != nullptr) glDeleteSync(mirror_ready_);
-    mirror_[0].reset();
-    mirror_[1].reset();
-    mirror_read_.reset();
+    if (hmd_) stopDesktop();
     if (imgui_) {
         ui_->shutdownUi();
         backend_.shutdown();

@@ -16,6 +16,7 @@
 #include "app/platform/desktop_thread.hpp"
 #include "app/platform/gl_context.hpp"
 #include "app/platform/imgui_gl_backend.hpp"
+#include "app/platform/window.hpp"
 #include "render/gl_objects.hpp"
 #include "render/image.hpp"
 #include "tracker/expected.hpp"
@@ -60,6 +61,15 @@ public:
 
     // Events of every window; false once one was asked to close. Key presses of both windows, in order per window.
     bool poll();
+    // After poll(): when GLFW reported a monitor connected or disconnected, the windows follow the Rift's monitor
+    // without a restart (chosen again as at open): it went away, one window on the desktop with the UI over the
+    // distorted view; it came (or came back), the HMD window full screen on it and the UI in a new desktop window;
+    // still there, the HMD window full screen on it again. Returns the line that says what happened ("" when no
+    // monitor changed), also appended to lines().
+    std::string checkMonitors();
+    // How many times the HMD window was put back full screen on its monitor after a window manager iconified or moved
+    // it (app/platform/window.hpp: keep_on_monitor).
+    long hmdRestores() const;
     void takeKeys(std::vector<platform::KeyEvent>& out);
 
     // The UI. Two windows: due when the desktop thread is free, at most desktop_fps times a second of now_s and at
@@ -93,9 +103,15 @@ private:
     DemoDisplay() = default;
     Expected<void> openWindows(const DisplayOptions& o);
     Expected<void> openHeadless(const DisplayOptions& o);
+    Expected<void> openDesktopWindow(const std::vector<platform::MonitorInfo>& monitors, int hmd);
+    std::string twoWindowsLine(const platform::MonitorInfo& m) const;
+    Expected<void> startDesktop();
+    void stopDesktop();
     Expected<void> startUi();
     void copyEyes(const GLuint (&eye_textures)[2]);
 
+    DisplayOptions options_;
+    std::string hmd_name_;  // two windows: the Rift's monitor's name
     bool headless_ = false;
     std::unique_ptr<platform::GlContext> hmd_;
     std::unique_ptr<platform::GlContext> desktop_;   // two windows only

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <utility>
 
 #include "app/platform/imgui_gl_backend.hpp"
 
@@ -82,23 +83,57 @@ Expected<HmdMonitorChoice> chooseHmdMonitor(const std::vector<MonitorInfo>& moni
 namespace {
 
 std::string g_last_glfw_error;
-int g_glfw_users = 0;  // windows alive (plus a listMonitors call in progress)
+int g_glfw_users = 0;             // windows alive (plus one for listMonitors, g_listed)
+bool g_monitors_changed = false;  // a monitor was connected or disconnected since takeMonitorsChanged()
 
 void onGlfwError(int code, const char* description) {
     g_last_glfw_error = "GLFW error " + std::to_string(code) + ": " + (description ? description : "?");
 }
 
+void onMonitor(GLFWmonitor*, int) { g_monitors_changed = true; }
+
 bool acquireGlfw() {
     if (g_glfw_users == 0) {
         glfwSetErrorCallback(onGlfwError);
         if (glfwInit() != GLFW_TRUE) return false;
+        glfwSetMonitorCallback(onMonitor);
     }
     ++g_glfw_users;
     return true;
 }
 
+// listMonitors keeps GLFW (and its X connection) until the last window is gone: a program that lists the monitors,
+// then opens its windows never reconnects in between (Xvfb resets when its last client leaves and refuses the next
+// connection for a moment: the window then failed to open about one time in two).
+bool g_listed = false;
+
 void releaseGlfw() {
-    if (--g_glfw_users == 0) glfwTerminate();
+    --g_glfw_users;
+    if (g_glfw_users == 1 && g_listed) {
+        g_listed = false;
+        --g_glfw_users;
+    }
+    if (g_glfw_users == 0) glfwTerminate();
+}
+
+// Full screen on `monitor` under any window manager: a window manager without _NET_WM_FULLSCREEN_MONITORS (openbox,
+// most of the small ones) makes a window full screen on the monitor it stands on when asked, and keeps a full-screen
+// window where it is, so the window is first shown windowed, then moved, at the mode's size, to the monitor's corner
+// (a window manager places a new window where it likes, openbox at 0,0, but follows a mapped window's move request)
+// and only then made full screen; the window manager takes the requests in that order.
+void fullscreenOn(GLFWwindow* window, GLFWmonitor* monitor) {
+    const GLFWvidmode* mode = glfwGetVideoMode(monitor);
+    if (mode == nullptr) return;
+    int mx = 0, my = 0;
+    glfwGetMonitorPos(monitor, &mx, &my);
+    if (glfwGetWindowAttrib(window, GLFW_VISIBLE) == GLFW_FALSE) glfwShowWindow(window);
+    if (glfwGetWindowMonitor(window) != nullptr) {
+        glfwSetWindowMonitor(window, nullptr, mx, my, mode->width, mode->height, GLFW_DONT_CARE);
+    } else {
+        glfwSetWindowSize(window, mode->width, mode->height);
+        glfwSetWindowPos(window, mx, my);
+    }
+    glfwSetWindowMonitor(window, monitor, mx, my, mode->width, mode->height, mode->refreshRate);
 }
 
 class GlfwWindow final : public GlContext {
@@ -120,8 +155,18 @@ public:
     void present() override { glfwSwapBuffers(window_); }
     bool poll() override {
         glfwPollEvents();
+        if (keep_) keepOnMonitor();
         return glfwWindowShouldClose(window_) == 0;
     }
+    // The HMD window's attributes: nothing a window manager does on a focus change may take it off its monitor.
+    void setKeepOnMonitor(bool keep) {
+        keep_ = keep;
+        last_restore_s_ = glfwGetTime();  // the window manager's own moves first: checked from 0.5 s on
+        glfwSetWindowAttrib(window_, GLFW_AUTO_ICONIFY, keep ? GLFW_FALSE : GLFW_TRUE);
+        glfwSetWindowAttrib(window_, GLFW_DECORATED, keep ? GLFW_FALSE : GLFW_TRUE);
+        glfwSetWindowAttrib(window_, GLFW_FLOATING, keep ? GLFW_TRUE : GLFW_FALSE);
+    }
+    long restores() const { return restores_; }
     void makeCurrent() override {
         if (glfwGetCurrentContext() != window_) glfwMakeContextCurrent(window_);
     }
@@ -136,7 +181,11 @@ public:
         out.insert(out.end(), keys_.begin(), keys_.end());
         keys_.clear();
     }
-    bool initUi() override { return ui_ = ImGui_ImplGlfw_InitForOpenGL(window_, true); }
+    bool initUi() override {
+        ui_ = ImGui_ImplGlfw_InitForOpenGL(window_, true);
+        glfwSetMonitorCallback(onMonitor);  // ImGui 1.86 puts its own (empty, not chained) in place of it
+        return ui_;
+    }
     void uiNewFrame(float) override { ImGui_ImplGlfw_NewFrame(); }
     void shutdownUi() override {
         if (ui_) ImGui_ImplGlfw_Shutdown();
@@ -174,16 +223,41 @@ private:
         }
     }
 
+    // Iconified, or moved off its monitor (a window manager's doing): full screen on its monitor again, at most twice
+    // a second. A window GLFW took out of full screen (its monitor was disconnected) is left to the caller.
+    void keepOnMonitor() {
+        GLFWmonitor* monitor = glfwGetWindowMonitor(window_);
+        if (monitor == nullptr) return;
+        const double now = glfwGetTime();
+        if (now - last_restore_s_ < 0.5) return;
+        int x = 0, y = 0, mx = 0, my = 0;
+        glfwGetWindowPos(window_, &x, &y);
+        glfwGetMonitorPos(monitor, &mx, &my);
+        const bool iconified = glfwGetWindowAttrib(window_, GLFW_ICONIFIED) == GLFW_TRUE;
+        if (!iconified && x == mx && y == my) return;
+        last_restore_s_ = now;
+        ++restores_;
+        if (iconified) glfwRestoreWindow(window_);
+        fullscreenOn(window_, monitor);
+    }
+
     GLFWwindow* window_;
     std::vector<KeyEvent> keys_;
     bool ui_ = false;
+    bool keep_ = false;
+    long restores_ = 0;
+    double last_restore_s_ = -1e300;
 };
 
 }  // namespace
 
 std::vector<MonitorInfo> listMonitors() {
     std::vector<MonitorInfo> out;
-    if (!displayAvailable() || !acquireGlfw()) return out;
+    if (!displayAvailable()) return out;
+    if (!g_listed) {
+        if (!acquireGlfw()) return out;
+        g_listed = true;
+    }
     int count = 0;
     GLFWmonitor** monitors = glfwGetMonitors(&count);
     GLFWmonitor* primary = glfwGetPrimaryMonitor();
@@ -201,7 +275,6 @@ std::vector<MonitorInfo> listMonitors() {
         m.primary = monitors[i] == primary;
         out.push_back(m);
     }
-    releaseGlfw();
     return out;
 }
 
@@ -232,14 +305,24 @@ Expected<std::unique_ptr<GlContext>> createWindow(const WindowOptions& o) {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    GLFWwindow* window = glfwCreateWindow(width, height, o.title.c_str(), monitor, share);
+    const bool keep = o.keep_on_monitor && monitor != nullptr;
+    if (keep) {
+        glfwWindowHint(GLFW_AUTO_ICONIFY, GLFW_FALSE);  // GLFW's default iconifies a full-screen window on focus loss
+        glfwWindowHint(GLFW_DECORATED, GLFW_FALSE);
+        glfwWindowHint(GLFW_FLOATING, GLFW_TRUE);
+        glfwWindowHint(GLFW_FOCUS_ON_SHOW, GLFW_FALSE);
+        glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);  // shown by fullscreenOn
+    }
+    GLFWwindow* window = glfwCreateWindow(width, height, o.title.c_str(), keep ? nullptr : monitor, share);
     glfwDefaultWindowHints();
     if (window == nullptr) {
         releaseGlfw();
         return makeError(ErrorCode::kUnsupported, "cannot create an OpenGL 3.3 core window: " + g_last_glfw_error);
     }
     if (monitor == nullptr && o.x >= 0 && o.y >= 0) glfwSetWindowPos(window, o.x, o.y);
+    if (keep) fullscreenOn(window, monitor);
     auto context = std::make_unique<GlfwWindow>(window);
+    if (keep) context->setKeepOnMonitor(true);
     context->setSwapInterval(o.swap_interval);
     auto info = render::loadGl(reinterpret_cast<render::GlGetProcAddress>(&glfwGetProcAddress));
     if (!info) return info.error();
@@ -247,9 +330,40 @@ Expected<std::unique_ptr<GlContext>> createWindow(const WindowOptions& o) {
     return std::unique_ptr<GlContext>(std::move(context));
 }
 
+Expected<void> placeWindow(GlContext& window, int monitor, int x, int y, int width_px, int height_px) {
+    auto* w = dynamic_cast<GlfwWindow*>(&window);
+    if (w == nullptr) return makeError(ErrorCode::kInvalidArgument, "placeWindow: not a window");
+    if (monitor < 0) {
+        w->setKeepOnMonitor(false);
+        glfwSetWindowMonitor(w->window(), nullptr, x, y, width_px, height_px, GLFW_DONT_CARE);
+        return {};
+    }
+    int count = 0;
+    GLFWmonitor** monitors = glfwGetMonitors(&count);
+    const GLFWvidmode* mode = monitor < count ? glfwGetVideoMode(monitors[monitor]) : nullptr;
+    if (mode == nullptr) {
+        return makeError(ErrorCode::kInvalidArgument, "placeWindow: no monitor #" + std::to_string(monitor));
+    }
+    w->setKeepOnMonitor(true);
+    fullscreenOn(w->window(), monitors[monitor]);
+    return {};
+}
+
+long windowRestores(const GlContext& window) {
+    const auto* w = dynamic_cast<const GlfwWindow*>(&window);
+    return w ? w->restores() : 0;
+}
+
+bool takeMonitorsChanged() { return std::exchange(g_monitors_changed, false); }
+
 #else
 
 std::vector<MonitorInfo> listMonitors() { return {}; }
+Expected<void> placeWindow(GlContext&, int, int, int, int, int) {
+    return makeError(ErrorCode::kUnsupported, "riftlab was built without GLFW");
+}
+long windowRestores(const GlContext&) { return 0; }
+bool takeMonitorsChanged() { return false; }
 
 Expected<std::unique_ptr<GlContext>> createWindow(const WindowOptions&) {
     return makeError(ErrorCode::kUnsupported, "riftlab was built without GLFW (RIFTLAB_WITH_GLFW=OFF); use --headless");

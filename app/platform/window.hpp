@@ -45,10 +45,25 @@ struct WindowOptions {
     int x = -1, y = -1;           // windowed position on the desktop (px); -1: where the system puts it
     int swap_interval = 1;        // vertical blanks per swap (0: never wait)
     GlContext* share = nullptr;   // a window made by createWindow whose GL objects this one shares
+    // The HMD window (with fullscreen_monitor): never iconified when it loses the focus (GLFW_AUTO_ICONIFY off), no
+    // decorations, above other windows, and put back full screen on its monitor at the next poll() when a window
+    // manager iconified it or moved it off (at most twice a second; counted by windowRestores).
+    bool keep_on_monitor = false;
 };
 
 // A window with an OpenGL 3.3 core context, made current. Errors: kUnsupported (no display, no GL 3.3, no GLFW),
 // kInvalidArgument (share is not a window).
 Expected<std::unique_ptr<GlContext>> createWindow(const WindowOptions& options);
+
+// A window made by createWindow, moved full screen onto listMonitors()[monitor] at its mode and refresh (with the
+// HMD window's keep_on_monitor behaviour), or out of full screen to a decorated window of width x height px at x, y
+// on the desktop (monitor -1; keep_on_monitor off). Errors: kInvalidArgument (not a window, no such monitor).
+Expected<void> placeWindow(GlContext& window, int monitor, int x, int y, int width_px, int height_px);
+// How many times a keep_on_monitor window was put back (restored from iconified, or full screen on its monitor
+// again after a window manager moved it); 0 for anything else.
+long windowRestores(const GlContext& window);
+// True once after GLFW reported a monitor connected or disconnected (glfwSetMonitorCallback; seen while events are
+// processed, i.e. in a window's poll()).
+bool takeMonitorsChanged();
 
 }  // namespace riftlab::app::platform
