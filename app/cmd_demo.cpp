@@ -60,6 +60,8 @@ void addDemoCommand(CLI::App& app, CommandContext& ctx) {
                     "with two windows, desktop.png into this folder");
     // Diagnostic (tests of the key queue): every frame takes at least this long.
     sub->add_option("--min-frame-ms", opts->min_frame_ms)->check(finiteNumber(0.0, 10000.0))->group("");
+    // Test hook (docs/app.md): "T:ACTION,..." at T s after the first frame (pause, play, seek=S, step, report, quit).
+    sub->add_option("--script", opts->script)->group("");
     sub->callback([opts, &ctx] {
         if (ctx.parse_only) return;
         if (opts->out.empty()) opts->out = defaultDemoOutDir();

@@ -15,10 +15,15 @@
 // one set of threads per process), so the desktop's pixels take rasterizer time from the HMD window's frames even
 // when the loop is never held; a GPU runs them side by side.
 // Prints median, p90, p99 and max (ms) per setup and name=value lines (frame_ms_median_<setup>, ...).
+// Then (--demo-frames N, default 600; 0: not run) the demo itself in two windows on the DK1 emulator
+// (`riftlab demo --source emulator --frames N`, its summary lines printed): the newest-sample age at the pose query,
+// sample_age_ms_p50_demo / _p99_demo / _max_demo (frames.csv in a temporary folder, removed after).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -27,6 +32,7 @@
 
 #include "app/config.hpp"
 #include "app/demo/demo_display.hpp"
+#include "app/demo/demo_session.hpp"
 #include "app/ui/tuning_ui.hpp"
 #include "bench/bench.hpp"
 #include "render/frame_timing.hpp"
@@ -116,16 +122,69 @@ double quantile(std::vector<double> v, double q) {
     return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
 }
 
+// The demo in two windows on the emulator for `frames` frames; prints the age's figures. False when it fails.
+bool runDemo(int frames) {
+    std::error_code ec;
+    const std::filesystem::path out = std::filesystem::temp_directory_path(ec) / "riftlab-bench-windows-demo";
+    std::filesystem::remove_all(out, ec);
+    std::filesystem::create_directories(out, ec);
+    if (std::FILE* f = std::fopen((out / "defaults.json").string().c_str(), "w")) {
+        std::fputs("{ \"version\": 1 }\n", f);  // the defaults, whatever the user's config says
+        std::fclose(f);
+    }
+    app::demo::DemoOptions o;
+    o.source = "emulator";
+    o.frames = frames;
+    o.out = out.string();
+    o.config_path = (out / "defaults.json").string();
+    auto session = app::demo::DemoSession::open(o);
+    if (!session) {
+        std::cerr << "riftlab-bench windows: demo: " << session.error().message << "\n";
+        return false;
+    }
+    app::demo::StepResult r = app::demo::StepResult::kContinue;
+    while (r == app::demo::StepResult::kContinue) r = (*session)->step();
+    if (r == app::demo::StepResult::kFailed) {
+        std::cerr << "riftlab-bench windows: demo: " << (*session)->error() << "\n";
+        return false;
+    }
+    std::cout.flush();
+    const int rc = (*session)->finish();
+    std::fflush(stdout);
+    std::vector<double> ages;
+    if (std::FILE* f = std::fopen((out / "frames.csv").string().c_str(), "r")) {
+        char line[512];
+        long frame = 0;
+        double t = 0, newest = 0, age = 0;
+        while (std::fgets(line, sizeof line, f)) {
+            if (std::sscanf(line, "%ld,%lf,%lf,%lf", &frame, &t, &newest, &age) == 4) ages.push_back(age);
+        }
+        std::fclose(f);
+    }
+    std::filesystem::remove_all(out, ec);
+    if (rc != 0 || ages.empty()) return false;
+    std::sort(ages.begin(), ages.end());
+    const auto rank = [&](double q) {  // nearest rank, as the demo's summary
+        const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(ages.size())));
+        return ages[std::clamp<std::size_t>(k, 1, ages.size()) - 1];
+    };
+    std::printf("sample_age_ms_p50_demo=%.3f\nsample_age_ms_p99_demo=%.3f\nsample_age_ms_max_demo=%.3f\n", rank(0.5),
+                rank(0.99), ages.back());
+    return true;
+}
+
 }  // namespace
 
 int benchWindows(const std::vector<std::string>& args) {
-    int frames = 120, rounds = 3;
+    int frames = 120, rounds = 3, demo_frames = 600;
     double desktop_fps = 30.0;
     for (std::size_t i = 0; i + 1 < args.size(); i += 2) {
         if (args[i] == "--frames")
             frames = std::max(2, std::atoi(args[i + 1].c_str()));
         else if (args[i] == "--rounds")
             rounds = std::max(1, std::atoi(args[i + 1].c_str()));
+        else if (args[i] == "--demo-frames")
+            demo_frames = std::max(0, std::atoi(args[i + 1].c_str()));
         else if (args[i] == "--desktop-fps")
             desktop_fps = std::max(1.0, std::atof(args[i + 1].c_str()));
         else {
@@ -158,6 +217,8 @@ int benchWindows(const std::vector<std::string>& args) {
         std::printf("frame_ms_median_%s=%.3f\nframe_ms_p99_%s=%.3f\nheld_ms_median_%s=%.3f\n", s.name,
                     quantile(v.frame_ms, 0.5), s.name, quantile(v.frame_ms, 0.99), s.name, quantile(v.held_ms, 0.5));
     }
+    std::fflush(stdout);
+    if (demo_frames > 0 && !runDemo(demo_frames)) return 1;
     return 0;
 }
 

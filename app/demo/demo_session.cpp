@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -94,6 +95,53 @@ int configOnly(const DemoOptions& o) {
 
 }  // namespace
 
+Expected<std::vector<ScriptStep>> parseDemoScript(const std::string& script) {
+    std::vector<ScriptStep> steps;
+    std::size_t pos = 0;
+    while (pos <= script.size() && !script.empty()) {
+        const std::size_t comma = std::min(script.find(',', pos), script.size());
+        const std::string item = script.substr(pos, comma - pos);
+        pos = comma + 1;
+        const auto bad = [&](const std::string& why) {
+            return makeError(ErrorCode::kInvalidArgument, "--script: '" + item + "': " + why +
+                                                              " (steps are T:ACTION, T s after the first frame, "
+                                                              "ACTION pause, play, seek=S, step, report or quit)");
+        };
+        const std::size_t colon = item.find(':');
+        if (colon == std::string::npos) return bad("no ':'");
+        ScriptStep st;
+        st.text = item;
+        const std::string t = item.substr(0, colon), a = item.substr(colon + 1);
+        char* end = nullptr;
+        st.t_s = std::strtod(t.c_str(), &end);
+        if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(st.t_s) || st.t_s < 0.0 || st.t_s > 86400.0)
+            return bad("the time must be a number of s from 0 to 86400");
+        if (!steps.empty() && st.t_s < steps.back().t_s) return bad("the steps must be in the order of their times");
+        if (a == "pause") {
+            st.action = ScriptStep::Action::kPause;
+        } else if (a == "play") {
+            st.action = ScriptStep::Action::kPlay;
+        } else if (a == "step") {
+            st.action = ScriptStep::Action::kStep;
+        } else if (a == "report") {
+            st.action = ScriptStep::Action::kReport;
+        } else if (a == "quit") {
+            st.action = ScriptStep::Action::kQuit;
+        } else if (a.rfind("seek=", 0) == 0) {
+            st.action = ScriptStep::Action::kSeek;
+            const std::string v = a.substr(5);
+            st.seek_s = std::strtod(v.c_str(), &end);
+            if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(st.seek_s) || st.seek_s < 0.0)
+                return bad("seek= needs a number of s, 0 or more");
+        } else {
+            return bad("no such action");
+        }
+        steps.push_back(st);
+        if (comma == script.size()) break;
+    }
+    return steps;
+}
+
 struct DemoSession::State {
     DemoOptions o;
     AppConfig config;
@@ -125,6 +173,12 @@ struct DemoSession::State {
     long k = 0;
     std::string error;
     long ui_toggles = 0, hud_toggles = 0, recentres = 0, pause_keys = 0;
+    long ui_redraws = 0;        // UI frames built (and drawn: over the view, or by the desktop thread)
+    long end_banner_draws = 0;  // of those, with a replay at its end (the "END OF LOG" banner in the Replay window)
+    long monitor_changes = 0;   // monitors connected or disconnected that the windows followed
+    std::vector<ScriptStep> script;
+    std::size_t script_next = 0;
+    std::optional<Clock::time_point> first_frame;  // when the first frame was shown (the script's time 0)
 
     SampleSource& source() { return *opened.source; }
     // A live DK1 (or the real-time emulator) stamps samples with its own clock: then it is the loop's clock.
@@ -151,7 +205,57 @@ struct DemoSession::State {
     void handleKeys(ui::UiActions& actions);
     void applyActions(const ui::UiActions& actions);
     Expected<void> writeScreenshots(bool desktop);
+    bool runScript();
+    void followMonitors();
 };
+
+// --script: the steps that are due; false when one says quit.
+bool DemoSession::State::runScript() {
+    if (!first_frame) return true;
+    const double t = std::chrono::duration<double>(Clock::now() - *first_frame).count();
+    bool go_on = true;
+    for (; script_next < script.size() && script[script_next].t_s <= t; ++script_next) {
+        const ScriptStep& st = script[script_next];
+        ReplayTransport* tr = source().transport();
+        std::printf("script: t=%.2f s %s: ui_redraws=%ld end_banner_draws=%ld frames=%ld", t, st.text.c_str(),
+                    ui_redraws, end_banner_draws, k);
+        if (tr != nullptr) {
+            std::printf(" position_s=%.3f playing=%d at_end=%d", tr->positionS(), tr->playing() ? 1 : 0,
+                        tr->atEnd() ? 1 : 0);
+        }
+        std::printf("\n");
+        std::fflush(stdout);
+        switch (st.action) {
+            case ScriptStep::Action::kPause:
+                tr->setPlaying(false);
+                break;
+            case ScriptStep::Action::kPlay:
+                tr->setPlaying(true);
+                break;
+            case ScriptStep::Action::kSeek:
+                tr->seek(st.seek_s);
+                break;
+            case ScriptStep::Action::kStep:
+                tr->stepFrame();
+                break;
+            case ScriptStep::Action::kReport:
+                break;
+            case ScriptStep::Action::kQuit:
+                go_on = false;
+                break;
+        }
+    }
+    return go_on;
+}
+
+// A monitor connected or disconnected: the windows follow the Rift's monitor (DemoDisplay::checkMonitors).
+void DemoSession::State::followMonitors() {
+    const std::string line = display->checkMonitors();
+    if (line.empty()) return;
+    ++monitor_changes;
+    std::cout << line << std::endl;
+    tuning->notify(line);
+}
 
 void DemoSession::State::drain(double now_s) {
     buffer.clear();
@@ -246,6 +350,17 @@ Expected<std::unique_ptr<DemoSession>> DemoSession::open(const DemoOptions& opti
     if (!c) return c.error();
     s->config = c->config;
     s->config_path = c->path;
+    if (auto steps = parseDemoScript(options.script); steps) {
+        s->script = std::move(*steps);
+    } else {
+        return steps.error();
+    }
+    for (const ScriptStep& st : s->script) {
+        const bool transport = st.action != ScriptStep::Action::kReport && st.action != ScriptStep::Action::kQuit;
+        if (transport && options.replay.empty()) {
+            return makeError(ErrorCode::kInvalidArgument, "--script: '" + st.text + "' needs --replay FILE");
+        }
+    }
     if (auto ok = s->openSource(); !ok) return ok.error();
     if (auto ok = s->openOutput(); !ok) return ok.error();
     if (auto ok = s->openRenderer(); !ok) return ok.error();
@@ -382,6 +497,10 @@ void DemoSession::State::telemetry(const FrameRow& row, double now_s) {
     filter_correction_deg = display_correction_deg = display_bound_deg = frame_dt_s = 0.0;
     tuning->addLive(live);
     tuning->status().frame = k;
+    const FrameLog::AgeQuantiles age = log.ageSoFar();
+    tuning->status().age_p50_ms = age.p50_ms;
+    tuning->status().age_p99_ms = age.p99_ms;
+    tuning->status().age_max_ms = age.max_ms;
     tuning->status().fps = headless ? config.app.frame_rate_hz : (k > 0 ? static_cast<double>(k) / wallS() : 0.0);
 }
 
@@ -393,6 +512,8 @@ ui::UiActions DemoSession::State::drawUi(bool read_back) {
                     renderer->eyeBufferSize().x / 2, renderer->eyeBufferSize().y);
     if (ui_visible) actions = tuning->draw(display->uiWidth(), display->uiHeight());
     display->endUi(read_back);
+    ++ui_redraws;
+    if (const ReplayTransport* t = opened.source->transport(); t && t->atEnd() && ui_visible) ++end_banner_draws;
     return actions;
 }
 
@@ -472,6 +593,8 @@ StepResult DemoSession::step() {
     // Window: the wall clock since start.
     const double loop_s = s.headless ? kWarmupS + static_cast<double>(s.k) * s.period_s : kWarmupS + s.wallS();
     if (!s.headless && !s.display->poll()) return StepResult::kDone;
+    if (!s.headless) s.followMonitors();
+    if (!s.runScript()) return StepResult::kDone;
     s.drain(loop_s);
     const ReplayTransport* transport = s.source().transport();
     const double now_s = transport ? transport->clockS() : loop_s;  // a replay: the log's clock, for age and targets
@@ -490,7 +613,9 @@ StepResult DemoSession::step() {
         s.display->presentHmd();
     }
     ui::UiActions actions;
-    if (s.display->uiDue(now_s, shots)) {
+    // On the loop's clock (wall time), never a replay's, which stops while paused and at the end and goes back on a
+    // seek back: the UI stays live whatever the log does.
+    if (s.display->uiDue(loop_s, shots)) {
         actions = s.drawUi(shots && two);
         if (shots) screenshot(two);
     }
@@ -499,6 +624,7 @@ StepResult DemoSession::step() {
     s.applyActions(actions);
     if (!two) s.display->presentHmd();
     if (!s.headless && s.k == 0) std::cout << "window: first frame shown" << std::endl;
+    if (!s.first_frame) s.first_frame = Clock::now();
     if (s.headless && s.o.png_every > 0 && s.k % s.o.png_every == 0) {
         const render::Image img = s.display->readHmd();
         if (auto ok = plot::writePngFile(framePngPath(s.o.out, s.k), img.width, img.height, img.rgb.data()); !ok) {
@@ -529,13 +655,15 @@ int DemoSession::finish() {
     }
     std::printf(
         "frames=%ld predictor=%s horizon=%s error_mean_deg=%.4f error_worst_deg=%.4f (%ld frames compared) "
-        "sample_age_ms_max=%.2f\n",
+        "sample_age_ms_p50=%.2f sample_age_ms_p99=%.2f sample_age_ms_max=%.2f\n",
         s.k, tracker::predictorName(s.config.prediction.kind),
         s.config.horizon.mode == HorizonMode::kFixed ? "fixed" : "photons", sum.mean_deg, sum.worst_deg, sum.compared,
-        sum.sample_age_ms_max);
+        sum.sample_age_ms_p50, sum.sample_age_ms_p99, sum.sample_age_ms_max);
     if (!s.headless) {
         std::printf("keys: ui_toggles=%ld hud_toggles=%ld recentres=%ld pause_keys=%ld\n", s.ui_toggles, s.hud_toggles,
                     s.recentres, s.pause_keys);
+        std::printf("windows: ui_redraws=%ld end_banner_draws=%ld hmd_restores=%ld monitor_changes=%ld\n", s.ui_redraws,
+                    s.end_banner_draws, s.display->hmdRestores(), s.monitor_changes);
     }
     if (s.headless && s.o.png_every > 0) {
         std::cout << "wrote " << s.o.out << "/frame_*.png (every " << s.o.png_every << " frame(s)) and " << csv_path

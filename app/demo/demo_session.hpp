@@ -36,7 +36,22 @@ struct DemoOptions {
     double desktop_fps = 30.0;   // the desktop window's redraw cap, Hz
     std::string screenshot_dir;  // after the last frame: hmd.png (and desktop.png with two windows)
     double min_frame_ms = 0.0;   // diagnostic: each frame takes at least this long (the loop sleeps)
+    // Test hook (--script): "T:ACTION,..." acted on at T s of wall-clock time after the first frame; ACTION one of
+    // pause, play, seek=S (s into the log), step, report, quit (the replay ones need --replay). Each prints a
+    // "script:" line with the UI's redraw count and the transport's state (parseDemoScript).
+    std::string script;
 };
+
+// One step of --script.
+struct ScriptStep {
+    enum class Action { kPause, kPlay, kSeek, kStep, kReport, kQuit };
+    double t_s = 0.0;  // s of wall-clock time after the first frame
+    Action action = Action::kReport;
+    double seek_s = 0.0;  // kSeek: s into the log
+    std::string text;     // as written
+};
+// Parses --script; steps in the order written, which must be by time. Errors: kInvalidArgument naming the step.
+Expected<std::vector<ScriptStep>> parseDemoScript(const std::string& script);
 
 // What step() did.
 enum class StepResult { kContinue, kDone, kFailed };

@@ -16,6 +16,41 @@ namespace riftlab::app::demo {
 void FrameLog::add(const FrameRow& row) {
     rows_.push_back(row);
     pending_.push_back(rows_.size() - 1);
+    const double age = std::isfinite(row.sample_age_ms) ? std::max(0.0, row.sample_age_ms) : 0.0;
+    ++age_bins_[std::min(kAgeBins - 1, static_cast<std::size_t>(age / kAgeBinMs))];
+    age_max_ms_ = rows_.size() == 1 ? row.sample_age_ms : std::max(age_max_ms_, row.sample_age_ms);
+}
+
+namespace {
+
+// The q-quantile of v (nearest rank: the smallest value with at least q of v at or below it); 0 when empty.
+double quantile(std::vector<double> v, double q) {
+    if (v.empty()) return 0.0;
+    const std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    const std::size_t i = std::clamp<std::size_t>(k, 1, v.size()) - 1;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
+    return v[i];
+}
+
+}  // namespace
+
+FrameLog::AgeQuantiles FrameLog::ageSoFar() const {
+    AgeQuantiles a;
+    if (rows_.empty()) return a;
+    const double n = static_cast<double>(rows_.size());
+    const auto at = [&](double q) {  // the upper edge of the bin that holds the nearest-rank quantile
+        const long rank = std::max(1L, static_cast<long>(std::ceil(q * n)));
+        long seen = 0;
+        for (std::size_t b = 0; b < kAgeBins; ++b) {
+            seen += age_bins_[b];
+            if (seen >= rank) return std::min(age_max_ms_, static_cast<double>(b + 1) * kAgeBinMs);
+        }
+        return age_max_ms_;
+    };
+    a.p50_ms = at(0.5);
+    a.p99_ms = at(0.99);
+    a.max_ms = age_max_ms_;
+    return a;
 }
 
 void FrameLog::resolve(const tracker::Tracker& tracker) {
@@ -37,14 +72,19 @@ void FrameLog::dropPending() {
 FrameLog::Summary FrameLog::summary() const {
     Summary s;
     double sum = 0.0;
+    std::vector<double> ages;
+    ages.reserve(rows_.size());
     for (const FrameRow& r : rows_) {
         s.sample_age_ms_max = std::max(s.sample_age_ms_max, r.sample_age_ms);
+        ages.push_back(r.sample_age_ms);
         if (!std::isfinite(r.error_deg)) continue;
         sum += r.error_deg;
         s.worst_deg = std::max(s.worst_deg, r.error_deg);
         ++s.compared;
     }
     s.mean_deg = s.compared ? sum / double(s.compared) : 0.0;
+    s.sample_age_ms_p50 = quantile(ages, 0.5);
+    s.sample_age_ms_p99 = quantile(ages, 0.99);
     return s;
 }
 

@@ -47,14 +47,28 @@ public:
     const std::vector<FrameRow>& rows() const { return rows_; }
 
     struct Summary {
-        double mean_deg = 0.0, worst_deg = 0.0, sample_age_ms_max = 0.0;
+        double mean_deg = 0.0, worst_deg = 0.0;
+        double sample_age_ms_p50 = 0.0, sample_age_ms_p99 = 0.0, sample_age_ms_max = 0.0;  // over every row, exact
         long compared = 0;
     };
     Summary summary() const;
 
+    // The newest-sample age over the run so far, for the UI (every frame, in constant time): p50 and p99 from a
+    // histogram of 0.01 ms bins up to 100 ms (ages beyond count in its last bin), the max exact. NaN before a row.
+    struct AgeQuantiles {
+        double p50_ms = std::numeric_limits<double>::quiet_NaN();
+        double p99_ms = std::numeric_limits<double>::quiet_NaN();
+        double max_ms = std::numeric_limits<double>::quiet_NaN();
+    };
+    AgeQuantiles ageSoFar() const;
+
 private:
     std::vector<FrameRow> rows_;
     std::deque<std::size_t> pending_;
+    static constexpr double kAgeBinMs = 0.01;
+    static constexpr std::size_t kAgeBins = 10000;  // 0 to 100 ms
+    std::vector<long> age_bins_ = std::vector<long>(kAgeBins, 0);
+    double age_max_ms_ = std::numeric_limits<double>::quiet_NaN();
     double last_error_deg_ = std::numeric_limits<double>::quiet_NaN();
 };
 

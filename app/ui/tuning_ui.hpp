@@ -49,6 +49,10 @@ struct UiStatus {
     std::string source;  // first line of the source ("source: ...")
     double fps = 0.0;    // frames per second of the loop
     long frame = 0;
+    // ms, the newest-sample age over the run so far (shown when finite)
+    double age_p50_ms = std::numeric_limits<double>::quiet_NaN();
+    double age_p99_ms = std::numeric_limits<double>::quiet_NaN();
+    double age_max_ms = std::numeric_limits<double>::quiet_NaN();
     // Last result (saved, errors): a new text here is also shown as an info toast at the next draw(); prefer
     // TuningUi::notify / notifyError, which also say whether it is an error.
     std::string message;

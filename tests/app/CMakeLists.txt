@@ -13,6 +13,7 @@ riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES test_config_
 riftlab_add_tests(riftlab_install_tests LABELS "unit" SOURCES test_install_layout.cpp LIBS riftlab_app_lib)
 # The Rift's monitor from the monitor list and --hmd-monitor (issue 21; pure, no display).
 riftlab_add_tests(riftlab_hmd_monitor_tests LABELS "unit" SOURCES test_hmd_monitor.cpp LIBS riftlab_app_lib)
+riftlab_add_tests(riftlab_demo_script_tests LABELS "unit" SOURCES test_demo_script.cpp LIBS riftlab_app_lib)
 add_test(NAME riftlab_version_names_revision_and_data_dir
     COMMAND sh -c [=[out="$("$0" --version)" && printf '%s\n' "$out" &&
         printf '%s\n' "$out" | grep -Eq '^riftlab [0-9]+[.][0-9]+[.][0-9]+ [(]git [0-9a-z.-]+[)]$' &&
@@ -149,3 +150,16 @@ if(RIFTLAB_XORG AND RIFTLAB_XDOTOOL AND riftlab_uid STREQUAL "0")
 else()
     message(STATUS "riftlab: Xorg, xdotool or root missing: the two-monitor demo tests are left out")
 endif()
+
+# On a desktop (issue 28): the same two monitors with openbox as window manager. demo: root-window screenshots show the
+# stereo view on the Rift's monitor 10 s after start, after the desktop window was activated, after a key press and
+# after it was minimised, and after the Rift's monitor was switched off and on; replay: the UI redrawn through pause,
+# backward seek, end of log and play from start. Registered always: without Xorg's dummy driver, openbox, xdotool,
+# imagemagick or root they print SKIP and why, and ctest counts them as skipped (exit 77).
+foreach(mode demo replay)
+    add_test(NAME riftlab_hmd_under_wm_${mode}
+        COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hmd_under_wm.sh ${mode} $<TARGET_FILE:riftlab>
+                ${PROJECT_SOURCE_DIR}/scripts/x-two-monitors.sh ${CMAKE_CURRENT_BINARY_DIR}/out/hmd_under_wm_${mode})
+    set_tests_properties(riftlab_hmd_under_wm_${mode} PROPERTIES
+        LABELS "gl" RESOURCE_LOCK x_server SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()
