@@ -224,7 +224,8 @@ private:
     }
 
     // Iconified, or moved off its monitor (a window manager's doing): full screen on its monitor again, at most twice
-    // a second. A window GLFW took out of full screen (its monitor was disconnected) is left to the caller.
+    // a second and 10 times in a row. A window GLFW took out of full screen (its monitor was disconnected) is left to
+    // the caller.
     void keepOnMonitor() {
         GLFWmonitor* monitor = glfwGetWindowMonitor(window_);
         if (monitor == nullptr) return;
@@ -234,9 +235,16 @@ private:
         glfwGetWindowPos(window_, &x, &y);
         glfwGetMonitorPos(monitor, &mx, &my);
         const bool iconified = glfwGetWindowAttrib(window_, GLFW_ICONIFIED) == GLFW_TRUE;
-        if (!iconified && x == mx && y == my) return;
+        if (!iconified && x == mx && y == my) {
+            restores_in_row_ = 0;
+            return;
+        }
+        // A window manager that never lets it stay (a tiling one): given up after 10 tries in a row, not fought
+        // twice a second for ever.
+        if (restores_in_row_ >= 10) return;
         last_restore_s_ = now;
         ++restores_;
+        ++restores_in_row_;
         if (iconified) glfwRestoreWindow(window_);
         fullscreenOn(window_, monitor);
     }
@@ -246,6 +254,7 @@ private:
     bool ui_ = false;
     bool keep_ = false;
     long restores_ = 0;
+    int restores_in_row_ = 0;  // put back since the window was last found in place
     double last_restore_s_ = -1e300;
 };
 

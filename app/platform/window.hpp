@@ -47,7 +47,8 @@ struct WindowOptions {
     GlContext* share = nullptr;   // a window made by createWindow whose GL objects this one shares
     // The HMD window (with fullscreen_monitor): never iconified when it loses the focus (GLFW_AUTO_ICONIFY off), no
     // decorations, above other windows, and put back full screen on its monitor at the next poll() when a window
-    // manager iconified it or moved it off (at most twice a second; counted by windowRestores).
+    // manager iconified it or moved it off (at most twice a second, and not after 10 times in a row without the
+    // window staying; counted by windowRestores).
     bool keep_on_monitor = false;
 };
 
