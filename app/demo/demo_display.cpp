@@ -73,6 +73,7 @@ Expected<void> DemoDisplay::openWindows(const DisplayOptions& o) {
     hmd_ = std::move(*window);
     if (!two) {
         ui_ = hmd_.get();
+        one_fullscreen_ = hmd >= 0;
         lines_.push_back(hmd >= 0 ? "output: full screen on " + monitors[hmd].name
                                   : "output: window " + size(hmd_->width(), hmd_->height()));
         return {};
@@ -152,6 +153,7 @@ std::string DemoDisplay::checkMonitors() {
         }
         ui_ = hmd_.get();
         ui_->initUi();
+        one_fullscreen_ = false;
         line = "monitors: the Rift's monitor " + hmd_name_ + " went away: one window " +
                size(options_.window_width_px, options_.window_height_px) + " with the UI over the distorted view" +
                (line.empty() ? "" : " (" + line + ")");
@@ -179,8 +181,21 @@ std::string DemoDisplay::checkMonitors() {
         if (auto ok = platform::placeWindow(*hmd_, hmd, 0, 0, 0, 0); !ok) return "monitors: " + ok.error().message;
         line = "monitors: changed; the HMD window full screen on " + monitors[hmd].name;
         hmd_name_ = monitors[hmd].name;
+    } else if (hmd >= 0) {  // one window (--one-window, or the Rift's the only monitor): full screen on the Rift
+        if (auto ok = platform::placeWindow(*hmd_, hmd, 0, 0, 0, 0); !ok) return "monitors: " + ok.error().message;
+        one_fullscreen_ = true;
+        line = "monitors: changed; one window full screen on " + monitors[hmd].name;
+    } else if (one_fullscreen_) {  // it was full screen on the Rift's monitor, which went away
+        const int x = monitors.empty() ? 40 : monitors[0].x + 40, y = monitors.empty() ? 40 : monitors[0].y + 40;
+        if (auto ok = platform::placeWindow(*hmd_, -1, x, y, options_.window_width_px, options_.window_height_px);
+            !ok) {
+            return "monitors: " + ok.error().message;
+        }
+        one_fullscreen_ = false;
+        line = "monitors: the Rift's monitor went away: one window " +
+               size(options_.window_width_px, options_.window_height_px);
     } else {
-        line = "monitors: changed (" + std::to_string(monitors.size()) + "); no Rift monitor besides another";
+        line = "monitors: changed (" + std::to_string(monitors.size()) + " now); no Rift monitor";
     }
     hmd_->makeCurrent();
     lines_.push_back(line);

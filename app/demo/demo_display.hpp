@@ -64,8 +64,9 @@ public:
     // After poll(): when GLFW reported a monitor connected or disconnected, the windows follow the Rift's monitor
     // without a restart (chosen again as at open): it went away, one window on the desktop with the UI over the
     // distorted view; it came (or came back), the HMD window full screen on it and the UI in a new desktop window;
-    // still there, the HMD window full screen on it again. Returns the line that says what happened ("" when no
-    // monitor changed), also appended to lines().
+    // still there, the HMD window full screen on it again. One window (--one-window, or the Rift's monitor the only
+    // one): full screen on the Rift's monitor while it is there, else a window on the first monitor. Returns the line
+    // that says what happened ("" when no monitor changed), also appended to lines().
     std::string checkMonitors();
     // How many times the HMD window was put back full screen on its monitor after a window manager iconified or moved
     // it (app/platform/window.hpp: keep_on_monitor).
@@ -111,7 +112,8 @@ private:
     void copyEyes(const GLuint (&eye_textures)[2]);
 
     DisplayOptions options_;
-    std::string hmd_name_;  // two windows: the Rift's monitor's name
+    std::string hmd_name_;         // two windows: the Rift's monitor's name
+    bool one_fullscreen_ = false;  // one window, full screen on the Rift's monitor
     bool headless_ = false;
     std::unique_ptr<platform::GlContext> hmd_;
     std::unique_ptr<platform::GlContext> desktop_;   // two windows only
