@@ -10,8 +10,8 @@
 #       two without a restart, and the view is on DUMMY1 again. Esc quits; exit 0 and the summary lines.
 #   hmd_under_wm.sh replay RIFTLAB X_TWO_MONITORS OUTDIR
 #       `riftlab demo --replay` of a 3 s log through --script: from its start at the first frame, pause at 1.5 s, a
-#       backward seek, play to the end of the log, "play from start" (Play at the end) and quit: the UI's redraw count
-#       rises between every two steps and the end-of-log banner is drawn.
+#       backward seek, play, a forward seek, play to the end of the log, "play from start" (Play at the end) and quit:
+#       the UI's redraw count rises between every two steps and the end-of-log banner is drawn.
 #
 # Exit 0 passed, 1 failed, 77 skipped (a program missing, or not root: Xorg needs it here), 2 bad usage.
 set -u
@@ -75,7 +75,7 @@ else
     cat >> inner.sh <<EOF
 '$bin' sim --scenario look_around --seconds 3 --seed 1 --out log.csv > sim.log 2>&1 || { cat sim.log; exit 1; }
 timeout 90 '$bin' demo --replay log.csv --frames 0 --out '$out/demo' \
-    --script '0:seek=0,1.5:pause,2.5:seek=0.5,3.5:play,7:report,8:play,9:report,10:quit' > demo.log 2>&1
+    --script '0:seek=0,1.5:pause,2.5:seek=0.5,3.5:play,4.5:seek=2,7:report,8:play,9:report,10:quit' > demo.log 2>&1
 rc=\$?; cat demo.log; exit \$rc
 EOF
 fi
@@ -101,7 +101,7 @@ else
     # script: t=... ui_redraws=N ...: N must rise between steps (1 s or more apart; 2 or more a second even with
     # the machine loaded 4 times over, none while the log's clock stood still before issue 28).
     grep '^script:' run.log | sed 's/.*ui_redraws=\([0-9]*\).*/\1/' > redraws.txt
-    [ "$(wc -l < redraws.txt)" -eq 8 ] || bad "expected 8 script lines"
+    [ "$(wc -l < redraws.txt)" -eq 9 ] || bad "expected 9 script lines"
     awk 'NR > 1 && $1 <= prev { print "FAIL: the UI redraws went from " prev " to " $1 " (step " NR ")"; bad = 1 }
          { prev = $1 } END { exit bad }' redraws.txt || fail=1
     grep '^script: t=[0-9.]* s 7:report' run.log | grep -q 'at_end=1' || bad "not at the end of the log at 7 s"
