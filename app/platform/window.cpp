@@ -205,33 +205,32 @@ private:
         auto* self = static_cast<GlfwWindow*>(glfwGetWindowUserPointer(w));
         if (const std::optional<Key> k = keyForGlfw(key)) self->keys_.push_back({*k});  // app/keys.hpp's table
     }
-}
 
     // Iconified, or moved off its monitor (a window manager's doing): full screen on its monitor again, at most twice
     // a second and 10 times in a row. A window GLFW took out of full screen (its monitor was disconnected) is left to
     // the caller.
     void keepOnMonitor() {
-    GLFWmonitor* monitor = glfwGetWindowMonitor(window_);
-    if (monitor == nullptr) return;
-    const double now = glfwGetTime();
-    if (now - last_restore_s_ < 0.5) return;
-    int x = 0, y = 0, mx = 0, my = 0;
-    glfwGetWindowPos(window_, &x, &y);
-    glfwGetMonitorPos(monitor, &mx, &my);
-    const bool iconified = glfwGetWindowAttrib(window_, GLFW_ICONIFIED) == GLFW_TRUE;
-    if (!iconified && x == mx && y == my) {
-        restores_in_row_ = 0;
-        return;
+        GLFWmonitor* monitor = glfwGetWindowMonitor(window_);
+        if (monitor == nullptr) return;
+        const double now = glfwGetTime();
+        if (now - last_restore_s_ < 0.5) return;
+        int x = 0, y = 0, mx = 0, my = 0;
+        glfwGetWindowPos(window_, &x, &y);
+        glfwGetMonitorPos(monitor, &mx, &my);
+        const bool iconified = glfwGetWindowAttrib(window_, GLFW_ICONIFIED) == GLFW_TRUE;
+        if (!iconified && x == mx && y == my) {
+            restores_in_row_ = 0;
+            return;
+        }
+        // A window manager that never lets it stay (a tiling one): given up after 10 tries in a row, not fought
+        // twice a second for ever.
+        if (restores_in_row_ >= 10) return;
+        last_restore_s_ = now;
+        ++restores_;
+        ++restores_in_row_;
+        if (iconified) glfwRestoreWindow(window_);
+        fullscreenOn(window_, monitor);
     }
-    // A window manager that never lets it stay (a tiling one): given up after 10 tries in a row, not fought
-    // twice a second for ever.
-    if (restores_in_row_ >= 10) return;
-    last_restore_s_ = now;
-    ++restores_;
-    ++restores_in_row_;
-    if (iconified) glfwRestoreWindow(window_);
-    fullscreenOn(window_, monitor);
-}
 
     GLFWwindow* window_;
     std::vector<KeyEvent> keys_;
