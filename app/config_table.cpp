@@ -321,6 +321,8 @@ std::vector<ParamDescriptor> fusionYawRows() {
                        "a change of the applied offset above this fraction of the field re-finds north"),
         RIFTLAB_INT("fusion.mag_startup_slow_readings", fusion.mag_startup_slow_readings, "readings", 0, 100000,
                     "the start-up heading's first readings are taken only while the head turns slowly"),
+        RIFTLAB_DOUBLE("fusion.mag_startup_slow_max_s", fusion.mag_startup_slow_max_s, "s", 0, 3600,
+                       "for at most this long after north is taken; then every reading counts (a head never slow)"),
         RIFTLAB_DOUBLE("fusion.mag_recover_time_s", fusion.mag_recover_time_s, "s", 0, 60,
                        "after a disturbance the field must stay undisturbed this long before it corrects yaw again"),
         RIFTLAB_DOUBLE("fusion.mag_reconverge_after_s", fusion.mag_reconverge_after_s, "s", 0, 3600,

@@ -7,7 +7,8 @@ error over the other recordings is chosen, and the held-out recording is scored 
 is the mean of those held-out scores; the in-sample figure is the mean at the default. A parameter whose folds all
 choose the default, with a cross-validated figure equal to the in-sample one, was not tuned to the recordings.
 
-Usage: scripts/cv-filter.py [--riftlab build/bin/riftlab] [--metric total_deg] [--mag on|off] FILE...
+Usage: scripts/cv-filter.py [--riftlab build/bin/riftlab] [--metric total_deg] [--mag on|off] [--params K,...]
+                            [--start-before-movement S] FILE...
 Prints a Markdown table (docs/orientation.md, "Cross-validated defaults").
 """
 import argparse
@@ -26,11 +27,14 @@ GRIDS = {
     "fusion.mag_norm_threshold_rel": (0.1, [0.05, 0.1, 0.15, 0.2]),
     "fusion.rest_min_time_s": (1.5, [0.5, 1, 1.5, 3]),
     "fusion.mag_online_min_offset_rel": (0.1, [0.05, 0.1, 0.2, 0.5]),
+    "fusion.mag_startup_slow_max_s": (7, [3, 5, 7, 10, 15, 20, 60, 3600]),
 }
 
 
-def run(riftlab, files, mag, sets):
+def run(riftlab, files, mag, sets, lead=None):
     cmd = [riftlab, "eval", "orientation", *files, "--json", "--quiet", "--mag", mag]
+    if lead is not None:
+        cmd += ["--start-before-movement", str(lead)]
     for s in sets:
         cmd += ["--set", s]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
@@ -43,13 +47,16 @@ def main():
     ap.add_argument("--metric", default="total_deg")
     ap.add_argument("--mag", default="on", choices=["on", "off"])
     ap.add_argument("--params", default=",".join(GRIDS), help="comma-separated keys of GRIDS")
+    ap.add_argument("--start-before-movement", type=float, default=None, metavar="S",
+                    help="score the logs cut to start S s before their first movement (no initial rest)")
     ap.add_argument("files", nargs="+")
     a = ap.parse_args()
     if len(a.files) < 3:
         sys.exit("cv-filter: leave-one-out needs at least 3 recordings")
-    defaults = run(a.riftlab, a.files, a.mag, [])
+    defaults = run(a.riftlab, a.files, a.mag, [], a.start_before_movement)
     names = [f["name"] for f in defaults]
-    print(f"leave-one-recording-out over {len(names)} recordings, metric {a.metric}, mag {a.mag}\n")
+    cut = "" if a.start_before_movement is None else f", cut to start {a.start_before_movement} s before the movement"
+    print(f"leave-one-recording-out over {len(names)} recordings, metric {a.metric}, mag {a.mag}{cut}\n")
     print("| parameter | default | grid | in-sample (default) | in-sample best (value) | cross-validated | "
           "folds choosing the default |")
     print("|---|---|---|---|---|---|---|")
@@ -58,7 +65,7 @@ def main():
         grid = [default_v] + [v for v in grid if v != default_v]  # ties go to the default (min keeps the first)
         err = {}  # value -> per-file metric
         for v in grid:
-            err[v] = [f[a.metric] for f in run(a.riftlab, a.files, a.mag, [f"{key}={v}"])]
+            err[v] = [f[a.metric] for f in run(a.riftlab, a.files, a.mag, [f"{key}={v}"], a.start_before_movement)]
         base = [f[a.metric] for f in defaults]
         held, chosen = [], []
         for i in range(len(names)):

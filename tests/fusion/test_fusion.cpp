@@ -13,6 +13,8 @@ using namespace riftlab;
 using namespace riftlab::tracker;
 using riftlab::test::IsNearRotation;
 using riftlab::test::SimImu;
+using riftlab::test::yawOf;
+using riftlab::test::yawPitch;
 
 namespace {
 
@@ -595,8 +597,9 @@ TEST_CASE("eq. (4) gyro calibration is applied before integration", "[fusion]") 
 }
 
 // A simulated DK1 at 1 kHz (the paper's fast back-and-forth, sensor errors on, mag at 220 Hz held in between): the
-// 9D estimate equals the one recorded with issue 26's filter (bias in motion, the first north as the frame) to 1e-12 at every checkpoint.
-// Regenerate the figures only for an intended change of the filter (or of the simulator).
+// 9D estimate equals the one recorded with issue 26's filter (bias in motion, the first north as the frame, the
+// start-up gate at most mag_startup_slow_max_s) to 1e-12 at every checkpoint. Regenerate the figures only for an
+// intended change of the filter (or of the simulator).
 TEST_CASE("simulated-head estimate equals the recorded one to 1e-12", "[fusion]") {
     struct Checkpoint {
         long sample;
@@ -606,13 +609,13 @@ TEST_CASE("simulated-head estimate equals the recorded one to 1e-12", "[fusion]"
         {3000, {0.92060913644903153, 0.033403453798004121, -0.38895071276573673, 0.0089649428307357008}},
         {6000, {0.86497600301135646, 0.029847978378078704, 0.50056546229144683, -0.018969195085454058}},
         {9000, {0.93066355432695058, 0.021908813249621909, -0.36520791755686105, 0.0029205313389037953}},
-        {12000, {0.99139746466750323, 0.015223479861798827, -0.12995224957978629, -0.0034242577147684935}},
-        {15000, {0.95917327371112771, 0.021993521641450749, -0.28195689362929971, 0.0017961455957096635}},
-        {18000, {0.87908676478066206, -0.0182513586528604, 0.47623062232302182, 0.0088171569466065462}},
-        {21000, {0.88841192717539719, 0.011932270363071552, 0.45883394971285202, -0.0072989839966631689}},
-        {24000, {0.89050661730347791, 0.029993720851506991, 0.45364159041009744, -0.017539917285903442}},
-        {27000, {0.91478798464537225, 0.00027666627334093193, -0.40391762530100417, -0.0036631373750983039}},
-        {30000, {0.88752679384975575, -0.01831863675445022, -0.46019745077483543, -0.013376249346303687}},
+        {12000, {0.99210160733089681, 0.015204386202008707, -0.12446251052801306, -0.0035086813385041913}},
+        {15000, {0.95997827320236995, 0.021998874044182694, -0.27920379911206888, 0.0017329401523657223}},
+        {18000, {0.8785309174170205, -0.018240754505633682, 0.47725525766549898, 0.0088386112094422965}},
+        {21000, {0.88807679834460862, 0.011927223950424328, 0.45948225357738098, -0.0073075452976639772}},
+        {24000, {0.89026552890139277, 0.029984671183852458, 0.45411452687363968, -0.017555740549738397}},
+        {27000, {0.91495641913309145, 0.0002753888133830089, -0.40353594028290518, -0.0036633520366080121}},
+        {30000, {0.88768493901982048, -0.018322989339524604, -0.45989233553845482, -0.013369996710030979}},
     };
     auto motion = sim::makeScenario("fast_back_and_forth", 30.0, 7);
     REQUIRE(motion.ok());
@@ -633,4 +636,32 @@ TEST_CASE("simulated-head estimate equals the recorded one to 1e-12", "[fusion]"
     INFO("largest difference " << worst);
     CHECK(next == expected.size());
     CHECK(worst <= 1e-12);
+}
+
+TEST_CASE("a head that is never slow from the start still gets its heading from the magnetometer", "[fusion]") {
+    // Turning at 29 deg/s about up from the first sample (above mag_new_min_gyro_rad_s throughout) with 0.5 deg/s of
+    // gyro bias about up: the start-up gate waits for slow readings only mag_startup_slow_max_s, then every reading
+    // counts. Without that limit (the gate kept for an hour) no reading is ever used and the heading drifts freely.
+    const auto headingErrorDeg = [](double slow_max_s) {
+        SimImu sim;
+        sim.world_from_imu = [](double t) { return yawPitch(0.5 * t, 0.2 * std::sin(0.7 * t)); };
+        sim.gyro_bias_imu = Eigen::Vector3d(0.0, 0.5 * kDegToRad, 0.0);
+        FusionParams p;
+        p.mag_startup_slow_max_s = slow_max_s;
+        Fusion f(p);
+        double worst_late = 0.0;
+        for (long i = 0; i <= 60000; ++i) {
+            f.update(sim.sample(i));
+            if (i >= 40000) {
+                const Eigen::Quaterniond e = f.worldFromImu() * sim.world_from_imu(i * 1e-3).conjugate();
+                worst_late = std::max(worst_late, std::abs(yawOf(canonical(e))) * kRadToDeg);
+            }
+        }
+        return worst_late;
+    };
+    const double limited = headingErrorDeg(FusionParams{}.mag_startup_slow_max_s);
+    const double unlimited = headingErrorDeg(3600.0);
+    INFO("worst heading error 40-60 s: " << limited << " deg with the limit, " << unlimited << " deg without");
+    CHECK(limited < 2.0);
+    CHECK(unlimited > 10.0);  // the case the limit is for
 }

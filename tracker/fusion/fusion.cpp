@@ -936,6 +936,7 @@ void Fusion::magStep(const ImuSample& s, double dt) {
             st.north_ref_heading_rad = r.heading_rad;
         }
         st.mag_north_defined = true;
+        if (st.mag_references.empty()) st.mag_north_taken_s = st.run_time_s;
         st.mag_references.push_back(r);
         ref = &st.mag_references.back();
     }
@@ -948,8 +949,10 @@ void Fusion::magStep(const ImuSample& s, double dt) {
     // on-line offset is in use: with an uncalibrated offset the heading a reading gives changes with orientation,
     // and the large 1/n gains would follow it around while the head turns.
     // (For its first mag_startup_slow_readings readings; then the 1/n mean goes on with every reading.)
+    // (For at most mag_startup_slow_max_s: a head that is never slow is not left without a heading.)
     if (st.mag_init_k > 0.0 && ref->score < p.mag_startup_slow_readings && !st.mag_online_applied &&
-        !st.mag_startup_done && omega_imu_.norm() >= p.mag_new_min_gyro_rad_s) {
+        !st.mag_startup_done && omega_imu_.norm() >= p.mag_new_min_gyro_rad_s &&
+        st.run_time_s - st.mag_north_taken_s < p.mag_startup_slow_max_s) {
         ++diag_.mag_rejected;
         return;
     }

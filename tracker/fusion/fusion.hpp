@@ -59,6 +59,10 @@ struct FusionParams {
     // mag_new_min_gyro_rad_s (an uncalibrated offset makes the heading a reading gives change with orientation),
     // this many of them, default 300 (3 s at 100 Hz); 0 = off.
     int mag_startup_slow_readings = 300;
+    // s after north is taken for which the start-up heading waits for those slow readings; after it every reading
+    // counts, so a head that is never slow (moved at once) is not left to drift. Default 7 (cross-validated:
+    // docs/orientation.md).
+    double mag_startup_slow_max_s = 7.0;
 
     // --- tilt correction ---
     double accel_lowpass_tau_s = 3.0;  // s, time constant of the eq. (9) average (2nd-order Butterworth), default 3
@@ -243,6 +247,7 @@ struct FusionState {
     bool mag_disturbed = true;       // true until a reference field exists
     double mag_init_k = 1.0;         // start-up gain 1/n of the heading (0 when done)
     double heading_offset_rad = 0.0;  // recenterYaw(): world heading of magnetic north
+    double mag_north_taken_s = 0.0;   // s, run time when the first reference of the current field was stored
     bool mag_north_defined = false;   // the first reference (magnetic north) has been stored
     bool mag_north_finding = false;   // north was (re)taken and the 1/n start-up gains are still above alpha_2
     std::vector<MagReference> mag_references;
