@@ -31,7 +31,8 @@ void addDemoCommand(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--set", opts->sets, "Override one parameter, KEY=VALUE (repeatable; see --print-config)");
     CLI::Option* print_opt =
         sub->add_flag("--print-config", opts->print_config, "Print every parameter (value, unit, range) and exit");
-    sub->add_option("--print-format", opts->print_format, "text | markdown")->check(CLI::IsMember({"text", "markdown"}));
+    sub->add_option("--print-format", opts->print_format, "text | markdown")
+        ->check(CLI::IsMember({"text", "markdown"}));
     sub->add_flag("--save-config", opts->save_config, "Write the configuration (with --set applied) and exit")
         ->excludes(print_opt);
     sub->add_flag("--no-ui", opts->no_ui, "Hide the tuning overlay");

@@ -12,7 +12,8 @@ void addEvalOrientationCommand(CLI::App& eval, CommandContext& ctx) {
     auto opts = std::make_shared<EvalOrientationOptions>();
     CLI::App* sub = eval.add_subcommand(
         "orientation",
-        "Run the orientation filter (default parameters, or --config / --set) over logs with ground truth and print the BROAD metric: "
+        "Run the orientation filter (default parameters, or --config / --set) over logs with ground truth and print "
+        "the BROAD metric: "
         "total, heading and inclination RMSE (deg) over movement samples, and the total after removing a constant "
         "heading offset");
     sub->add_option("files", opts->files, "Logs: BROAD .csv.gz or riftlab CSV with gt_q* columns")

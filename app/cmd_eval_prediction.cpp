@@ -14,7 +14,8 @@ void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
     sub->add_option("files", o->files, "IMU logs (riftlab CSV, BROAD .csv.gz, simulated)")->required();
     sub->add_option("--horizon-ms", o->horizons_ms, "Prediction intervals, ms")->delimiter(',')->capture_default_str();
     sub->add_option("--predictors", o->predictors, "Predictors: none, velocity, acceleration, adaptive")
-        ->delimiter(',')->capture_default_str();
+        ->delimiter(',')
+        ->capture_default_str();
     sub->add_flag("--json", o->json, "Print one JSON object instead of the table");
     sub->add_flag("--movement-only", o->movement_only, "Score only samples flagged as movement (BROAD)");
     sub->add_option("--out", o->out, "Folder for results.csv, the Fig. 9 series (CSV) and plot (PNG)")
@@ -24,9 +25,11 @@ void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
         ->capture_default_str()
         ->check(finiteNumber(0.0, 3600.0, true, "in (0, 3600] s"));
     sub->add_option("--skip-start-s", o->skip_start_s, "Leave the first seconds (filter start-up) unscored")
-        ->capture_default_str()->check(finiteNonNegative());
+        ->capture_default_str()
+        ->check(finiteNonNegative());
     sub->add_option("--rest-speed", o->rest_speed_rad_s, "Still below this |omega| (rest jitter), rad/s")
-        ->capture_default_str()->check(finitePositive());
+        ->capture_default_str()
+        ->check(finitePositive());
     sub->add_option("--set", o->sets,
                     "Parameter, KEY=VALUE (the predict.* and fusion.* keys of `riftlab demo --print-config`; "
                     "repeatable; other keys are errors)");

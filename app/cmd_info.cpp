@@ -20,7 +20,9 @@ namespace {
 std::string flagNames(std::uint8_t f) {
     using namespace tracker::dk1::config_flags;
     std::string s;
-    auto add = [&](std::uint8_t bit, const char* name) { if (f & bit) s += std::string(s.empty() ? "" : " ") + name; };
+    auto add = [&](std::uint8_t bit, const char* name) {
+        if (f & bit) s += std::string(s.empty() ? "" : " ") + name;
+    };
     add(kRawMode, "RawMode");
     add(kCalibrationTest, "CalibrationTest");
     add(kUseCalibration, "UseCalibration");
@@ -49,7 +51,10 @@ void printInfo(const tracker::hid::DeviceInfo& i, const tracker::hid::DevicePara
     std::snprintf(line, sizeof line,
                   "display:            type %d (%s), %d x %d px, %.2f x %.2f mm, v centre %.2f mm, lens separation "
                   "%.2f mm, eye to screen %.2f / %.2f mm\n",
-                  d.distortion_type, (d.distortion_type & 0x0F) == 0 ? "none" : (d.distortion_type & 0x0F) == 1 ? "screen only" : "with distortion",
+                  d.distortion_type,
+                  (d.distortion_type & 0x0F) == 0   ? "none"
+                  : (d.distortion_type & 0x0F) == 1 ? "screen only"
+                                                    : "with distortion",
                   d.h_resolution, d.v_resolution, d.h_screen_size_um * 1e-3, d.v_screen_size_um * 1e-3,
                   d.v_center_um * 1e-3, d.lens_separation_um * 1e-3, d.eye_to_screen_left_um * 1e-3,
                   d.eye_to_screen_right_um * 1e-3);
@@ -57,18 +62,19 @@ void printInfo(const tracker::hid::DeviceInfo& i, const tracker::hid::DevicePara
     std::printf("display K:          %g %g %g %g %g %g\n", d.distortion_k[0], d.distortion_k[1], d.distortion_k[2],
                 d.distortion_k[3], d.distortion_k[4], d.distortion_k[5]);
     const auto& o = i.optics;
-    std::printf("optics (SDK 0.2.x): eye to screen %.4f m, K {%g, %g, %g, %g}%s, lens centre offset %.5f, distortion "
-                "scale %.4f, vertical FOV %.1f deg\n",
-                o.eye_to_screen_m, o.distortion_k[0], o.distortion_k[1], o.distortion_k[2], o.distortion_k[3],
-                o.uses_report_distortion ? " (from the report)" : " (SDK constants: type 1 ignores the report's)",
-                o.lens_center_offset, o.distortion_scale, o.fov_y_deg);
+    std::printf(
+        "optics (SDK 0.2.x): eye to screen %.4f m, K {%g, %g, %g, %g}%s, lens centre offset %.5f, distortion "
+        "scale %.4f, vertical FOV %.1f deg\n",
+        o.eye_to_screen_m, o.distortion_k[0], o.distortion_k[1], o.distortion_k[2], o.distortion_k[3],
+        o.uses_report_distortion ? " (from the report)" : " (SDK constants: type 1 ignores the report's)",
+        o.lens_center_offset, o.distortion_scale, o.fov_y_deg);
     if (i.calibration) {
         const auto& c = *i.calibration;
-        std::printf("calibration:        accel offset (%.4f, %.4f, %.4f) m/s^2, gyro offset (%.4f, %.4f, %.4f) rad/s, "
-                    "at %.2f C (applied by the firmware)\n",
-                    c.accel_offset[0] * 1e-4, c.accel_offset[1] * 1e-4, c.accel_offset[2] * 1e-4,
-                    c.gyro_offset[0] * 1e-4, c.gyro_offset[1] * 1e-4, c.gyro_offset[2] * 1e-4,
-                    c.temperature_centi_c * 0.01);
+        std::printf(
+            "calibration:        accel offset (%.4f, %.4f, %.4f) m/s^2, gyro offset (%.4f, %.4f, %.4f) rad/s, "
+            "at %.2f C (applied by the firmware)\n",
+            c.accel_offset[0] * 1e-4, c.accel_offset[1] * 1e-4, c.accel_offset[2] * 1e-4, c.gyro_offset[0] * 1e-4,
+            c.gyro_offset[1] * 1e-4, c.gyro_offset[2] * 1e-4, c.temperature_centi_c * 0.01);
         std::ostringstream a, g;
         a << c.accelScale().format(Eigen::IOFormat(5, 0, " ", "; ", "", "", "[", "]"));
         g << c.gyroScale().format(Eigen::IOFormat(5, 0, " ", "; ", "", "", "[", "]"));
@@ -100,11 +106,13 @@ void printMonitors(const tracker::hid::DeviceInfo& info, const std::string& want
 }  // namespace
 
 void addInfoCommand(CLI::App& app, CommandContext& ctx) {
-    CLI::App* sub = app.add_subcommand("info", "Print what the DK1 reports (serial, ranges, config, display info, "
-                                               "derived optics); --source emulator shows the emulator's answers");
+    CLI::App* sub = app.add_subcommand("info",
+                                       "Print what the DK1 reports (serial, ranges, config, display info, "
+                                       "derived optics); --source emulator shows the emulator's answers");
     auto source = std::make_shared<std::string>("device");
     auto rate = std::make_shared<int>(1000);
-    sub->add_option("--source", *source, "device (a DK1 over hidapi) or emulator")->check(CLI::IsMember({"device", "emulator"}));
+    sub->add_option("--source", *source, "device (a DK1 over hidapi) or emulator")
+        ->check(CLI::IsMember({"device", "emulator"}));
     sub->add_option("--rate", *rate, "report rate asked for in the open sequence, Hz (1000 or 500)")
         ->check(CLI::IsMember({1000, 500}));
     auto hmd_monitor = std::make_shared<std::string>();
@@ -129,9 +137,9 @@ void addInfoCommand(CLI::App& app, CommandContext& ctx) {
                 return;
             }
         }
-        Expected<std::unique_ptr<DeviceSource>> s =
-            *source == "emulator" ? DeviceSource::openEmulatorScenario("rest", 10.0, 1, false, p)
-                                  : DeviceSource::openDevice(p);
+        Expected<std::unique_ptr<DeviceSource>> s = *source == "emulator"
+                                                        ? DeviceSource::openEmulatorScenario("rest", 10.0, 1, false, p)
+                                                        : DeviceSource::openDevice(p);
         if (!s) {
             std::cerr << "riftlab info: " << s.error().message << "\n";
             ctx.exit_code = kExitFailure;

@@ -20,8 +20,9 @@ void addRecordCommand(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--out", o->out, "log file to write (riftlab CSV)")->required();
     sub->add_flag("--raw", o->raw, "also record the raw input reports with their host arrival times");
     sub->add_option("--raw-out", o->raw_out, "file for --raw (default: OUT.raw)");
-    sub->add_option("--source", o->source, "device (default), emulator[:SCENARIO] (stepped, faster than real time) "
-                                           "or raw:FILE (replay raw reports through the decoder)");
+    sub->add_option("--source", o->source,
+                    "device (default), emulator[:SCENARIO] (stepped, faster than real time) "
+                    "or raw:FILE (replay raw reports through the decoder)");
     sub->callback([&ctx, o] {
         if (ctx.parse_only) return;
         ctx.exit_code = runRecord(*o);

@@ -8,7 +8,8 @@ namespace riftlab::app {
 
 void addRenderCommand(CLI::App& app, CommandContext& ctx) {
     auto opts = std::make_shared<demo::RenderOptions>();
-    CLI::App* sub = app.add_subcommand("render", "DK1 stereo view with distortion and timewarp (window or headless PNG)");
+    CLI::App* sub =
+        app.add_subcommand("render", "DK1 stereo view with distortion and timewarp (window or headless PNG)");
     sub->add_flag("--headless", opts->headless, "Render offscreen with OSMesa (no display, no GPU needed)");
     sub->add_option("--pose", opts->pose, "Fixed head orientation in degrees, e.g. yaw=30,pitch=-10,roll=5");
     sub->add_option("--warp", opts->warp,
@@ -22,7 +23,8 @@ void addRenderCommand(CLI::App& app, CommandContext& ctx) {
     sub->add_flag("--no-distortion", opts->no_distortion, "Show the eye buffers without the barrel distortion");
     sub->add_flag("--no-chroma", opts->no_chroma, "No chromatic aberration correction");
     sub->add_flag("--no-ipd", opts->no_ipd, "Both eyes at the centre eye (no stereo parallax)");
-    sub->add_option("--ipd", opts->ipd_m, "Interpupillary distance, m")->check(finiteNumber(0.0, 0.2, false, "0 to 0.2 m"));
+    sub->add_option("--ipd", opts->ipd_m, "Interpupillary distance, m")
+        ->check(finiteNumber(0.0, 0.2, false, "0 to 0.2 m"));
     sub->add_flag("--timewarp", opts->timewarp, "Re-read the pose before distortion and rotate the image");
     sub->add_option("--timewarp-mode", opts->timewarp_mode, "scanline (interpolate over scan-out) or frame")
         ->check(CLI::IsMember({"scanline", "frame"}));

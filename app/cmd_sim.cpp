@@ -21,7 +21,9 @@ void addSimCommand(CLI::App& app, CommandContext& ctx) {
                                            "with --trajectory: at most the trace's, which is the default)")
                                ->capture_default_str()
                                ->check(finiteNumber(0.0, 3600.0, true, "in (0, 3600] s"));
-    sub->add_option("--seed", o->seed, "Random seed (motion and sensor errors)")->capture_default_str()->check(seedNumber());
+    sub->add_option("--seed", o->seed, "Random seed (motion and sensor errors)")
+        ->capture_default_str()
+        ->check(seedNumber());
     sub->add_option("--out", o->out, "Output CSV (riftlab log format with gt_* columns)");
     sub->add_flag("--list", o->list, "List the scenarios and exit");
     sub->add_flag("--ideal", o->ideal, "Ideal sensors (no scale/cross-axis/bias/noise; still quantised)");

@@ -16,26 +16,26 @@
 
 #include "render/frame_timing.hpp"
 #include "render/stereo_math.hpp"
-#include "tracker/expected.hpp"
 #include "tracker/body/neck_model.hpp"
 #include "tracker/body/torso_model.hpp"
+#include "tracker/expected.hpp"
 #include "tracker/fusion/display_orientation.hpp"
 #include "tracker/fusion/fusion.hpp"
-#include "tracker/tracker.hpp"
 #include "tracker/predict/predictor.hpp"
+#include "tracker/tracker.hpp"
 
 namespace riftlab::app {
 
 // Settings of the application itself (not of the tracker or the renderer).
 struct AppSettings {
-    bool ui_visible = true;          // show the tuning overlay at start (toggle with F1 in a window)
-    bool hud_visible = true;         // show the in-headset HUD at start (toggle with H or the UI's checkbox)
-    int headless_frames = 120;       // frames a headless demo renders when --frames is not given
-    double frame_rate_hz = 60.0;     // Hz, frame rate of a headless run (the DK1 panel runs at 60 Hz)
-    int window_width_px = 1280;      // px, desktop window width (the DK1 panel is 1280x800)
-    int window_height_px = 800;      // px, desktop window height
-    bool fullscreen_on_rift = true;  // go full screen on a 1280x800 monitor when one is found
-    double plot_window_s = 5.0;      // s, time span of the scrolling plots
+    bool ui_visible = true;                    // show the tuning overlay at start (toggle with F1 in a window)
+    bool hud_visible = true;                   // show the in-headset HUD at start (toggle with H or the UI's checkbox)
+    int headless_frames = 120;                 // frames a headless demo renders when --frames is not given
+    double frame_rate_hz = 60.0;               // Hz, frame rate of a headless run (the DK1 panel runs at 60 Hz)
+    int window_width_px = 1280;                // px, desktop window width (the DK1 panel is 1280x800)
+    int window_height_px = 800;                // px, desktop window height
+    bool fullscreen_on_rift = true;            // go full screen on a 1280x800 monitor when one is found
+    double plot_window_s = 5.0;                // s, time span of the scrolling plots
     std::string sim_scenario = "look_around";  // scenario of the simulated head used by --source auto
 };
 
@@ -51,21 +51,21 @@ struct HorizonSettings {
 
 // Magnetometer calibration saved by `riftlab calibrate`: corrected = matrix * (raw - offset). Identity when unset.
 struct MagCalibrationConfig {
-    bool valid = false;                                          // true once a fit has been accepted
-    std::vector<double> offset = {0.0, 0.0, 0.0};                // hard-iron offset, in the magnetometer's unit
-    std::vector<double> matrix = {1, 0, 0, 0, 1, 0, 0, 0, 1};    // soft-iron correction, row-major 3x3, unitless
-    double residual = 0.0;                                       // RMS fit residual, in the magnetometer's unit
+    bool valid = false;                                        // true once a fit has been accepted
+    std::vector<double> offset = {0.0, 0.0, 0.0};              // hard-iron offset, in the magnetometer's unit
+    std::vector<double> matrix = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // soft-iron correction, row-major 3x3, unitless
+    double residual = 0.0;                                     // RMS fit residual, in the magnetometer's unit
 };
 
 struct AppConfig {
     AppSettings app;
     HorizonSettings horizon;
     tracker::FusionParams fusion;
-    tracker::DisplayParams display;     // corrections of the shown orientation (tracker/fusion/display_orientation)
+    tracker::DisplayParams display;  // corrections of the shown orientation (tracker/fusion/display_orientation)
     tracker::PredictionParams prediction;
     tracker::NeckModelParams neck;
     tracker::TorsoParams torso;
-    render::StereoParams stereo;        // the IPD is neck.ipd_m (one setting for the eyes and the renderer)
+    render::StereoParams stereo;  // the IPD is neck.ipd_m (one setting for the eyes and the renderer)
     render::FrameTimingParams timing;
     MagCalibrationConfig mag_calibration;
 };
@@ -83,18 +83,18 @@ enum class ParamType {
 };
 
 struct ParamDescriptor {
-    std::string key;          // "section.name", e.g. "fusion.mag_enabled"; the file nests sections
+    std::string key;  // "section.name", e.g. "fusion.mag_enabled"; the file nests sections
     ParamType type = ParamType::kDouble;
-    std::string unit;         // "" when unitless; shown with the value
-    double min = 0.0;         // inclusive range for kInt, kDouble and each kDoubleArray element
+    std::string unit;  // "" when unitless; shown with the value
+    double min = 0.0;  // inclusive range for kInt, kDouble and each kDoubleArray element
     double max = 0.0;
     std::vector<std::string> choices;  // kChoice only
-    std::size_t size = 0;     // kDoubleArray only
-    std::string description;  // one line for the table, the docs and the UI tooltip
+    std::size_t size = 0;              // kDoubleArray only
+    std::string description;           // one line for the table, the docs and the UI tooltip
     std::function<ParamValue(const AppConfig&)> get;
     std::function<void(AppConfig&, const ParamValue&)> set;  // the value has been validated already
-    std::string field;        // the AppConfig member get and set use, e.g. "prediction.kind" (test_config_fields)
-    bool advanced = false;    // hidden from --print-config's short form and the UI's main panels
+    std::string field;      // the AppConfig member get and set use, e.g. "prediction.kind" (test_config_fields)
+    bool advanced = false;  // hidden from --print-config's short form and the UI's main panels
 };
 
 // The table: every parameter exactly once. The default of a parameter is get(AppConfig{}).

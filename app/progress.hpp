@@ -12,11 +12,11 @@
 namespace riftlab::app {
 
 struct ProgressOptions {
-    bool quiet = false;            // --quiet: never draw
-    bool force = false;            // draw even when the stream is not a terminal (tests)
-    std::string unit = "items";    // what is counted: "frames", "files", "samples"
-    double min_redraw_s = 0.1;     // s, minimum time between redraws
-    int bar_width = 24;            // characters of the bar itself
+    bool quiet = false;          // --quiet: never draw
+    bool force = false;          // draw even when the stream is not a terminal (tests)
+    std::string unit = "items";  // what is counted: "frames", "files", "samples"
+    double min_redraw_s = 0.1;   // s, minimum time between redraws
+    int bar_width = 24;          // characters of the bar itself
 };
 
 // One progress line, e.g. "eval  [#########.........]  37/100 files  12.3 files/s  5s left". Pure, for tests.
@@ -38,7 +38,7 @@ public:
     Progress(const Progress&) = delete;
     Progress& operator=(const Progress&) = delete;
 
-    void set(std::int64_t done);          // absolute count
+    void set(std::int64_t done);  // absolute count
     void add(std::int64_t n = 1) { set(done_ + n); }
     void setTotal(std::int64_t total) { total_ = total; }
     void setLabel(std::string label) { label_ = std::move(label); }

@@ -20,9 +20,14 @@ int benchDevice(const std::vector<std::string>& args) {
     double seconds = 10.0;
     int rate = 1000;
     for (std::size_t i = 0; i + 1 < args.size(); i += 2) {
-        if (args[i] == "--seconds") seconds = std::atof(args[i + 1].c_str());
-        else if (args[i] == "--rate") rate = std::atoi(args[i + 1].c_str());
-        else { std::fprintf(stderr, "riftlab-bench device: unknown option %s\n", args[i].c_str()); return 2; }
+        if (args[i] == "--seconds")
+            seconds = std::atof(args[i + 1].c_str());
+        else if (args[i] == "--rate")
+            rate = std::atoi(args[i + 1].c_str());
+        else {
+            std::fprintf(stderr, "riftlab-bench device: unknown option %s\n", args[i].c_str());
+            return 2;
+        }
     }
     if (args.size() % 2 != 0 || !(seconds > 0.0) || (rate != 1000 && rate != 500)) {
         std::fprintf(stderr, "usage: riftlab-bench device [--seconds S] [--rate 1000|500]\n");
@@ -70,10 +75,11 @@ int benchDevice(const std::vector<std::string>& args) {
         std::sort(v.begin(), v.end());
         return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)))];
     };
-    std::printf("DK1 emulator in real time, %d Hz reports, %.1f s: %ld reports measured, %ld samples, lost %ld, "
-                "queue overruns %ld\n",
-                rate, seconds, static_cast<long>(report_latency_ms.size()), samples, static_cast<long>(c.lost_samples),
-                static_cast<long>(c.queue_overruns));
+    std::printf(
+        "DK1 emulator in real time, %d Hz reports, %.1f s: %ld reports measured, %ld samples, lost %ld, "
+        "queue overruns %ld\n",
+        rate, seconds, static_cast<long>(report_latency_ms.size()), samples, static_cast<long>(c.lost_samples),
+        static_cast<long>(c.queue_overruns));
     std::printf("report arrival -> samples in the tracker: median %.4f ms, p90 %.4f ms, p99 %.4f ms, max %.4f ms\n",
                 pct(report_latency_ms, 0.5), pct(report_latency_ms, 0.9), pct(report_latency_ms, 0.99),
                 pct(report_latency_ms, 1.0));

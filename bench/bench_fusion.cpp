@@ -2,8 +2,8 @@
 // are parsed first; only the filter is timed, single-threaded, as the median over several passes.
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -100,9 +100,10 @@ int benchFusion(const std::vector<std::string>& args) {
     const double ns6 = median(p6, wall6);
     std::printf("files: %zu, samples: %zu, parse: %.3f s wall (%.3f s per file)\n", files.size(), total, parse_s,
                 parse_s / static_cast<double>(files.size()));
-    std::printf("9D update: %.1f ns/sample CPU (%.1f wall); 6D update: %.1f ns/sample CPU (%.1f wall); median of %d "
-                "passes, single thread%s\n",
-                ns9, wall9, ns6, wall6, kPasses, sink == 12345.0 ? " " : "");
+    std::printf(
+        "9D update: %.1f ns/sample CPU (%.1f wall); 6D update: %.1f ns/sample CPU (%.1f wall); median of %d "
+        "passes, single thread%s\n",
+        ns9, wall9, ns6, wall6, kPasses, sink == 12345.0 ? " " : "");
     std::printf("fusion_6d_ns_per_sample=%.1f\n", ns6);
     std::printf("fusion_9d_wall_ns_per_sample=%.1f\n", wall9);
     std::printf("log_parse_s_per_file=%.3f\n", parse_s / static_cast<double>(files.size()));

@@ -2,8 +2,8 @@
 // 10-minute 1 kHz simulated log: the filter once, then each predictor alone and all four together at the default
 // horizons (20, 40, 60, 100 ms). Ends with eval_prediction_10min_s=<seconds for all four>.
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -33,9 +33,12 @@ int benchPrediction(const std::vector<std::string>& args) {
     std::string scenario = "look_around";
     int repeats = 3;
     for (std::size_t i = 0; i + 1 < args.size(); i += 2) {
-        if (args[i] == "--seconds") seconds = std::stod(args[i + 1]);
-        else if (args[i] == "--scenario") scenario = args[i + 1];
-        else if (args[i] == "--repeats") repeats = std::stoi(args[i + 1]);
+        if (args[i] == "--seconds")
+            seconds = std::stod(args[i + 1]);
+        else if (args[i] == "--scenario")
+            scenario = args[i + 1];
+        else if (args[i] == "--repeats")
+            repeats = std::stoi(args[i + 1]);
         else {
             std::cerr << "riftlab-bench prediction: options --seconds S --scenario NAME --repeats N\n";
             return 2;
@@ -92,7 +95,8 @@ int benchPrediction(const std::vector<std::string>& args) {
     std::printf("  all four     %.3f s [%.3f s]  %.0f ns/sample [%.0f]\n", both, both_cpu,
                 both / static_cast<double>(n) * 1e9, both_cpu / static_cast<double>(n) * 1e9);
     for (std::size_t k = 0; k < all.size(); ++k) {
-        std::printf("eval_prediction_%s_ns_per_sample=%.1f\n", all[k].name.c_str(), per[k] / static_cast<double>(n) * 1e9);
+        std::printf("eval_prediction_%s_ns_per_sample=%.1f\n", all[k].name.c_str(),
+                    per[k] / static_cast<double>(n) * 1e9);
         std::printf("eval_prediction_%s_cpu_ns_per_sample=%.1f\n", all[k].name.c_str(),
                     per_cpu[k] / static_cast<double>(n) * 1e9);
     }

@@ -67,16 +67,23 @@ int benchRender(const std::vector<std::string>& args) {
             return v > 0;
         };
         bool ok = true;
-        if (args[i] == "--frames") ok = next(frames);
-        else if (args[i] == "--width") ok = next(width);
-        else if (args[i] == "--height") ok = next(height);
-        else if (args[i] == "--shader-dir" && i + 1 < args.size()) shader_dir = args[++i];
-        else if (args[i] == "--scene" && i + 1 < args.size()) scene_path = args[++i];
-        else if (args[i] == "--csv" && i + 1 < args.size()) csv_path = args[++i];
+        if (args[i] == "--frames")
+            ok = next(frames);
+        else if (args[i] == "--width")
+            ok = next(width);
+        else if (args[i] == "--height")
+            ok = next(height);
+        else if (args[i] == "--shader-dir" && i + 1 < args.size())
+            shader_dir = args[++i];
+        else if (args[i] == "--scene" && i + 1 < args.size())
+            scene_path = args[++i];
+        else if (args[i] == "--csv" && i + 1 < args.size())
+            csv_path = args[++i];
         else if (args[i] == "--render-scale" && i + 1 < args.size()) {
             render_scale = std::atof(args[++i].c_str());
             ok = render_scale > 0.1 && render_scale <= 4.0;
-        } else ok = false;
+        } else
+            ok = false;
         if (!ok) {
             std::cerr << "usage: riftlab-bench render [--frames N] [--width W] [--height H] [--render-scale S] "
                          "[--shader-dir DIR] [--scene FILE] [--csv FILE]\n";
@@ -99,8 +106,9 @@ int benchRender(const std::vector<std::string>& args) {
             std::cerr << "riftlab-bench render: cannot write " << csv_path << ": " << std::strerror(errno) << "\n";
             return 1;
         }
-        std::fprintf(csv_file.get(), "frame,t_s,scene_left_ms,scene_right_ms,distortion_ms,distortion_timewarp_ms,"
-                                     "frame_ms,frame_timewarp_ms,frame_cpu_ms\n");
+        std::fprintf(csv_file.get(),
+                     "frame,t_s,scene_left_ms,scene_right_ms,distortion_ms,distortion_timewarp_ms,"
+                     "frame_ms,frame_timewarp_ms,frame_cpu_ms\n");
     }
     std::FILE* const csv = csv_file.get();
     auto ctx = app::platform::createOsmesaContext(width, height);
@@ -141,13 +149,15 @@ int benchRender(const std::vector<std::string>& args) {
             for (int x = vp.x; x < vp.x + vp.width; ++x) covered += render::coverContains(cover, x, y) ? 1 : 0;
         }
         for (const render::CoverBand& b : cover) curved += b.follows_curve ? 1 : 0;
-        std::printf("distortion: per fragment, %zu triangles per eye, each under a scissor band (%ld with sides on the "
-                    "lens area's curve), covering %.1f %% of the eye's pixels, render scale %.2f\n",
-                    cover.size(), curved,
-                    100.0 * static_cast<double>(covered) / (static_cast<double>(vp.width) * vp.height), render_scale);
-        std::printf("scene: %s\n", r.scene().layout().painter_ok
-                                        ? "back to front without a depth buffer (painter's order; depth test as fallback)"
-                                        : ("depth test (" + r.scene().layout().painter_off_reason + ")").c_str());
+        std::printf(
+            "distortion: per fragment, %zu triangles per eye, each under a scissor band (%ld with sides on the "
+            "lens area's curve), covering %.1f %% of the eye's pixels, render scale %.2f\n",
+            cover.size(), curved, 100.0 * static_cast<double>(covered) / (static_cast<double>(vp.width) * vp.height),
+            render_scale);
+        std::printf("scene: %s\n",
+                    r.scene().layout().painter_ok
+                        ? "back to front without a depth buffer (painter's order; depth test as fallback)"
+                        : ("depth test (" + r.scene().layout().painter_off_reason + ")").c_str());
     }
 
     // A head turning at 100 deg/s, so every frame is different.

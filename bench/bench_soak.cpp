@@ -35,16 +35,16 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
 struct SoakOptions {
-    double hours = 24.0;        // h of simulated data
-    double rate_hz = 1000.0;    // Hz, sample rate (the DK1's 1 kHz)
-    std::uint64_t seed = 1;     // sensor noise seed
-    bool mag = true;            // magnetometer on
-    bool mag_raw = false;       // keep the sensor model's hard and soft iron (an uncalibrated magnetometer)
+    double hours = 24.0;                   // h of simulated data
+    double rate_hz = 1000.0;               // Hz, sample rate (the DK1's 1 kHz)
+    std::uint64_t seed = 1;                // sensor noise seed
+    bool mag = true;                       // magnetometer on
+    bool mag_raw = false;                  // keep the sensor model's hard and soft iron (an uncalibrated magnetometer)
     std::string scenario = "look_around";  // tracker/sim scenario (riftlab sim --list)
-    double settle_s = 60.0;     // s, errors are taken after this (the filter's start-up convergence)
-    double horizon_s = 0.020;   // s, prediction horizon checked against the ground truth
-    int predict_every = 16;     // samples between predictions (about one 60 Hz frame)
-    double report_every_h = 1.0;  // h between progress lines
+    double settle_s = 60.0;                // s, errors are taken after this (the filter's start-up convergence)
+    double horizon_s = 0.020;              // s, prediction horizon checked against the ground truth
+    int predict_every = 16;                // samples between predictions (about one 60 Hz frame)
+    double report_every_h = 1.0;           // h between progress lines
 };
 
 // Resident set size and its peak, kB, from /proc/self/status (0 when unavailable).
@@ -58,8 +58,10 @@ Rss readRss() {
     std::ifstream in("/proc/self/status");
     std::string key;
     while (in >> key) {
-        if (key == "VmRSS:") in >> r.rss_kb;
-        else if (key == "VmHWM:") in >> r.hwm_kb;
+        if (key == "VmRSS:")
+            in >> r.rss_kb;
+        else if (key == "VmHWM:")
+            in >> r.hwm_kb;
         std::string rest;
         std::getline(in, rest);
     }
@@ -90,13 +92,18 @@ bool parse(const std::vector<std::string>& args, SoakOptions& o) {
             return std::isfinite(out);
         };
         double v = 0;
-        if (a == "--hours" && value(v) && v > 0) o.hours = v;
-        else if (a == "--seed" && value(v) && v >= 0) o.seed = static_cast<std::uint64_t>(v);
-        else if (a == "--settle-s" && value(v) && v >= 0) o.settle_s = v;
+        if (a == "--hours" && value(v) && v > 0)
+            o.hours = v;
+        else if (a == "--seed" && value(v) && v >= 0)
+            o.seed = static_cast<std::uint64_t>(v);
+        else if (a == "--settle-s" && value(v) && v >= 0)
+            o.settle_s = v;
         else if (a == "--mag" && i + 1 < args.size() && (args[i + 1] == "on" || args[i + 1] == "off"))
             o.mag = args[++i] == "on";
-        else if (a == "--mag-raw") o.mag_raw = true;
-        else if (a == "--scenario" && i + 1 < args.size()) o.scenario = args[++i];
+        else if (a == "--mag-raw")
+            o.mag_raw = true;
+        else if (a == "--scenario" && i + 1 < args.size())
+            o.scenario = args[++i];
         else {
             std::cerr << "riftlab-bench soak: bad argument '" << a << "'\n"
                       << "usage: riftlab-bench soak [--hours H (24)] [--scenario NAME (look_around)] [--seed N (1)] "
@@ -143,11 +150,12 @@ int benchSoak(const std::vector<std::string>& args) {
 
     const Rss rss_start = readRss();
     Rss rss_settled = rss_start;
-    std::printf("soak: scenario %s, %.3g h at %.0f Hz = %lld samples, mag %s%s, seed %llu; rss at start %ld kB "
-                "(peak %ld kB)\n",
-                opt.scenario.c_str(), opt.hours, opt.rate_hz, static_cast<long long>(n_samples),
-                opt.mag ? "on" : "off", opt.mag_raw ? " (uncalibrated)" : "",
-                static_cast<unsigned long long>(opt.seed), rss_start.rss_kb, rss_start.hwm_kb);
+    std::printf(
+        "soak: scenario %s, %.3g h at %.0f Hz = %lld samples, mag %s%s, seed %llu; rss at start %ld kB "
+        "(peak %ld kB)\n",
+        opt.scenario.c_str(), opt.hours, opt.rate_hz, static_cast<long long>(n_samples), opt.mag ? "on" : "off",
+        opt.mag_raw ? " (uncalibrated)" : "", static_cast<unsigned long long>(opt.seed), rss_start.rss_kb,
+        rss_start.hwm_kb);
     std::printf("%8s %10s %10s %12s %12s %12s %10s\n", "hour", "wall_s", "Msamp/s", "tilt_max_deg", "yaw_max_deg",
                 "norm_drift", "rss_kB");
     std::fflush(stdout);
@@ -228,10 +236,11 @@ int benchSoak(const std::vector<std::string>& args) {
                 fd.rejected_samples);
     std::printf("soak: max |norm - 1| filter %.3g, prediction %.3g; non-finite %lld\n", norm_drift_max,
                 pred_norm_drift_max, static_cast<long long>(non_finite));
-    std::printf("soak: after %.0f s of settling: tilt error max %.4f deg mean %.4f deg; yaw error max %.4f deg "
-                "mean %.4f deg%s\n",
-                opt.settle_s, tilt_max * kRadToDeg, tilt_mean * kRadToDeg, yaw_max * kRadToDeg, yaw_mean * kRadToDeg,
-                opt.mag ? "" : " (mag off: yaw not scored)");
+    std::printf(
+        "soak: after %.0f s of settling: tilt error max %.4f deg mean %.4f deg; yaw error max %.4f deg "
+        "mean %.4f deg%s\n",
+        opt.settle_s, tilt_max * kRadToDeg, tilt_mean * kRadToDeg, yaw_max * kRadToDeg, yaw_mean * kRadToDeg,
+        opt.mag ? "" : " (mag off: yaw not scored)");
     std::printf("soak: %.0f ms prediction vs the later estimate: max %.4f deg mean %.4f deg over %lld predictions\n",
                 opt.horizon_s * 1e3, pred_max * kRadToDeg, pred_mean * kRadToDeg, static_cast<long long>(n_pred));
     std::printf("soak: rss before the first sample %ld kB, after settling %ld kB, at the end %ld kB, peak %ld kB; %s\n",

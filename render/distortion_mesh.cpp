@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 #include <glm/mat2x2.hpp>
 
@@ -62,8 +61,8 @@ MeshError cellInterpolationError(const SampleMapping& exact, const glm::vec4& vi
             const auto e = at(uv);
             if (!e || !insideUnit(*e)) continue;
             if (!corners) continue;
-            const glm::vec2 m = s >= t ? *v00 + s * (*v10 - *v00) + t * (*v11 - *v10)
-                                       : *v00 + t * (*v01 - *v00) + s * (*v11 - *v01);
+            const glm::vec2 m =
+                s >= t ? *v00 + s * (*v10 - *v00) + t * (*v11 - *v10) : *v00 + t * (*v01 - *v00) + s * (*v11 - *v01);
             const glm::vec2 d_buf = (m - *e) * buf;
             // Local Jacobian d(sample px) / d(output px) by central differences; its inverse carries the sample
             // error back to the output.

@@ -8,11 +8,10 @@
 
 #include <array>
 #include <functional>
-#include <optional>
-#include <vector>
-
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
+#include <optional>
+#include <vector>
 
 #include "render/stereo_math.hpp"
 
@@ -37,10 +36,10 @@ using SampleMapping = std::function<std::optional<glm::vec2>(const glm::vec2& tc
 std::array<SampleMapping, 3> distortionMappings(const DistortionUniforms& u, const glm::vec4& viewport);
 
 struct MeshError {
-    double buffer_px = 0.0;   // eye-buffer px: how far from the exact point a pixel samples
-    double output_px = 0.0;   // output px: the same error carried back through the mapping's local Jacobian, i.e.
-                              // how far the shown content sits from where the exact formula puts it
-    glm::vec2 worst_uv{0.0f}; // where the largest output-px error is, uv over the eye viewport
+    double buffer_px = 0.0;    // eye-buffer px: how far from the exact point a pixel samples
+    double output_px = 0.0;    // output px: the same error carried back through the mapping's local Jacobian, i.e.
+                               // how far the shown content sits from where the exact formula puts it
+    glm::vec2 worst_uv{0.0f};  // where the largest output-px error is, uv over the eye viewport
 };
 
 // Largest interpolation error of one rectangle (uv0..uv1), over probes x probes points, counting the points whose

@@ -23,9 +23,9 @@ struct FrameTimingParams {
 
 // When the parts of one frame are seen (all absolute times, s).
 struct FrameTiming {
-    double vsync_s = 0.0;          // scan-out of this frame starts
-    double scanout_start_s = 0.0;  // first row seen (vsync + pixel switch)
-    double scanout_end_s = 0.0;    // last row seen
+    double vsync_s = 0.0;                 // scan-out of this frame starts
+    double scanout_start_s = 0.0;         // first row seen (vsync + pixel switch)
+    double scanout_end_s = 0.0;           // last row seen
     std::array<double, 2> eye_start_s{};  // first row of each eye seen [left, right]
     std::array<double, 2> eye_end_s{};    // last row of each eye seen
     std::array<double, 2> eye_mid_s{};    // middle of each eye: the time its scene pose is predicted for

@@ -21,8 +21,8 @@ Expected<GlInfo> loadGl(GlGetProcAddress get_proc_address) {
     info.renderer = str(GL_RENDERER);
     info.version = str(GL_VERSION);
     if (info.version_major * 10 + info.version_minor < 33) {
-        return makeError(ErrorCode::kUnsupported, "OpenGL 3.3 core is needed; the context offers " + info.version +
-                                                      " (" + info.renderer + ")");
+        return makeError(ErrorCode::kUnsupported,
+                         "OpenGL 3.3 core is needed; the context offers " + info.version + " (" + info.renderer + ")");
     }
     return info;
 }
@@ -34,12 +34,24 @@ std::string glErrors() {
         if (e == GL_NO_ERROR) break;
         if (!out.empty()) out += ", ";
         switch (e) {
-            case GL_INVALID_ENUM: out += "GL_INVALID_ENUM"; break;
-            case GL_INVALID_VALUE: out += "GL_INVALID_VALUE"; break;
-            case GL_INVALID_OPERATION: out += "GL_INVALID_OPERATION"; break;
-            case GL_INVALID_FRAMEBUFFER_OPERATION: out += "GL_INVALID_FRAMEBUFFER_OPERATION"; break;
-            case GL_OUT_OF_MEMORY: out += "GL_OUT_OF_MEMORY"; break;
-            default: out += "GL error " + std::to_string(e); break;
+            case GL_INVALID_ENUM:
+                out += "GL_INVALID_ENUM";
+                break;
+            case GL_INVALID_VALUE:
+                out += "GL_INVALID_VALUE";
+                break;
+            case GL_INVALID_OPERATION:
+                out += "GL_INVALID_OPERATION";
+                break;
+            case GL_INVALID_FRAMEBUFFER_OPERATION:
+                out += "GL_INVALID_FRAMEBUFFER_OPERATION";
+                break;
+            case GL_OUT_OF_MEMORY:
+                out += "GL_OUT_OF_MEMORY";
+                break;
+            default:
+                out += "GL error " + std::to_string(e);
+                break;
         }
     }
     return out;

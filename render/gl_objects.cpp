@@ -99,17 +99,16 @@ Expected<GlProgram> loadProgram(const std::string& dir, const std::string& vert_
         const int next_line = 2 + static_cast<int>(std::count(src.begin(), src.begin() + static_cast<long>(eol), '\n'));
         return src.substr(0, eol + 1) + defines + "#line " + std::to_string(next_line) + "\n" + src.substr(eol + 1);
     };
-    return buildProgram(withDefines(*vsrc), vp + " [" + defines.substr(0, defines.find('\n')) + "]",
-                        withDefines(*fsrc), fp + " [" + defines.substr(0, defines.find('\n')) + "]");
+    return buildProgram(withDefines(*vsrc), vp + " [" + defines.substr(0, defines.find('\n')) + "]", withDefines(*fsrc),
+                        fp + " [" + defines.substr(0, defines.find('\n')) + "]");
 }
 
 GLint uniformLocation(const GlProgram& program, const char* name) { return glGetUniformLocation(program.id(), name); }
 
 Expected<RenderTarget> makeRenderTarget(int width, int height, bool with_depth) {
     if (width <= 0 || height <= 0) {
-        return makeError(ErrorCode::kInvalidArgument,
-                         "render target size must be positive, got " + std::to_string(width) + "x" +
-                             std::to_string(height));
+        return makeError(ErrorCode::kInvalidArgument, "render target size must be positive, got " +
+                                                          std::to_string(width) + "x" + std::to_string(height));
     }
     RenderTarget t;
     t.width = width;
@@ -140,13 +139,15 @@ Expected<RenderTarget> makeRenderTarget(int width, int height, bool with_depth) 
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
-        return makeError(ErrorCode::kUnsupported, "framebuffer " + std::to_string(width) + "x" +
-                                                      std::to_string(height) + " incomplete (status 0x" +
-                                                      [&] {
-                                                          std::ostringstream s;
-                                                          s << std::hex << status;
-                                                          return s.str();
-                                                      }() + ")");
+        return makeError(
+            ErrorCode::kUnsupported, "framebuffer " + std::to_string(width) + "x" + std::to_string(height) +
+                                         " incomplete (status 0x" +
+                                         [&] {
+                                             std::ostringstream s;
+                                             s << std::hex << status;
+                                             return s.str();
+                                         }() +
+                                         ")");
     }
     return t;
 }

@@ -12,12 +12,24 @@
 namespace riftlab::render {
 
 namespace detail {
-struct BufferDeleter { void operator()(GLuint id) const { glDeleteBuffers(1, &id); } };
-struct VertexArrayDeleter { void operator()(GLuint id) const { glDeleteVertexArrays(1, &id); } };
-struct TextureDeleter { void operator()(GLuint id) const { glDeleteTextures(1, &id); } };
-struct FramebufferDeleter { void operator()(GLuint id) const { glDeleteFramebuffers(1, &id); } };
-struct RenderbufferDeleter { void operator()(GLuint id) const { glDeleteRenderbuffers(1, &id); } };
-struct ProgramDeleter { void operator()(GLuint id) const { glDeleteProgram(id); } };
+struct BufferDeleter {
+    void operator()(GLuint id) const { glDeleteBuffers(1, &id); }
+};
+struct VertexArrayDeleter {
+    void operator()(GLuint id) const { glDeleteVertexArrays(1, &id); }
+};
+struct TextureDeleter {
+    void operator()(GLuint id) const { glDeleteTextures(1, &id); }
+};
+struct FramebufferDeleter {
+    void operator()(GLuint id) const { glDeleteFramebuffers(1, &id); }
+};
+struct RenderbufferDeleter {
+    void operator()(GLuint id) const { glDeleteRenderbuffers(1, &id); }
+};
+struct ProgramDeleter {
+    void operator()(GLuint id) const { glDeleteProgram(id); }
+};
 }  // namespace detail
 
 // A move-only owner of one GL object name.

@@ -3,10 +3,9 @@
 #pragma once
 
 #include <functional>
-#include <limits>
-
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
+#include <limits>
 
 namespace riftlab::render {
 

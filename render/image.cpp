@@ -1,9 +1,9 @@
 #include "render/image.hpp"
 
-#include <cstring>
-
 #include <stb_image.h>
 #include <stb_image_write.h>
+
+#include <cstring>
 
 namespace riftlab::render {
 
@@ -18,7 +18,8 @@ Image readPixels(GLuint framebuffer, int width, int height) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
     img.rgb.resize(static_cast<size_t>(width) * height * 3);
     for (int y = 0; y < height; ++y) {
-        const std::uint8_t* src = &rgba[static_cast<size_t>(height - 1 - y) * width * 4];  // GL rows start at the bottom
+        const std::uint8_t* src =
+            &rgba[static_cast<size_t>(height - 1 - y) * width * 4];  // GL rows start at the bottom
         std::uint8_t* dst = img.pixel(0, y);
         for (int x = 0; x < width; ++x) {
             dst[3 * x + 0] = src[4 * x + 0];
@@ -30,7 +31,8 @@ Image readPixels(GLuint framebuffer, int width, int height) {
 }
 
 Expected<void> writePng(const std::string& path, const Image& image) {
-    if (image.width <= 0 || image.height <= 0 || image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3) {
+    if (image.width <= 0 || image.height <= 0 ||
+        image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3) {
         return makeError(ErrorCode::kInvalidArgument, path + ": image to write is empty or malformed");
     }
     if (stbi_write_png(path.c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3) == 0) {

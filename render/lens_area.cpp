@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 #include <limits>
 #include <optional>
-
-#include <glm/geometric.hpp>
-#include <glm/vec3.hpp>
-#include <glm/vec2.hpp>
 
 namespace riftlab::render {
 
@@ -68,17 +67,18 @@ std::optional<Line> supportLine(std::vector<glm::dvec2> pts, double y_mid, bool 
     if (right_end) {
         for (glm::dvec2& p : pts) p.y = -p.y;  // mirror x: the right end's upper hull is the mirrored lower hull
     }
-    std::sort(pts.begin(), pts.end(), [](const glm::dvec2& p, const glm::dvec2& q) {
-        return p.x < q.x || (p.x == q.x && p.y < q.y);
-    });
+    std::sort(pts.begin(), pts.end(),
+              [](const glm::dvec2& p, const glm::dvec2& q) { return p.x < q.x || (p.x == q.x && p.y < q.y); });
     // Lower hull in x over y (monotone chain); of equal y only the smallest x matters.
     std::vector<glm::dvec2> hull;
     for (const glm::dvec2& p : pts) {
         if (!hull.empty() && hull.back().x == p.x) continue;
         while (hull.size() >= 2) {
             const glm::dvec2 o = hull[hull.size() - 2], q = hull.back();
-            if ((q.x - o.x) * (p.y - o.y) - (q.y - o.y) * (p.x - o.x) <= 0.0) hull.pop_back();
-            else break;
+            if ((q.x - o.x) * (p.y - o.y) - (q.y - o.y) * (p.x - o.x) <= 0.0)
+                hull.pop_back();
+            else
+                break;
         }
         hull.push_back(p);
     }

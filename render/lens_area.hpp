@@ -8,9 +8,8 @@
 #pragma once
 
 #include <array>
-#include <vector>
-
 #include <glm/vec2.hpp>
+#include <vector>
 
 #include "render/stereo_math.hpp"
 
@@ -21,12 +20,12 @@ struct PixelRect {
 };
 
 struct LensArea {
-    PixelRect viewport;            // the eye's viewport, output px
-    int row_step_px = 4;           // px, rows are grouped by this (llvmpipe's block height)
+    PixelRect viewport;   // the eye's viewport, output px
+    int row_step_px = 4;  // px, rows are grouped by this (llvmpipe's block height)
     // Per row group (rows viewport.y + i * row_step_px ...): visible columns [left, right), relative to viewport.x;
     // left >= right where no pixel of the group is visible. Every visible pixel is inside; gaps are not looked for.
     std::vector<int> left, right;
-    double px_per_rad = 0.0;       // output px per radian of view direction, the largest over the viewport
+    double px_per_rad = 0.0;  // output px per radian of view direction, the largest over the viewport
 };
 
 // Measures an eye's lens area exactly, pixel by pixel from each row's ends inwards, with the distortion pass's own

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/gtc/type_ptr.hpp>
 #include <iterator>
 #include <vector>
-
-#include <glm/gtc/type_ptr.hpp>
 
 #include "render/data_dir.hpp"
 
@@ -22,9 +21,9 @@ double rotationAngle(const glm::mat3& r) {
 }  // namespace
 
 Expected<StereoRenderer::DistortionProgram> StereoRenderer::loadDistortion(const std::string& shader_dir,
-                                                                          bool timewarp) {
-    auto program = loadProgram(shader_dir, "distortion.vert", "distortion.frag",
-                               timewarp ? "#define TIMEWARP 1\n" : "");
+                                                                           bool timewarp) {
+    auto program =
+        loadProgram(shader_dir, "distortion.vert", "distortion.frag", timewarp ? "#define TIMEWARP 1\n" : "");
     if (!program) return program.error();
     DistortionProgram d;
     d.program = std::move(*program);
@@ -133,8 +132,7 @@ const std::vector<CoverBand>& StereoRenderer::lensCover(Eye eye, int margin_px) 
 }
 
 Expected<void> StereoRenderer::rebuildEyeBuffer() {
-    const glm::ivec2 size =
-        render::eyeBufferSize(params_, derived_, config_.output_width_px, config_.output_height_px);
+    const glm::ivec2 size = render::eyeBufferSize(params_, derived_, config_.output_width_px, config_.output_height_px);
     const int half = (size.x + 1) / 2;
     if (half == content_size_.x && size.y == content_size_.y && eye_buffer_[0].framebuffer) return {};
     for (RenderTarget& buffer : eye_buffer_) {
@@ -273,8 +271,8 @@ void StereoRenderer::distort(GLuint target_framebuffer, const std::array<HeadPos
     glViewport(0, 0, out_w, out_h);
 }
 
-FrameReport StereoRenderer::renderFrame(const PoseProvider& poses, const FrameTiming& timing,
-                                        GLuint target_framebuffer, const std::function<void()>& before_distortion) {
+FrameReport StereoRenderer::renderFrame(const PoseProvider& poses, const FrameTiming& timing, GLuint target_framebuffer,
+                                        const std::function<void()>& before_distortion) {
     FrameReport report;
     report.timing = timing;
     for (int e = 0; e < 2; ++e) {

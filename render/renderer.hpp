@@ -25,18 +25,18 @@
 namespace riftlab::render {
 
 struct RenderConfig {
-    std::string shader_dir;  // scene.*, distortion.* live here; empty: <data dir>/shaders (render/data_dir.hpp)
-    std::string scene_path;  // empty: <data dir>/assets/scene.txt
-    int output_width_px = 1280;   // px, the side-by-side output (DK1 panel)
-    int output_height_px = 800;   // px
+    std::string shader_dir;      // scene.*, distortion.* live here; empty: <data dir>/shaders (render/data_dir.hpp)
+    std::string scene_path;      // empty: <data dir>/assets/scene.txt
+    int output_width_px = 1280;  // px, the side-by-side output (DK1 panel)
+    int output_height_px = 800;  // px
 };
 
 // What one frame used, for the latency print-out and tests.
 struct FrameReport {
     FrameTiming timing;
-    std::array<HeadPose, 2> scene_pose;   // per eye [left, right], asked for at eye_mid_s
-    std::array<HeadPose, 2> warp_start;   // per eye, re-read just before distortion (timewarp on), first scan line
-    std::array<HeadPose, 2> warp_end;     // ... last scan line (equal to warp_start when not per scan line)
+    std::array<HeadPose, 2> scene_pose;  // per eye [left, right], asked for at eye_mid_s
+    std::array<HeadPose, 2> warp_start;  // per eye, re-read just before distortion (timewarp on), first scan line
+    std::array<HeadPose, 2> warp_end;    // ... last scan line (equal to warp_start when not per scan line)
     bool timewarp_applied = false;
 };
 
@@ -98,8 +98,8 @@ private:
 
     struct DistortionProgram {
         GlProgram program;
-        GLint eye_buffer = -1, output_px = -1, ndc_from_px = -1, lens_center = -1, scale_in = -1,
-              lens_center_buf = -1, scale_buf = -1, k = -1, chroma = -1, warp_start = -1, warp_end = -1;
+        GLint eye_buffer = -1, output_px = -1, ndc_from_px = -1, lens_center = -1, scale_in = -1, lens_center_buf = -1,
+              scale_buf = -1, k = -1, chroma = -1, warp_start = -1, warp_end = -1;
     };
     static Expected<DistortionProgram> loadDistortion(const std::string& shader_dir, bool timewarp);
 
@@ -111,7 +111,7 @@ private:
     glm::ivec2 content_size_{0};              // px, one eye's picture (the texture is 2 px larger each way)
     DistortionProgram distortion_;            // without timewarp
     DistortionProgram distortion_warp_;       // the same files with TIMEWARP defined
-    GlVertexArray cover_vao_;   // the cover bands' triangles, output px (refilled per eye and frame)
+    GlVertexArray cover_vao_;                 // the cover bands' triangles, output px (refilled per eye and frame)
     GlBuffer cover_vbo_;
     std::array<LensArea, 2> lens_area_;
     // Per eye: the cover by margin (0 without timewarp; timewarp margins are rounded up to 4 px).

@@ -57,7 +57,7 @@ void Scene::drawBackground(const glm::mat4& clip_from_world, int face_left_out) 
     const int g0 = layout_.gradient_first_vertex, g1 = g0 + layout_.gradient_vertex_count;
     use(program_flat_, u_clip_from_world_flat_, clip_from_world);
     // [0, g0) flat, less the face left out (6 vertices).
-    const int skip = face_left_out == 0 ? layout_.floor_first_vertex
+    const int skip = face_left_out == 0   ? layout_.floor_first_vertex
                      : face_left_out == 1 ? layout_.ceiling_first_vertex
                                           : g0;
     const int skip_end = std::min(g0, skip + 6);
@@ -121,8 +121,10 @@ bool Scene::drawBackToFront(const glm::mat4& clip_from_world, const glm::vec3& e
     glCullFace(GL_BACK);
     for (int i : *order) {
         const SceneObject& o = layout_.objects[static_cast<size_t>(i)];
-        if (o.closed) glEnable(GL_CULL_FACE);
-        else glDisable(GL_CULL_FACE);
+        if (o.closed)
+            glEnable(GL_CULL_FACE);
+        else
+            glDisable(GL_CULL_FACE);
         glDrawArrays(GL_TRIANGLES, o.first_vertex, o.vertex_count);
     }
     glDisable(GL_CULL_FACE);

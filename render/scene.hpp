@@ -2,11 +2,10 @@
 // scene shaders for a given clip_from_world. Needs a current GL context.
 #pragma once
 
-#include <memory>
-#include <string>
-
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <memory>
+#include <string>
 
 #include "render/gl_objects.hpp"
 #include "render/scene_description.hpp"

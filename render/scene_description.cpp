@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vector_relational.hpp>
-#include <glm/common.hpp>
+#include <sstream>
 
 namespace riftlab::render {
 
@@ -38,10 +37,14 @@ bool readColor(std::istringstream& in, glm::vec3& c) {
 // The wall a compass side names: its outward direction (from the room centre), seen from inside.
 glm::vec3 wallOutward(Compass side) {
     switch (side) {
-        case Compass::kNorth: return {0.0f, 0.0f, -1.0f};
-        case Compass::kEast: return {1.0f, 0.0f, 0.0f};
-        case Compass::kSouth: return {0.0f, 0.0f, 1.0f};
-        case Compass::kWest: return {-1.0f, 0.0f, 0.0f};
+        case Compass::kNorth:
+            return {0.0f, 0.0f, -1.0f};
+        case Compass::kEast:
+            return {1.0f, 0.0f, 0.0f};
+        case Compass::kSouth:
+            return {0.0f, 0.0f, 1.0f};
+        case Compass::kWest:
+            return {-1.0f, 0.0f, 0.0f};
     }
     return {0.0f, 0.0f, -1.0f};
 }
@@ -74,11 +77,16 @@ void addStroke(std::vector<SceneVertex>& v, const glm::vec3& p, const glm::vec3&
 // Stroke fonts for the four compass letters, in a unit box (x right, y up).
 std::vector<std::array<float, 4>> letterStrokes(char letter) {
     switch (letter) {
-        case 'N': return {{0, 0, 0, 1}, {0, 1, 1, 0}, {1, 0, 1, 1}};
-        case 'E': return {{0, 0, 0, 1}, {0, 1, 1, 1}, {0, 0.5f, 0.7f, 0.5f}, {0, 0, 1, 0}};
-        case 'S': return {{1, 1, 0, 1}, {0, 1, 0, 0.5f}, {0, 0.5f, 1, 0.5f}, {1, 0.5f, 1, 0}, {1, 0, 0, 0}};
-        case 'W': return {{0, 1, 0.25f, 0}, {0.25f, 0, 0.5f, 0.6f}, {0.5f, 0.6f, 0.75f, 0}, {0.75f, 0, 1, 1}};
-        default: return {};
+        case 'N':
+            return {{0, 0, 0, 1}, {0, 1, 1, 0}, {1, 0, 1, 1}};
+        case 'E':
+            return {{0, 0, 0, 1}, {0, 1, 1, 1}, {0, 0.5f, 0.7f, 0.5f}, {0, 0, 1, 0}};
+        case 'S':
+            return {{1, 1, 0, 1}, {0, 1, 0, 0.5f}, {0, 0.5f, 1, 0.5f}, {1, 0.5f, 1, 0}, {1, 0, 0, 0}};
+        case 'W':
+            return {{0, 1, 0.25f, 0}, {0.25f, 0, 0.5f, 0.6f}, {0.5f, 0.6f, 0.75f, 0}, {0.75f, 0, 1, 1}};
+        default:
+            return {};
     }
 }
 
@@ -87,12 +95,12 @@ void addCube(std::vector<SceneVertex>& v, const CubeDescription& cube) {
     const float h = cube.half_size_m;
     auto p = [&](float x, float y, float z) { return c + h * glm::vec3(x, y, z); };
     // Fixed shading per face so edges read without lighting: top brightest, bottom darkest.
-    addQuad(v, p(-1, 1, 1), p(1, 1, 1), p(1, 1, -1), p(-1, 1, -1), cube.color * 1.0f);     // +Y
-    addQuad(v, p(-1, -1, -1), p(1, -1, -1), p(1, -1, 1), p(-1, -1, 1), cube.color * 0.4f); // -Y
-    addQuad(v, p(-1, -1, 1), p(1, -1, 1), p(1, 1, 1), p(-1, 1, 1), cube.color * 0.8f);     // +Z
-    addQuad(v, p(1, -1, -1), p(-1, -1, -1), p(-1, 1, -1), p(1, 1, -1), cube.color * 0.7f); // -Z
-    addQuad(v, p(1, -1, 1), p(1, -1, -1), p(1, 1, -1), p(1, 1, 1), cube.color * 0.6f);     // +X
-    addQuad(v, p(-1, -1, -1), p(-1, -1, 1), p(-1, 1, 1), p(-1, 1, -1), cube.color * 0.9f); // -X
+    addQuad(v, p(-1, 1, 1), p(1, 1, 1), p(1, 1, -1), p(-1, 1, -1), cube.color * 1.0f);      // +Y
+    addQuad(v, p(-1, -1, -1), p(1, -1, -1), p(1, -1, 1), p(-1, -1, 1), cube.color * 0.4f);  // -Y
+    addQuad(v, p(-1, -1, 1), p(1, -1, 1), p(1, 1, 1), p(-1, 1, 1), cube.color * 0.8f);      // +Z
+    addQuad(v, p(1, -1, -1), p(-1, -1, -1), p(-1, 1, -1), p(1, 1, -1), cube.color * 0.7f);  // -Z
+    addQuad(v, p(1, -1, 1), p(1, -1, -1), p(1, 1, -1), p(1, 1, 1), cube.color * 0.6f);      // +X
+    addQuad(v, p(-1, -1, -1), p(-1, -1, 1), p(-1, 1, 1), p(-1, 1, -1), cube.color * 0.9f);  // -X
 }
 
 }  // namespace
@@ -146,11 +154,16 @@ Expected<SceneDescription> parseSceneDescription(std::string_view text, const st
             if (!(in >> side >> letter)) {
                 ok = false;
             } else {
-                if (side == "north") wall.side = Compass::kNorth;
-                else if (side == "east") wall.side = Compass::kEast;
-                else if (side == "south") wall.side = Compass::kSouth;
-                else if (side == "west") wall.side = Compass::kWest;
-                else return parseError(source_name, line_no, "unknown wall side '" + side + "' (north|east|south|west)");
+                if (side == "north")
+                    wall.side = Compass::kNorth;
+                else if (side == "east")
+                    wall.side = Compass::kEast;
+                else if (side == "south")
+                    wall.side = Compass::kSouth;
+                else if (side == "west")
+                    wall.side = Compass::kWest;
+                else
+                    return parseError(source_name, line_no, "unknown wall side '" + side + "' (north|east|south|west)");
                 if (letter.size() != 1 || (letter[0] != '-' && letterStrokes(letter[0]).empty())) {
                     return parseError(source_name, line_no, "wall letter must be one of N E S W or -");
                 }
@@ -188,7 +201,7 @@ Expected<SceneDescription> parseSceneDescription(std::string_view text, const st
 
 namespace {
 
-constexpr float kGridLift = 0.005f;     // m, the floor grid above the floor
+constexpr float kGridLift = 0.005f;        // m, the floor grid above the floor
 constexpr float kDecorationInset = 0.01f;  // m, horizon lines and letters in front of the walls
 
 // The triangles and, when layout is given, where the objects are.
@@ -328,22 +341,22 @@ SceneLayout sceneLayout(const SceneDescription& s) {
     return layout;
 }
 
-std::optional<std::vector<int>> painterOrder(const SceneDescription& s, const SceneLayout& layout,
-                                             const glm::vec3& eye, float near_m) {
+std::optional<std::vector<int>> painterOrder(const SceneDescription& s, const SceneLayout& layout, const glm::vec3& eye,
+                                             float near_m) {
     if (!layout.painter_ok || !(std::isfinite(eye.x) && std::isfinite(eye.y) && std::isfinite(eye.z))) {
         return std::nullopt;
     }
     // Inside the room, clear of its decorations by the near plane: from there no room face hides another.
     const float r = s.room_half_size_m - kDecorationInset - near_m;
-    const bool inside_room = std::abs(eye.x) < r && std::abs(eye.z) < r && eye.y > kGridLift + near_m &&
-                             eye.y < s.room_height_m - near_m;
+    const bool inside_room =
+        std::abs(eye.x) < r && std::abs(eye.z) < r && eye.y > kGridLift + near_m && eye.y < s.room_height_m - near_m;
     if (!inside_room) {
         return std::nullopt;
     }
     const int n = static_cast<int>(layout.objects.size());
     for (const SceneObject& o : layout.objects) {
-        const bool inside_box = glm::all(glm::greaterThan(eye, o.min_world - near_m)) &&
-                                glm::all(glm::lessThan(eye, o.max_world + near_m));
+        const bool inside_box =
+            glm::all(glm::greaterThan(eye, o.min_world - near_m)) && glm::all(glm::lessThan(eye, o.max_world + near_m));
         if (inside_box) {
             return std::nullopt;
         }

@@ -5,12 +5,11 @@
 #pragma once
 
 #include <array>
+#include <glm/vec3.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "tracker/expected.hpp"
 
@@ -31,18 +30,18 @@ struct CubeDescription {
 };
 
 struct SceneDescription {
-    float eye_height_m = 1.675f;       // m, where the horizon line and the fixation cross are drawn
-    float room_half_size_m = 12.0f;    // m, walls at x, z = +-this
-    float room_height_m = 3.5f;        // m
+    float eye_height_m = 1.675f;     // m, where the horizon line and the fixation cross are drawn
+    float room_half_size_m = 12.0f;  // m, walls at x, z = +-this
+    float room_height_m = 3.5f;      // m
     glm::vec3 floor_color{0.22f, 0.22f, 0.24f};
     glm::vec3 ceiling_color{0.35f, 0.35f, 0.38f};
-    float grid_spacing_m = 1.0f;       // m, floor grid pitch
-    float grid_line_width_m = 0.03f;   // m
+    float grid_spacing_m = 1.0f;      // m, floor grid pitch
+    float grid_line_width_m = 0.03f;  // m
     glm::vec3 grid_color{0.75f, 0.75f, 0.75f};
     glm::vec3 horizon_color{1.0f, 1.0f, 1.0f};
-    float horizon_width_m = 0.06f;     // m
-    float cross_distance_m = 2.0f;     // m ahead (-Z) of the start position
-    float cross_half_size_m = 0.12f;   // m
+    float horizon_width_m = 0.06f;    // m
+    float cross_distance_m = 2.0f;    // m ahead (-Z) of the start position
+    float cross_half_size_m = 0.12f;  // m
     glm::vec3 cross_color{1.0f, 1.0f, 1.0f};
     glm::vec3 clear_color{0.05f, 0.05f, 0.08f};
     std::vector<WallDescription> walls;
@@ -76,15 +75,15 @@ struct SceneObject {
     bool closed = false;  // a cube: its faces wind counter-clockwise seen from outside (back faces culled)
 };
 struct SceneLayout {
-    int background_vertices = 0;        // room and decorations: vertices [0, this)
+    int background_vertices = 0;  // room and decorations: vertices [0, this)
     // The floor and the ceiling: 6 vertices each (one flat-coloured quad) from these, before the walls' gradient.
     int floor_first_vertex = 0, ceiling_first_vertex = 0;
     // The only triangles whose colour varies across them (the walls' gradient): vertices [first, first + count),
     // inside the background. Everything else has one colour per triangle and is drawn without interpolation.
     int gradient_first_vertex = 0, gradient_vertex_count = 0;
-    std::vector<SceneObject> objects;   // then these, in file order
-    bool painter_ok = false;            // objects inside the room (on or above the floor), boxes pairwise disjoint
-    std::string painter_off_reason;     // why not, when not
+    std::vector<SceneObject> objects;  // then these, in file order
+    bool painter_ok = false;           // objects inside the room (on or above the floor), boxes pairwise disjoint
+    std::string painter_off_reason;    // why not, when not
 };
 SceneLayout sceneLayout(const SceneDescription& scene);
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace riftlab::render {
@@ -31,8 +30,7 @@ EyeSetup eyeSetup(const StereoParams& params, const DerivedOptics& derived, Eye 
     const glm::mat4 perspective =
         glm::perspective(static_cast<float>(derived.y_fov_rad), static_cast<float>(derived.eye_aspect),
                          static_cast<float>(params.z_near_m), static_cast<float>(params.z_far_m));
-    s.clip_from_view =
-        glm::translate(glm::mat4(1.0f), glm::vec3(s.projection_center_offset, 0.0f, 0.0f)) * perspective;
+    s.clip_from_view = glm::translate(glm::mat4(1.0f), glm::vec3(s.projection_center_offset, 0.0f, 0.0f)) * perspective;
     const float half_ipd = params.ipd_enabled ? static_cast<float>(0.5 * params.ipd_m) : 0.0f;
     s.head_from_eye = glm::vec3(-eyeSign(eye) * half_ipd, 0.0f, 0.0f);
     return s;
@@ -55,14 +53,16 @@ DistortionUniforms distortionUniforms(const StereoParams& params, const DerivedO
                                     : glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
     const auto& c = params.optics.chroma_ab;
     // Chroma correction only makes sense through the lens: off with the distortion.
-    u.chroma = params.chroma_enabled && params.distortion_enabled ? glm::vec4(static_cast<float>(c[0]), static_cast<float>(c[1]),
-                                                 static_cast<float>(c[2]), static_cast<float>(c[3]))
-                                     : glm::vec4(1.0f, 0.0f, 1.0f, 0.0f);
+    u.chroma = params.chroma_enabled && params.distortion_enabled
+                   ? glm::vec4(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]),
+                               static_cast<float>(c[3]))
+                   : glm::vec4(1.0f, 0.0f, 1.0f, 0.0f);
     return u;
 }
 
 glm::mat4 viewFromWorld(const HeadPose& pose, const glm::vec3& head_from_eye) {
-    const glm::mat4 world_from_head = glm::translate(glm::mat4(1.0f), pose.head_world) * glm::mat4_cast(pose.world_from_head);
+    const glm::mat4 world_from_head =
+        glm::translate(glm::mat4(1.0f), pose.head_world) * glm::mat4_cast(pose.world_from_head);
     const glm::mat4 world_from_eye = world_from_head * glm::translate(glm::mat4(1.0f), head_from_eye);
     return glm::inverse(world_from_eye);
 }
@@ -91,10 +91,12 @@ std::optional<glm::vec2> distortedSample(const DistortionUniforms& u, const glm:
 std::optional<glm::vec2> outputPositionOfWorldPoint(const StereoParams& params, const DerivedOptics& derived, Eye eye,
                                                     const HeadPose& pose, const glm::vec3& point_world) {
     const EyeSetup setup = eyeSetup(params, derived, eye);
-    const glm::vec4 clip = setup.clip_from_view * viewFromWorld(pose, setup.head_from_eye) * glm::vec4(point_world, 1.0f);
+    const glm::vec4 clip =
+        setup.clip_from_view * viewFromWorld(pose, setup.head_from_eye) * glm::vec4(point_world, 1.0f);
     if (clip.w <= 0.0f) return std::nullopt;
     const glm::vec2 ndc = glm::vec2(clip) / clip.w;
-    const glm::vec2 tex = glm::vec2(setup.viewport) + (ndc * 0.5f + 0.5f) * glm::vec2(setup.viewport.z, setup.viewport.w);
+    const glm::vec2 tex =
+        glm::vec2(setup.viewport) + (ndc * 0.5f + 0.5f) * glm::vec2(setup.viewport.z, setup.viewport.w);
 
     // Invert sample = lc + scale * theta * g(|theta|^2) radially: |a| = r g(r^2) is increasing for the DK1's k.
     const DistortionUniforms u = distortionUniforms(params, derived, eye);
@@ -106,8 +108,10 @@ std::optional<glm::vec2> outputPositionOfWorldPoint(const StereoParams& params, 
         double lo = 0.0, hi = a_len / std::max(k[0], 1e-6) + 1.0;
         for (int i = 0; i < 100; ++i) {
             const double mid = 0.5 * (lo + hi);
-            if (mid * distortionFactor(k, mid * mid) < a_len) lo = mid;
-            else hi = mid;
+            if (mid * distortionFactor(k, mid * mid) < a_len)
+                lo = mid;
+            else
+                hi = mid;
         }
         theta = a * static_cast<float>(0.5 * (lo + hi) / a_len);
     }

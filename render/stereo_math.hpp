@@ -4,14 +4,13 @@
 // (OpenGL camera), clip. Texture/screen coordinates are normalized [0, 1] over the whole 1280 x 800 output, y up.
 #pragma once
 
-#include <optional>
-
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <optional>
 
 #include "render/head_pose.hpp"
 #include "render/optics.hpp"
@@ -36,18 +35,18 @@ struct StereoParams {
 
 // Where an eye's image goes and how it is projected. Viewports normalized [0, 1] over the output.
 struct EyeSetup {
-    glm::vec4 viewport{0.0f};         // (x, y, w, h) of the eye in the output and in the eye-buffer texture
-    glm::mat4 clip_from_view{1.0f};   // projection, with the lens centre offset applied in NDC x
-    glm::vec3 head_from_eye{0.0f};    // m, eye position in the head frame (-ipd/2 left, +ipd/2 right)
+    glm::vec4 viewport{0.0f};               // (x, y, w, h) of the eye in the output and in the eye-buffer texture
+    glm::mat4 clip_from_view{1.0f};         // projection, with the lens centre offset applied in NDC x
+    glm::vec3 head_from_eye{0.0f};          // m, eye position in the head frame (-ipd/2 left, +ipd/2 right)
     float projection_center_offset = 0.0f;  // NDC x of the lens axis in the eye buffer (+0.152 left, -0.152 right)
 };
 
 // The distortion shader's inputs for one eye (the SDK's FinishScene1 uniforms).
 struct DistortionUniforms {
-    glm::vec2 lens_center{0.0f};    // normalized output coordinates of the lens axis
-    glm::vec2 screen_center{0.0f};  // centre of the eye viewport
-    glm::vec2 scale{1.0f};          // from distorted radius back to texture units
-    glm::vec2 scale_in{1.0f};       // from texture units to the polynomial's normalized radius
+    glm::vec2 lens_center{0.0f};               // normalized output coordinates of the lens axis
+    glm::vec2 screen_center{0.0f};             // centre of the eye viewport
+    glm::vec2 scale{1.0f};                     // from distorted radius back to texture units
+    glm::vec2 scale_in{1.0f};                  // from texture units to the polynomial's normalized radius
     glm::vec4 k{1.0f, 0.0f, 0.0f, 0.0f};       // distortion polynomial
     glm::vec4 chroma{1.0f, 0.0f, 1.0f, 0.0f};  // red c0 + c1 r^2, blue c2 + c3 r^2
 };

@@ -28,9 +28,7 @@ inline const Eigen::Vector3d kNorthWorld = -Eigen::Vector3d::UnitZ();
 // enu_from_world: X east -> E, -Z north -> N, Y up -> U. A proper rotation (+90 deg about X).
 inline Eigen::Quaterniond enuFromWorld() {
     Eigen::Matrix3d m;
-    m << 1, 0, 0,
-         0, 0, -1,
-         0, 1, 0;
+    m << 1, 0, 0, 0, 0, -1, 0, 1, 0;
     return Eigen::Quaterniond(m);
 }
 

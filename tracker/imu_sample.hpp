@@ -11,9 +11,9 @@ struct ImuSample {
     // Time at the end of the interval the sample covers, s, on the device timeline. Samples may be irregular: the
     // filter integrates over t_s minus the previous sample's t_s (a DK1 averaged slot covers several ms).
     double t_s = 0.0;
-    Eigen::Vector3d gyro_imu = Eigen::Vector3d::Zero();   // rad/s
-    Eigen::Vector3d accel_imu = Eigen::Vector3d::Zero();  // m/s^2
-    Eigen::Vector3d mag_imu = Eigen::Vector3d::Zero();    // consistent unit, see mag_valid
+    Eigen::Vector3d gyro_imu = Eigen::Vector3d::Zero();               // rad/s
+    Eigen::Vector3d accel_imu = Eigen::Vector3d::Zero();              // m/s^2
+    Eigen::Vector3d mag_imu = Eigen::Vector3d::Zero();                // consistent unit, see mag_valid
     double temperature_c = std::numeric_limits<double>::quiet_NaN();  // deg C; NaN when unknown
     bool mag_valid = true;  // false when there is no magnetometer reading for this sample
     // Host-clock time of the sample, s, when a device time filter has mapped it (tracker/dk1); NaN otherwise.

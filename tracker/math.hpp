@@ -51,9 +51,7 @@ inline Eigen::Quaterniond canonical(const Eigen::Quaterniond& q) {
 // Skew-symmetric matrix with hat(a) * b = a x b.
 inline Eigen::Matrix3d hat(const Eigen::Vector3d& a) {
     Eigen::Matrix3d m;
-    m << 0, -a.z(), a.y(),
-         a.z(), 0, -a.x(),
-         -a.y(), a.x(), 0;
+    m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
     return m;
 }
 

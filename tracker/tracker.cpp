@@ -86,8 +86,8 @@ HeadPose Tracker::headPose(double target_t_s) const {
     HeadPose p;
     p.orientation = predict(target_t_s);
     const Eigen::Quaterniond& q = p.orientation.world_from_head;
-    p.centre_eye_world = params_.torso.enabled ? Eigen::Vector3d(recenter_ * torso_.positionWorld())
-                                               : centreEyeWorld(q, params_.neck);
+    p.centre_eye_world =
+        params_.torso.enabled ? Eigen::Vector3d(recenter_ * torso_.positionWorld()) : centreEyeWorld(q, params_.neck);
     p.eye_left_world = p.centre_eye_world + q * eyeInHead(Eye::kLeft, params_.neck);
     p.eye_right_world = p.centre_eye_world + q * eyeInHead(Eye::kRight, params_.neck);
     return p;
@@ -102,7 +102,7 @@ void Tracker::recenter() {
     if (history_.empty()) return;
     // Heading of the forward axis (-Z) projected on the horizontal plane; rotate it back to -Z about +Y.
     const Eigen::Vector3d fwd = history_.newest().world_from_head * Eigen::Vector3d(0, 0, -1);
-    if (std::hypot(fwd.x(), fwd.z()) < 1e-6) return;  // looking straight up or down: heading undefined
+    if (std::hypot(fwd.x(), fwd.z()) < 1e-6) return;    // looking straight up or down: heading undefined
     const double yaw = std::atan2(-fwd.x(), -fwd.z());  // 0 when looking along -Z, positive toward -X (left)
     recenter_ = quatFromAxisAngle(kUpWorld, -yaw);
     recentred_ = true;

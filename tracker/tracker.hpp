@@ -29,11 +29,11 @@ struct TrackerParams {
 
 struct TrackerPrediction {
     PoseStatus status = PoseStatus::kInvalid;  // predicted / interpolated / exact / before-start / invalid
-    double target_t_s = 0.0;      // s, the time asked for
-    double horizon_s = 0.0;       // s, target minus the newest sample time (negative: in the past)
-    double horizon_used_s = 0.0;  // s, horizon the predictor applied after clamping and shortening
+    double target_t_s = 0.0;                   // s, the time asked for
+    double horizon_s = 0.0;                    // s, target minus the newest sample time (negative: in the past)
+    double horizon_used_s = 0.0;               // s, horizon the predictor applied after clamping and shortening
     Eigen::Quaterniond world_from_head = Eigen::Quaterniond::Identity();  // recentred
-    Eigen::Vector3d omega_head = Eigen::Vector3d::Zero();   // rad/s, smoothed, head frame
+    Eigen::Vector3d omega_head = Eigen::Vector3d::Zero();                 // rad/s, smoothed, head frame
     Eigen::Vector3d omega_world = Eigen::Vector3d::Zero();  // rad/s, the same in the (recentred) world frame
 };
 
@@ -47,10 +47,10 @@ struct HeadPose {
 struct TrackerDiagnostics {
     FusionDiagnostics fusion;
     PredictorDiagnostics predictor;
-    long history_rejected = 0;   // poses the history refused (time not increasing)
+    long history_rejected = 0;  // poses the history refused (time not increasing)
     std::size_t history_size = 0;
-    double newest_t_s = 0.0;     // s, time of the newest sample
-    double speed_rad_s = 0.0;    // |omega| used by the predictor
+    double newest_t_s = 0.0;   // s, time of the newest sample
+    double speed_rad_s = 0.0;  // |omega| used by the predictor
     bool recentred = false;
     double display_pending_error_rad = 0.0;   // angle between the display and the filter still to be corrected
     double display_correction_rad_s = 0.0;    // correction speed applied to the display by the last sample

@@ -30,8 +30,8 @@ struct DisplayOptions {
     std::string hmd_monitor;                           // --hmd-monitor NAME|INDEX ("" automatic)
     int panel_width_px = 1280, panel_height_px = 800;  // the Rift's panel (the display report)
     double panel_width_mm = 149.76, panel_height_mm = 93.6;
-    double desktop_fps = 30.0;  // two windows: the desktop window's redraw rate cap, Hz
-    bool two_windows = true;    // false: one window even when the Rift's monitor is there
+    double desktop_fps = 30.0;    // two windows: the desktop window's redraw rate cap, Hz
+    bool two_windows = true;      // false: one window even when the Rift's monitor is there
     bool desktop_thread = true;   // two windows: the desktop window drawn on its own thread (false: on the loop's)
     double desktop_share = 0.25;  // two windows: the desktop drawing's share of the time, at most (1: no limit)
 };
@@ -116,10 +116,10 @@ private:
     bool one_fullscreen_ = false;  // one window, full screen on the Rift's monitor
     bool headless_ = false;
     std::unique_ptr<platform::GlContext> hmd_;
-    std::unique_ptr<platform::GlContext> desktop_;   // two windows only
-    std::optional<render::RenderTarget> offscreen_;  // headless only
-    platform::GlContext* ui_ = nullptr;              // whose input and size ImGui takes: desktop_ or hmd_
-    platform::ImGuiGlBackend backend_;               // the HMD context's (font atlas, HUD, one window's UI)
+    std::unique_ptr<platform::GlContext> desktop_;             // two windows only
+    std::optional<render::RenderTarget> offscreen_;            // headless only
+    platform::GlContext* ui_ = nullptr;                        // whose input and size ImGui takes: desktop_ or hmd_
+    platform::ImGuiGlBackend backend_;                         // the HMD context's (font atlas, HUD, one window's UI)
     std::unique_ptr<platform::DesktopThread> desktop_thread_;  // two windows only
     std::optional<render::RenderTarget> mirror_[2];  // two windows: copies of the eye textures the desktop draws
     render::GlFramebuffer mirror_read_;              // the eye texture being copied, attached for reading

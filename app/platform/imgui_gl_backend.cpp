@@ -57,8 +57,8 @@ Expected<void> ImGuiGlBackend::initDrawOnly() {
 }
 
 Expected<void> ImGuiGlBackend::initGl() {
-    auto program = render::buildProgram(kVertexShader, "imgui.vert (built in)", kFragmentShader,
-                                        "imgui.frag (built in)");
+    auto program =
+        render::buildProgram(kVertexShader, "imgui.vert (built in)", kFragmentShader, "imgui.frag (built in)");
     if (!program) return program.error();
     program_ = std::move(*program);
     loc_projection_ = render::uniformLocation(program_, "u_projection");
@@ -167,7 +167,8 @@ void ImGuiGlBackend::render(const ImDrawData* d, int vx, int vy) {
             if (cmd->UserCallback != nullptr) {
                 if (cmd->UserCallback == ImDrawCallback_ResetRenderState)
                     setupState(d, vx, vy, fb_w, fb_h);
-                else cmd->UserCallback(list, cmd);
+                else
+                    cmd->UserCallback(list, cmd);
                 continue;
             }
             const float x0 = (cmd->ClipRect.x - clip_off.x) * clip_scale.x;

@@ -94,12 +94,18 @@ private:
 
 Expected<std::unique_ptr<GlContext>> createOsmesaContext(int width, int height) {
     if (width <= 0 || height <= 0) return makeError(ErrorCode::kInvalidArgument, "OSMesa buffer size must be positive");
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA,
-                           OSMESA_DEPTH_BITS, 24,
-                           OSMESA_STENCIL_BITS, 8,
-                           OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                           OSMESA_CONTEXT_MINOR_VERSION, 3,
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_STENCIL_BITS,
+                           8,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           3,
                            0};
     const OsmesaApi& api = osmesa();
     if (api.createContextAttribs == nullptr) return makeError(ErrorCode::kUnsupported, "headless GL: " + api.error);

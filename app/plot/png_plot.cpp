@@ -15,8 +15,8 @@
 #pragma GCC diagnostic ignored "-Wsign-compare"
 #pragma GCC diagnostic ignored "-Wunused-function"
 #pragma GCC diagnostic ignored "-Wshadow"
-#include <stb/stb_image_write.h>
 #include <stb/stb_easy_font.h>
+#include <stb/stb_image_write.h>
 #pragma GCC diagnostic pop
 
 namespace riftlab::app::plot {
@@ -31,7 +31,9 @@ public:
     void set(int x, int y, const Rgb& c) {
         if (x < 0 || y < 0 || x >= w_ || y >= h_) return;
         std::uint8_t* p = &px_[(static_cast<std::size_t>(y) * w_ + x) * 3];
-        p[0] = c[0]; p[1] = c[1]; p[2] = c[2];
+        p[0] = c[0];
+        p[1] = c[1];
+        p[2] = c[2];
     }
     void rect(int x0, int y0, int x1, int y1, const Rgb& c) {
         for (int y = std::max(0, y0); y < std::min(h_, y1); ++y)
@@ -106,15 +108,25 @@ Expected<Canvas> drawLinePlot(const std::string& path, const std::vector<Series>
     for (const Series& s : series) {
         for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
             if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (o.log_y && s.y[i] <= 0)) continue;
-            xmin = std::min(xmin, s.x[i]); xmax = std::max(xmax, s.x[i]);
-            ymin = std::min(ymin, s.y[i]); ymax = std::max(ymax, s.y[i]);
+            xmin = std::min(xmin, s.x[i]);
+            xmax = std::max(xmax, s.x[i]);
+            ymin = std::min(ymin, s.y[i]);
+            ymax = std::max(ymax, s.y[i]);
         }
     }
     if (!(xmax >= xmin) || !(ymax >= ymin)) return makeError(ErrorCode::kInvalidArgument, "nothing to plot: " + path);
     if (xmax == xmin) xmax = xmin + 1.0;
-    if (o.y_min < o.y_max) { ymin = o.y_min; ymax = o.y_max; }
-    else if (o.log_y) { ymin = std::pow(10.0, std::floor(std::log10(ymin))); ymax = std::pow(10.0, std::ceil(std::log10(ymax))); if (ymax <= ymin) ymax = ymin * 10; }
-    else { ymin = std::min(0.0, ymin); ymax = ymax <= ymin ? ymin + 1.0 : ymax * 1.05; }
+    if (o.y_min < o.y_max) {
+        ymin = o.y_min;
+        ymax = o.y_max;
+    } else if (o.log_y) {
+        ymin = std::pow(10.0, std::floor(std::log10(ymin)));
+        ymax = std::pow(10.0, std::ceil(std::log10(ymax)));
+        if (ymax <= ymin) ymax = ymin * 10;
+    } else {
+        ymin = std::min(0.0, ymin);
+        ymax = ymax <= ymin ? ymin + 1.0 : ymax * 1.05;
+    }
 
     Canvas c(o.width_px, o.height_px);
     const Rgb black{0, 0, 0}, grid{225, 225, 225}, grey{90, 90, 90};
@@ -165,11 +177,16 @@ Expected<Canvas> drawLinePlot(const std::string& path, const std::vector<Series>
         double px0 = 0, py0 = 0;
         for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
             const bool ok = std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!o.log_y || s.y[i] > 0);
-            if (!ok) { have = false; continue; }
+            if (!ok) {
+                have = false;
+                continue;
+            }
             const double px = X(s.x[i]);
             const double py = std::clamp(Y(s.y[i]), static_cast<double>(top), static_cast<double>(top + ph));
             if (have) c.line(px0, py0, px, py, s.rgb, 2);
-            px0 = px; py0 = py; have = true;
+            px0 = px;
+            py0 = py;
+            have = true;
         }
     }
 

@@ -23,8 +23,8 @@ struct PlotOptions {
     std::string y_label;
     int width_px = 960;
     int height_px = 540;
-    bool log_y = false;    // logarithmic y axis (decades); non-positive values are left out
-    double y_min = 0.0;    // with y_min < y_max, a fixed y range; otherwise from the data (linear axes start at 0)
+    bool log_y = false;  // logarithmic y axis (decades); non-positive values are left out
+    double y_min = 0.0;  // with y_min < y_max, a fixed y range; otherwise from the data (linear axes start at 0)
     double y_max = 0.0;
     bool legend_bottom = false;  // legend at the bottom right instead of the top right
 };

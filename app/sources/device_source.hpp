@@ -29,7 +29,8 @@ public:
     static Expected<std::unique_ptr<DeviceSource>> openEmulator(
         std::unique_ptr<tracker::sim::SampleGenerator> generator, bool realtime,
         const tracker::hid::DeviceParams& params = {}, const tracker::hid::EmulatedBusParams& bus = {});
-    // The emulator fed by the simulated head of `scenario` (tracker/sim: makeScenario + SimulatedImu, DK1 sensor model).
+    // The emulator fed by the simulated head of `scenario` (tracker/sim: makeScenario + SimulatedImu, DK1 sensor
+    // model).
     static Expected<std::unique_ptr<DeviceSource>> openEmulatorScenario(
         const std::string& scenario, double seconds, std::uint64_t seed, bool realtime,
         const tracker::hid::DeviceParams& params = {}, const tracker::hid::EmulatedBusParams& bus = {});

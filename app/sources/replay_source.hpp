@@ -21,11 +21,11 @@ namespace riftlab::app {
 // no IMU on a head produces and absurd time gaps are refused, naming the file and the sample, because one of them
 // poisons a whole evaluation or freezes a replay. The limits are far above the DK1's ranges (gyro 2000 deg/s =
 // 35 rad/s, accel 4 g, mag 2.5 gauss) and BROAD's, so no real recording is refused.
-inline constexpr double kMaxPlausibleGyroRadS = 1000.0;   // rad/s
-inline constexpr double kMaxPlausibleAccelMS2 = 2000.0;   // m/s^2 (about 200 g)
-inline constexpr double kMaxPlausibleMag = 1e5;           // gauss or uT (log's mag_unit)
-inline constexpr double kMaxPlausibleTimeS = 1e10;        // s, |t| (Unix times are 1.7e9)
-inline constexpr double kMaxLogGapS = 3600.0;             // s between two samples
+inline constexpr double kMaxPlausibleGyroRadS = 1000.0;  // rad/s
+inline constexpr double kMaxPlausibleAccelMS2 = 2000.0;  // m/s^2 (about 200 g)
+inline constexpr double kMaxPlausibleMag = 1e5;          // gauss or uT (log's mag_unit)
+inline constexpr double kMaxPlausibleTimeS = 1e10;       // s, |t| (Unix times are 1.7e9)
+inline constexpr double kMaxLogGapS = 3600.0;            // s between two samples
 Expected<void> checkLogSamples(const tracker::log::ImuLog& log, const std::string& path);
 // The same checks over the column form: the same first error, with the same message, as over toImuLog(log).
 Expected<void> checkLogSamples(const tracker::log::ImuLogColumns& log, const std::string& path);
@@ -38,9 +38,9 @@ Expected<tracker::log::ImuLogColumns> readCheckedLogColumns(
     const std::string& path, std::size_t split_parse_min_bytes = tracker::log::kSplitParseMinBytes);
 
 struct ReplayOptions {
-    double speed = 1.0;         // replay speed factor (2 = twice as fast), > 0; default 1
-    bool rebase_time = true;    // shift times so the first sample is at 0 s; default true
-    bool loop = false;          // start again at the end (times keep increasing); default false
+    double speed = 1.0;       // replay speed factor (2 = twice as fast), > 0; default 1
+    bool rebase_time = true;  // shift times so the first sample is at 0 s; default true
+    bool loop = false;        // start again at the end (times keep increasing); default false
 };
 
 class ReplaySource final : public SampleSource, public ReplayTransport {
@@ -50,7 +50,7 @@ public:
     static Expected<std::unique_ptr<ReplaySource>> open(const std::string& path, const ReplayOptions& options = {});
     // Over a log already in memory (tests, the simulator).
     static Expected<std::unique_ptr<ReplaySource>> fromLog(tracker::log::ImuLog log, const ReplayOptions& options = {},
-                                                          std::string description_path = "(memory)");
+                                                           std::string description_path = "(memory)");
 
     void read(double now_s, std::vector<tracker::ImuSample>& out) override;
     bool live() const override { return false; }

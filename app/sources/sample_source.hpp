@@ -11,10 +11,10 @@
 namespace riftlab::app {
 
 struct SourceStats {
-    std::int64_t packets = 0;        // reports or records read
-    std::int64_t samples = 0;        // samples delivered
-    std::int64_t lost_samples = 0;   // samples known to be missing (gaps, drops)
-    std::int64_t queue_overruns = 0; // samples dropped because the consumer was too slow
+    std::int64_t packets = 0;         // reports or records read
+    std::int64_t samples = 0;         // samples delivered
+    std::int64_t lost_samples = 0;    // samples known to be missing (gaps, drops)
+    std::int64_t queue_overruns = 0;  // samples dropped because the consumer was too slow
     std::int64_t reconnects = 0;
     bool connected = true;
 };
@@ -66,8 +66,8 @@ public:
     // (device, emulator) return what has arrived and ignore now_s; simulated and replayed sources return the
     // samples with t_s <= now_s, so a headless run can step time exactly.
     virtual void read(double now_s, std::vector<tracker::ImuSample>& out) = 0;
-    virtual bool live() const = 0;         // true when samples arrive in real time
-    virtual bool finished() const = 0;     // true when a log or simulation has no more samples
+    virtual bool live() const = 0;                // true when samples arrive in real time
+    virtual bool finished() const = 0;            // true when a log or simulation has no more samples
     virtual std::string description() const = 0;  // one line for the user: what is being read
     virtual SourceStats stats() const = 0;
     // The clock the source stamps its samples with, s on their timeline, when that is not the caller's: a live DK1

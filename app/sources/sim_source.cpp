@@ -12,7 +12,9 @@ Expected<SimSource> SimSource::create(const std::string& scenario, double second
 }
 
 SimSource::SimSource(tracker::sim::SimulatedImu imu, std::string scenario, double seconds)
-    : imu_(std::move(imu)), scenario_(std::move(scenario)), seconds_(seconds),
+    : imu_(std::move(imu)),
+      scenario_(std::move(scenario)),
+      seconds_(seconds),
       total_(static_cast<long>(std::llround(seconds / imu_.periodS()))) {}
 
 void SimSource::read(double now_s, std::vector<tracker::ImuSample>& out) {

@@ -57,12 +57,18 @@ Expected<SourceSpec> parseSourceSpec(std::string_view text) {
 
 std::string toString(const SourceSpec& spec) {
     switch (spec.kind) {
-        case SourceKind::kAuto: return "auto";
-        case SourceKind::kDevice: return "device";
-        case SourceKind::kEmulator: return spec.arg.empty() ? "emulator" : "emulator:" + spec.arg;
-        case SourceKind::kSim: return spec.arg.empty() ? "sim" : "sim:" + spec.arg;
-        case SourceKind::kReplay: return "replay:" + spec.arg;
-        case SourceKind::kRaw: return "raw:" + spec.arg;
+        case SourceKind::kAuto:
+            return "auto";
+        case SourceKind::kDevice:
+            return "device";
+        case SourceKind::kEmulator:
+            return spec.arg.empty() ? "emulator" : "emulator:" + spec.arg;
+        case SourceKind::kSim:
+            return spec.arg.empty() ? "sim" : "sim:" + spec.arg;
+        case SourceKind::kReplay:
+            return "replay:" + spec.arg;
+        case SourceKind::kRaw:
+            return "raw:" + spec.arg;
     }
     return "?";
 }
@@ -85,23 +91,28 @@ std::string firstLine(const std::string& text) { return text.substr(0, text.find
 Expected<OpenedSource> openSource(const SourceSpec& spec, const SourceOptions& options) {
     const std::string scenario = spec.arg.empty() ? options.default_scenario : spec.arg;
     switch (spec.kind) {
-        case SourceKind::kSim: return openSim(scenario, options);
-        case SourceKind::kReplay: return opened(ReplaySource::open(spec.arg));
-        case SourceKind::kRaw: return opened(RawReplaySource::open(spec.arg));
-        case SourceKind::kDevice: return opened(DeviceSource::openDevice());
+        case SourceKind::kSim:
+            return openSim(scenario, options);
+        case SourceKind::kReplay:
+            return opened(ReplaySource::open(spec.arg));
+        case SourceKind::kRaw:
+            return opened(RawReplaySource::open(spec.arg));
+        case SourceKind::kDevice:
+            return opened(DeviceSource::openDevice());
         case SourceKind::kEmulator:
-            return opened(DeviceSource::openEmulatorScenario(scenario, options.sim_seconds, options.seed,
-                                                             options.realtime));
+            return opened(
+                DeviceSource::openEmulatorScenario(scenario, options.sim_seconds, options.seed, options.realtime));
         case SourceKind::kAuto: {
             Expected<std::unique_ptr<DeviceSource>> device = DeviceSource::openDevice();
             if (device) return opened(std::move(device), "source: Rift found: ");
             // No Rift (or one we may not open): the simulated head on the emulator, and the first line says why.
             const Error why = device.error();
-            Expected<OpenedSource> emu = opened(DeviceSource::openEmulatorScenario(
-                scenario, options.sim_seconds, options.seed, options.realtime));
+            Expected<OpenedSource> emu = opened(
+                DeviceSource::openEmulatorScenario(scenario, options.sim_seconds, options.seed, options.realtime));
             if (!emu) return emu;
-            const std::string reason = why.code == ErrorCode::kNotFound ? "no Rift found"
-                                                                       : "the Rift cannot be used: " + firstLine(why.message);
+            const std::string reason = why.code == ErrorCode::kNotFound
+                                           ? "no Rift found"
+                                           : "the Rift cannot be used: " + firstLine(why.message);
             emu->first_line = "source: " + reason + ", using the simulated head '" + scenario +
                               "' on the DK1 emulator (" + emu->source->description() + ")";
             if (why.code != ErrorCode::kNotFound) emu->first_line += "\n" + why.message;

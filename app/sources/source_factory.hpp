@@ -33,8 +33,8 @@ std::string toString(const SourceSpec& spec);  // the text parseSourceSpec reads
 
 struct SourceOptions {
     std::string default_scenario = "look_around";  // simulated head when none is named
-    std::uint64_t seed = 1;                           // seed of the simulated head and sensors
-    double sim_seconds = 600.0;                       // s, length of a simulated run (the source then finishes)
+    std::uint64_t seed = 1;                        // seed of the simulated head and sensors
+    double sim_seconds = 600.0;                    // s, length of a simulated run (the source then finishes)
     bool realtime = false;  // emulator: stream at wall-clock pace (a window) instead of stepped by now_s (headless)
 };
 

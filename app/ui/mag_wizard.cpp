@@ -51,7 +51,7 @@ double MagWizard::coverage() const {
         const Eigen::Vector3d d = m - centre;
         const double n = d.norm();
         if (n <= 0.0) continue;
-        const double az = std::atan2(d.z(), d.x()) + kPi;            // [0, 2pi]
+        const double az = std::atan2(d.z(), d.x()) + kPi;                           // [0, 2pi]
         const double el = std::asin(std::clamp(d.y() / n, -1.0, 1.0)) + 0.5 * kPi;  // [0, pi]
         const int ia = std::min(kAzimuthBins - 1, static_cast<int>(az / (2.0 * kPi) * kAzimuthBins));
         const int ie = std::min(kElevationBins - 1, static_cast<int>(el / kPi * kElevationBins));

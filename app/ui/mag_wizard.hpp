@@ -32,7 +32,7 @@ public:
     static constexpr std::size_t kMaxSamples = 20000;  // older samples are thinned beyond this
 
     void start();
-    void discard();  // back to idle, samples dropped
+    void discard();                              // back to idle, samples dropped
     void addSample(const Eigen::Vector3d& mag);  // ignored unless collecting; non-finite samples are counted
     // Fits once enough samples and coverage are there; returns the reason when it cannot.
     std::optional<std::string> fit();

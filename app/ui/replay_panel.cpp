@@ -63,7 +63,8 @@ ReplayEvaluator makeReplayEvaluator(std::shared_ptr<const tracker::eval::Orienta
         // evaluatePrediction is pure: the predictors run on every core, as `riftlab eval prediction` does.
         const auto results = evaluatePredictionParallel({track.get()}, predictors, params);
         std::vector<ReplayEvalRow> rows;
-        for (const auto& r : results) rows.push_back({r.predictor, r.horizon_s * 1e3, r.mean_deg, r.p99_deg, r.worst_deg});
+        for (const auto& r : results)
+            rows.push_back({r.predictor, r.horizon_s * 1e3, r.mean_deg, r.p99_deg, r.worst_deg});
         return rows;
     };
 }

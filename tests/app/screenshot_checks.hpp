@@ -9,10 +9,10 @@
 namespace riftlab::test {
 
 struct RegionStats {
-    double mean_luma = 0.0;        // 0..255
-    double stddev_luma = 0.0;      // 0..255
-    double saturated = 0.0;        // fraction of pixels with max - min channel > 80 (the coloured cubes and walls)
-    double imgui_blue = 0.0;       // fraction of pixels in ImGui's dark-style blue (headers, sliders, checkmarks)
+    double mean_luma = 0.0;    // 0..255
+    double stddev_luma = 0.0;  // 0..255
+    double saturated = 0.0;    // fraction of pixels with max - min channel > 80 (the coloured cubes and walls)
+    double imgui_blue = 0.0;   // fraction of pixels in ImGui's dark-style blue (headers, sliders, checkmarks)
 };
 
 RegionStats regionStats(const render::Image& img, int x0, int y0, int x1, int y1);

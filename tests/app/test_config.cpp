@@ -23,7 +23,8 @@ namespace {
 ParamValue otherValue(const ParamDescriptor& d, const AppConfig& defaults) {
     const ParamValue def = d.get(defaults);
     switch (d.type) {
-        case ParamType::kBool: return !std::get<bool>(def);
+        case ParamType::kBool:
+            return !std::get<bool>(def);
         case ParamType::kInt: {
             const auto v = std::get<std::int64_t>(def);
             return v + 1 <= static_cast<std::int64_t>(d.max) ? v + 1 : v - 1;
@@ -37,7 +38,8 @@ ParamValue otherValue(const ParamDescriptor& d, const AppConfig& defaults) {
             const auto& v = std::get<std::string>(def);
             return d.choices[0] != v ? d.choices[0] : d.choices[1];
         }
-        case ParamType::kString: return std::get<std::string>(def) + "_x";
+        case ParamType::kString:
+            return std::get<std::string>(def) + "_x";
         case ParamType::kDoubleArray: {
             std::vector<double> a(d.size);
             for (std::size_t i = 0; i < d.size; ++i) a[i] = d.min + (d.max - d.min) * (0.1 + 0.05 * double(i));
@@ -147,8 +149,7 @@ TEST_CASE("validation errors name the key, the bad value and the allowed range",
     }
     SECTION("array length and element") {
         CHECK_THAT(errorOf(R"({"mag_calibration": {"offset": [1, 2]}})"), Contains("has 2 numbers, needs 3"));
-        CHECK_THAT(errorOf(R"({"mag_calibration": {"offset": [0, 99, 0]}})"),
-                   Contains("element 1 = 99 out of range"));
+        CHECK_THAT(errorOf(R"({"mag_calibration": {"offset": [0, 99, 0]}})"), Contains("element 1 = 99 out of range"));
         CHECK_THAT(errorOf(R"({"mag_calibration": {"offset": [0, "a", 0]}})"), Contains("must be an array of numbers"));
     }
     SECTION("all problems at once, one per line") {

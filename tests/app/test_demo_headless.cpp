@@ -147,8 +147,8 @@ TEST_CASE("the demo's shown orientation at rest, facing away from north, never t
         std::stringstream ss(line);
         for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
         REQUIRE(f.size() == 15);
-        shown.emplace_back(std::stod(f[10]), Eigen::Quaterniond(std::stod(f[11]), std::stod(f[12]), std::stod(f[13]),
-                                                                std::stod(f[14])));
+        shown.emplace_back(std::stod(f[10]),
+                           Eigen::Quaterniond(std::stod(f[11]), std::stod(f[12]), std::stod(f[13]), std::stod(f[14])));
     }
     REQUIRE(shown.size() == 470);
     double worst = 0.0;

@@ -3,7 +3,6 @@
 // scene in both eyes and the two overlay windows. The Xvfb screen is 1280x800, so the demo also takes the
 // "full screen on a 1280x800 monitor" path a Rift would.
 #include <catch2/catch.hpp>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -34,8 +33,8 @@ TEST_CASE("riftlab demo under Xvfb: a real window with the stereo scene and the 
         std::ofstream f(script_path);
         f << script.str() << "\n";
     }
-    const std::string cmd = std::string("'") + RIFTLAB_XVFB_RUN + "' -a -s '-screen 0 1280x800x24' sh '" +
-                            script_path.string() + "'";
+    const std::string cmd =
+        std::string("'") + RIFTLAB_XVFB_RUN + "' -a -s '-screen 0 1280x800x24' sh '" + script_path.string() + "'";
     const int rc = std::system(cmd.c_str());
     std::ifstream in(log);
     std::stringstream out;

@@ -20,7 +20,6 @@ using namespace riftlab;
 
 namespace {
 
-
 struct ChangedBox {
     int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
     long count = 0;

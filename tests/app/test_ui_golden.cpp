@@ -20,9 +20,9 @@
 #include "render/image.hpp"
 #include "render/renderer.hpp"
 #include "screenshot_checks.hpp"
-#include "ui_golden_check.hpp"
 #include "tracker/tracker.hpp"
 #include "tracker/units.hpp"
+#include "ui_golden_check.hpp"
 
 using namespace riftlab;
 

@@ -1,6 +1,5 @@
 // The UI's pure parts: scrolling plot series and the magnetometer calibration wizard (coverage, fit, accept).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "app/ui/mag_wizard.hpp"

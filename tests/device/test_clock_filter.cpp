@@ -7,8 +7,8 @@
 using riftlab::tracker::dk1::DeviceClockFilter;
 
 TEST_CASE("the clock filter follows drift and ignores positive jitter", "[device][clock]") {
-    const double drift = 80e-6;      // the device crystal runs 80 ppm slow against the host
-    const double offset = 12.345;    // s
+    const double drift = 80e-6;    // the device crystal runs 80 ppm slow against the host
+    const double offset = 12.345;  // s
     const double min_latency = 0.0004;
     std::mt19937_64 rng(7);
     std::exponential_distribution<double> jitter(1.0 / 0.0002);  // mean 0.2 ms
@@ -25,7 +25,7 @@ TEST_CASE("the clock filter follows drift and ignores positive jitter", "[device
             worst_late = std::max(worst_late, std::abs(f.hostTime(t_dev) - truth));
         }
     }
-    CHECK(worst_late < 5e-5);                          // 0.05 ms after 15 s
+    CHECK(worst_late < 5e-5);  // 0.05 ms after 15 s
     CHECK(f.state().drift == Approx(drift).margin(5e-6));
     CHECK(f.state().windows_used == 20);
 }

@@ -37,28 +37,28 @@ void makeRig(Rig& rig, const EmulatedBusParams& bp, DeviceParams dp = {}) {
 }
 
 struct Faults {
-    bool slow_reader = false;      // 5 s of 4 ms host reads every minute (the firmware averages, count ~5)
-    bool drops = false;            // 1 % of reports lost on the bus
-    bool garbage = false;          // 0.1 % of reports replaced by garbage
-    bool replugs = false;          // 5 unplug/replug cycles (20 ms unplugged)
-    double mag_rate_hz = 220.0;    // the firmware's magnetometer rate (the DK1's HMC5983: 220 Hz)
+    bool slow_reader = false;    // 5 s of 4 ms host reads every minute (the firmware averages, count ~5)
+    bool drops = false;          // 1 % of reports lost on the bus
+    bool garbage = false;        // 0.1 % of reports replaced by garbage
+    bool replugs = false;        // 5 unplug/replug cycles (20 ms unplugged)
+    double mag_rate_hz = 220.0;  // the firmware's magnetometer rate (the DK1's HMC5983: 220 Hz)
 };
 
 struct Outcome {
     long delivered = 0, measured_ticks = 0, bridged_ticks = 0, wrong_value = 0, non_finite = 0, not_increasing = 0;
     long first_index = -1, last_index = -1;
-    double max_err_conv_rad = 0.0;  // orientation error, device path vs the converted sensor samples, whole run
+    double max_err_conv_rad = 0.0;        // orientation error, device path vs the converted sensor samples, whole run
     double max_err_conv_nomag_rad = 0.0;  // the same with the magnetometer off
-    long converted_fed = 0;  // converted samples given to the reference tracker
+    long converted_fed = 0;               // converted samples given to the reference tracker
     long reference_gap_ticks = 0;  // ticks without a converted sample (unplugged): the reference got the source one
-    double max_err_rad = 0.0;  // orientation error, device path vs the unquantised generator samples, whole run
+    double max_err_rad = 0.0;      // orientation error, device path vs the unquantised generator samples, whole run
     // The same from t = 35 s on: after the start-up heading, the mean of the first 30 s of mag readings (1/n gains
     // from the first field at 5 s), during which the heading rests on few readings and the DK1's quantised readings,
     // held at 220 Hz, give a heading up to 0.1 deg different from the generator's exact ones.
     double max_err_settled_rad = 0.0;
     double max_err_nomag_rad = 0.0;  // the same with the magnetometer off (tilt, bias and gyro only)
-    double first_over_t_s = -1.0;  // first time the error passed 0.01 deg (diagnostics)
-    double first_over1_t_s = -1.0;  // first time the error passed 1 deg (diagnostics)
+    double first_over_t_s = -1.0;    // first time the error passed 0.01 deg (diagnostics)
+    double first_over1_t_s = -1.0;   // first time the error passed 1 deg (diagnostics)
     DeviceCounters counters;
     EmulatedBusCounters bus;
 };
@@ -136,15 +136,24 @@ Outcome runStream(double seconds, const Faults& f, FusionParams fp = {}) {
             const long idx = std::lround(x.t_s * 1000.0);
             // Bring the direct tracker up to this sample's time with the source samples.
             while (!pending.empty() && std::lround(pending.front().t_s * 1000.0) <= idx) {
-                if (o.first_index >= 0) { direct.update(pending.front()); direct_nomag.update(pending.front()); }
+                if (o.first_index >= 0) {
+                    direct.update(pending.front());
+                    direct_nomag.update(pending.front());
+                }
                 pending.pop_front();
             }
             while (next_index <= idx) {
                 recent.push_back(source.next());
-                if (o.first_index >= 0) { direct.update(recent.back()); direct_nomag.update(recent.back()); }
+                if (o.first_index >= 0) {
+                    direct.update(recent.back());
+                    direct_nomag.update(recent.back());
+                }
                 ++next_index;
             }
-            while (recent.size() > 600) { recent.pop_front(); ++recent_first; }
+            while (recent.size() > 600) {
+                recent.pop_front();
+                ++recent_first;
+            }
             if (o.first_index < 0) {
                 o.first_index = idx;
                 reference_next = idx;
@@ -193,10 +202,10 @@ Outcome runStream(double seconds, const Faults& f, FusionParams fp = {}) {
             }
             mean /= s.mean_of_ms;
             if ((x.gyro_imu - mean).cwiseAbs().maxCoeff() > 1.0001e-4) ++o.wrong_value;
-            o.max_err_conv_rad = std::max(o.max_err_conv_rad,
-                                          angleBetween(via_device.worldFromImu(), reference.worldFromImu()));
-            o.max_err_conv_nomag_rad = std::max(
-                o.max_err_conv_nomag_rad, angleBetween(via_device_nomag.worldFromImu(), reference_nomag.worldFromImu()));
+            o.max_err_conv_rad =
+                std::max(o.max_err_conv_rad, angleBetween(via_device.worldFromImu(), reference.worldFromImu()));
+            o.max_err_conv_nomag_rad = std::max(o.max_err_conv_nomag_rad, angleBetween(via_device_nomag.worldFromImu(),
+                                                                                       reference_nomag.worldFromImu()));
             const double err = angleBetween(via_device.worldFromImu(), direct.worldFromImu());
             if (err > 0.01 * kDegToRad && o.first_over_t_s < 0) o.first_over_t_s = x.t_s;
             if (err > 1.0 * kDegToRad && o.first_over1_t_s < 0) o.first_over1_t_s = x.t_s;
@@ -213,15 +222,15 @@ Outcome runStream(double seconds, const Faults& f, FusionParams fp = {}) {
 
 }  // namespace
 
-TEST_CASE("device path: 10 minutes with wraps, USB jitter and a slow reader match the direct tracker", "[device][e2e]") {
+TEST_CASE("device path: 10 minutes with wraps, USB jitter and a slow reader match the direct tracker",
+          "[device][e2e]") {
     Faults f;
     f.slow_reader = true;
     const Outcome o = runStream(600.0, f);
     INFO("delivered " << o.delivered << " measured ticks " << o.measured_ticks << " lost " << o.counters.lost_samples
-                      << " max error " << o.max_err_rad * kRadToDeg << " deg (generator; " << o.max_err_settled_rad * kRadToDeg
-                      << " from 35 s), "
-                      << o.max_err_conv_rad * kRadToDeg << " deg (converted), no mag "
-                      << o.max_err_conv_nomag_rad * kRadToDeg << " deg");
+                      << " max error " << o.max_err_rad * kRadToDeg << " deg (generator; "
+                      << o.max_err_settled_rad * kRadToDeg << " from 35 s), " << o.max_err_conv_rad * kRadToDeg
+                      << " deg (converted), no mag " << o.max_err_conv_nomag_rad * kRadToDeg << " deg");
     CHECK(o.non_finite == 0);
     CHECK(o.not_increasing == 0);
     CHECK(o.wrong_value == 0);
@@ -258,9 +267,8 @@ TEST_CASE("device path: 10 clean minutes (nothing lost, nothing averaged) match 
           "[device][e2e]") {
     const Outcome o = runStream(600.0, Faults{});
     INFO("packets " << o.counters.packets << " max error " << o.max_err_conv_rad * kRadToDeg << " deg (converted), "
-                    << o.max_err_conv_nomag_rad * kRadToDeg << " deg (converted, no mag), "
-                    << o.max_err_rad * kRadToDeg << " deg (generator; " << o.max_err_settled_rad * kRadToDeg
-                    << " from 35 s)");
+                    << o.max_err_conv_nomag_rad * kRadToDeg << " deg (converted, no mag), " << o.max_err_rad * kRadToDeg
+                    << " deg (generator; " << o.max_err_settled_rad * kRadToDeg << " from 35 s)");
     CHECK(o.non_finite == 0);
     CHECK(o.wrong_value == 0);
     CHECK(o.counters.lost_samples == 0);
@@ -285,10 +293,10 @@ TEST_CASE("device path: 1 % drops, garbage and 5 unplug/replug cycles: all accou
     f.replugs = true;
     const Outcome o = runStream(600.0, f);
     INFO("delivered " << o.delivered << " lost " << o.counters.lost_samples << " gaps " << o.counters.gaps
-                      << " dropped " << o.bus.reports_dropped << " garbage " << o.bus.reports_garbage
-                      << " bad " << o.counters.bad_reports << " max error " << o.max_err_rad * kRadToDeg
-                      << " deg (generator; " << o.max_err_settled_rad * kRadToDeg << " from 35 s), " << o.max_err_conv_rad * kRadToDeg << " deg (converted), no mag "
-                      << o.max_err_conv_nomag_rad * kRadToDeg << " deg");
+                      << " dropped " << o.bus.reports_dropped << " garbage " << o.bus.reports_garbage << " bad "
+                      << o.counters.bad_reports << " max error " << o.max_err_rad * kRadToDeg << " deg (generator; "
+                      << o.max_err_settled_rad * kRadToDeg << " from 35 s), " << o.max_err_conv_rad * kRadToDeg
+                      << " deg (converted), no mag " << o.max_err_conv_nomag_rad * kRadToDeg << " deg");
     CHECK(o.non_finite == 0);
     CHECK(o.not_increasing == 0);
     CHECK(o.wrong_value == 0);
@@ -442,16 +450,20 @@ TEST_CASE("figures of the 10-minute device runs", "[.figures]") {
         f.slow_reader = run != 2;
         f.drops = f.garbage = f.replugs = run == 1;
         const Outcome o = runStream(600.0, f);
-        std::printf("%s: delivered=%ld measured_ticks=%ld lost=%ld gaps=%ld bridged_ticks=%ld wrong_time=%ld "
-                    "non_finite=%ld packets=%ld dropped=%ld garbage=%ld bad_reports=%ld unplugs=%ld reconnects=%ld "
-                    "overruns=%ld converted_fed=%ld reference_gap_ticks=%ld max_err_conv_deg=%.5f max_err_conv_nomag_deg=%.5f "
-                    "max_err_generator_deg=%.5f max_err_generator_nomag_deg=%.5f\n",
-                    run == 0 ? "clean+slow_reader" : run == 1 ? "faults" : "clean, no slow reader", o.delivered, o.measured_ticks,
-                    (long)o.counters.lost_samples, (long)o.counters.gaps, o.bridged_ticks, o.wrong_value, o.non_finite,
-                    (long)o.counters.packets, (long)o.bus.reports_dropped, (long)o.bus.reports_garbage,
-                    (long)o.counters.bad_reports, (long)o.counters.unplugs, (long)o.counters.reconnects,
-                    (long)o.counters.queue_overruns, o.converted_fed, o.reference_gap_ticks, o.max_err_conv_rad * kRadToDeg,
-                    o.max_err_conv_nomag_rad * kRadToDeg, o.max_err_rad * kRadToDeg, o.max_err_nomag_rad * kRadToDeg);
+        std::printf(
+            "%s: delivered=%ld measured_ticks=%ld lost=%ld gaps=%ld bridged_ticks=%ld wrong_time=%ld "
+            "non_finite=%ld packets=%ld dropped=%ld garbage=%ld bad_reports=%ld unplugs=%ld reconnects=%ld "
+            "overruns=%ld converted_fed=%ld reference_gap_ticks=%ld max_err_conv_deg=%.5f max_err_conv_nomag_deg=%.5f "
+            "max_err_generator_deg=%.5f max_err_generator_nomag_deg=%.5f\n",
+            run == 0   ? "clean+slow_reader"
+            : run == 1 ? "faults"
+                       : "clean, no slow reader",
+            o.delivered, o.measured_ticks, (long)o.counters.lost_samples, (long)o.counters.gaps, o.bridged_ticks,
+            o.wrong_value, o.non_finite, (long)o.counters.packets, (long)o.bus.reports_dropped,
+            (long)o.bus.reports_garbage, (long)o.counters.bad_reports, (long)o.counters.unplugs,
+            (long)o.counters.reconnects, (long)o.counters.queue_overruns, o.converted_fed, o.reference_gap_ticks,
+            o.max_err_conv_rad * kRadToDeg, o.max_err_conv_nomag_rad * kRadToDeg, o.max_err_rad * kRadToDeg,
+            o.max_err_nomag_rad * kRadToDeg);
     }
 }
 
@@ -489,7 +501,10 @@ TEST_CASE("raw reports recorded from the device replay through the decoder to th
     std::vector<dk1::Dk1Sample> replayed;
     int session = back->front().session;
     for (const RawReport& r : *back) {
-        if (r.session != session) { dec.beginSession(); session = r.session; }
+        if (r.session != session) {
+            dec.beginSession();
+            session = r.session;
+        }
         dec.addReport(std::span<const std::uint8_t>(r.bytes.data(), r.length), r.host_t_s, replayed);
     }
     REQUIRE(replayed.size() == live.size());

@@ -56,16 +56,21 @@ TEST_CASE("a sensor report decodes header, scaled samples and the swapped magnet
     auto b = header(2, 0xBEEF, 0x0102, 3150);
     // slot 0 accel x = +98067 counts (9.8067 m/s^2): 98067 = 0x17F13 -> 21 bits 0 0001 0111 1111 0001 0011.
     // x occupies b0 b1 b2[7:3]: value << 3 over 24 bits = 0x0BF898.
-    b[8] = 0x0B; b[9] = 0xF8; b[10] = 0x98;
+    b[8] = 0x0B;
+    b[9] = 0xF8;
+    b[10] = 0x98;
     // slot 1 gyro z = -10000 counts (-1 rad/s): -10000 & 0x1FFFFF = 0x1FD8F0; z sits at bits b5[5:0] b6 b7[7:1].
     const std::uint32_t z = 0x1FD8F0u;
-    b[24 + 8 + 5] = static_cast<std::uint8_t>(z >> 15);           // top 6 bits of z
-    b[24 + 8 + 6] = static_cast<std::uint8_t>((z >> 7) & 0xFF);   // next 8
-    b[24 + 8 + 7] = static_cast<std::uint8_t>((z & 0x7F) << 1);   // last 7, bit 0 unused
+    b[24 + 8 + 5] = static_cast<std::uint8_t>(z >> 15);          // top 6 bits of z
+    b[24 + 8 + 6] = static_cast<std::uint8_t>((z >> 7) & 0xFF);  // next 8
+    b[24 + 8 + 7] = static_cast<std::uint8_t>((z & 0x7F) << 1);  // last 7, bit 0 unused
     // mag fields in the order the HMC5983 sends them: X, Z, Y.
-    b[56] = 100; b[57] = 0;             // field 0 = 100   -> x = 0.0100 gauss
-    b[58] = 0x38; b[59] = 0xFF;         // field 1 = -200  -> z = -0.0200 gauss
-    b[60] = 0x2C; b[61] = 0x01;         // field 2 = 300   -> y = 0.0300 gauss
+    b[56] = 100;
+    b[57] = 0;  // field 0 = 100   -> x = 0.0100 gauss
+    b[58] = 0x38;
+    b[59] = 0xFF;  // field 1 = -200  -> z = -0.0200 gauss
+    b[60] = 0x2C;
+    b[61] = 0x01;  // field 2 = 300   -> y = 0.0300 gauss
 
     const DecodeResult d = decodeSensorReport(b);
     REQUIRE(d.report);
@@ -79,8 +84,8 @@ TEST_CASE("a sensor report decodes header, scaled samples and the swapped magnet
     CHECK(r.accel(0).y() == 0.0);
     CHECK(r.gyro(1).z() == Approx(-1.0));
     CHECK(r.mag().x() == Approx(0.0100));
-    CHECK(r.mag().y() == Approx(0.0300));  // field 2
-    CHECK(r.mag().z() == Approx(-0.0200)); // field 1
+    CHECK(r.mag().y() == Approx(0.0300));   // field 2
+    CHECK(r.mag().z() == Approx(-0.0200));  // field 1
 }
 
 TEST_CASE("count above 3: only three slots are valid and slot 0 spans count - 2 ticks", "[device][decode]") {
@@ -144,17 +149,26 @@ TEST_CASE("feature reports have the documented bytes", "[device][decode]") {
     CHECK((c->flags & config_flags::kSensorCoordinates) != 0);
     CHECK(c->reportRateHz() == Approx(500.0));
     CHECK(c->sample_rate_hz == 1000);
-    CHECK_FALSE(decodeConfig(std::vector<std::uint8_t>{2, 1, 0}));           // short
-    CHECK_FALSE(decodeRange(std::vector<std::uint8_t>(8, 0)));               // wrong ID
+    CHECK_FALSE(decodeConfig(std::vector<std::uint8_t>{2, 1, 0}));  // short
+    CHECK_FALSE(decodeRange(std::vector<std::uint8_t>(8, 0)));      // wrong ID
 
     // Display info: the firmware defaults, with K[0] = 1.0f (0x3F800000, little-endian) at offset 32.
     std::vector<std::uint8_t> di(56, 0);
-    di[0] = 9; di[3] = 1;
-    di[4] = 0x00; di[5] = 0x05;                      // 1280
-    di[6] = 0x20; di[7] = 0x03;                      // 800
-    di[8] = 0x00; di[9] = 0x49; di[10] = 0x02;       // 149760 um
-    di[20] = 0xDC; di[21] = 0xF7;                    // 63452 um
-    di[32] = 0x00; di[33] = 0x00; di[34] = 0x80; di[35] = 0x3F;
+    di[0] = 9;
+    di[3] = 1;
+    di[4] = 0x00;
+    di[5] = 0x05;  // 1280
+    di[6] = 0x20;
+    di[7] = 0x03;  // 800
+    di[8] = 0x00;
+    di[9] = 0x49;
+    di[10] = 0x02;  // 149760 um
+    di[20] = 0xDC;
+    di[21] = 0xF7;  // 63452 um
+    di[32] = 0x00;
+    di[33] = 0x00;
+    di[34] = 0x80;
+    di[35] = 0x3F;
     auto d = decodeDisplayInfo(di);
     REQUIRE(d);
     CHECK(d->h_resolution == 1280);

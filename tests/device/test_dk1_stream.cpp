@@ -31,7 +31,7 @@ TEST_CASE("unwrapDeltaMs picks the wrap count from the host's elapsed time", "[d
     CHECK(unwrapDeltaMs(65535, 0, -1.0) == 1);
     CHECK(unwrapDeltaMs(100, 99, -1.0) == 65535);
     CHECK(unwrapDeltaMs(100, 101, 1.0) == 1);
-    CHECK(unwrapDeltaMs(100, 101, 65537.0) == 65537);           // one full wrap passed while nothing arrived
+    CHECK(unwrapDeltaMs(100, 101, 65537.0) == 65537);  // one full wrap passed while nothing arrived
     CHECK(unwrapDeltaMs(100, 101, 2.0 * 65536.0 + 3.0) == 2 * 65536 + 1);
 }
 
@@ -77,7 +77,7 @@ TEST_CASE("a gap larger than the previous count is lost, counted and bridged", "
             const Dk1Sample& bridge = out[3];
             CHECK(bridge.kind == SampleKind::kBridged);
             CHECK(bridge.span_ms == 3);
-            CHECK(bridge.sample.t_s - out[2].sample.t_s == Approx(3e-3));  // ends where the gap ends
+            CHECK(bridge.sample.t_s - out[2].sample.t_s == Approx(3e-3));         // ends where the gap ends
             CHECK(bridge.sample.gyro_imu.x() == Approx(0.5 * (20 + 40) * 1e-4));  // mean of the neighbours
             CHECK(out[4].sample.t_s - bridge.sample.t_s == Approx(1e-3));
         }
@@ -137,7 +137,8 @@ TEST_CASE("malformed reports are counted with their reason and do not disturb th
 TEST_CASE("a reconnect continues the timeline on the 1 ms lattice and bridges the gap", "[device][timestamp]") {
     Dk1StreamDecoder dec;
     std::vector<Dk1Sample> out;
-    for (int i = 0; i < 2000; ++i) REQUIRE(dec.addReport(report(static_cast<std::uint16_t>(5000 + i), 1), 2.0 + i * 1e-3 + 0.0002, out));
+    for (int i = 0; i < 2000; ++i)
+        REQUIRE(dec.addReport(report(static_cast<std::uint16_t>(5000 + i), 1), 2.0 + i * 1e-3 + 0.0002, out));
     const double last = out.back().sample.t_s;
     dec.beginSession();
     // The device rebooted: timestamps restart at 0. 0.3 s later (host clock), first report.

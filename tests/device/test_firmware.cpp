@@ -16,7 +16,11 @@ namespace {
 class ConstantGenerator : public sim::SampleGenerator {
 public:
     ImuSample s;
-    ImuSample next() override { ++i_; s.t_s = i_ * 1e-3; return s; }
+    ImuSample next() override {
+        ++i_;
+        s.t_s = i_ * 1e-3;
+        return s;
+    }
     double periodS() const override { return 1e-3; }
 
 private:
@@ -52,7 +56,8 @@ TEST_CASE("firmware quantises to 1e-4 units and carries the rounding remainder",
     CHECK(std::abs(sum_y + 1300) <= 1);
 }
 
-TEST_CASE("firmware averages into slot 0 when the host does not read, keeping the two newest raw", "[device][emulator]") {
+TEST_CASE("firmware averages into slot 0 when the host does not read, keeping the two newest raw",
+          "[device][emulator]") {
     riftlab::test::SmoothRotationGenerator gen(3.0);
     Dk1Firmware fw;
     setRate1000(fw);
@@ -125,7 +130,8 @@ TEST_CASE("firmware answers feature reports as the DK1 does", "[device][emulator
     REQUIRE(fw.getFeature(buf) == 7);
     auto cfg = decodeConfig(std::span<const std::uint8_t>(buf.data(), 7));
     REQUIRE(cfg);
-    CHECK(cfg->flags == (config_flags::kUseCalibration | config_flags::kAutoCalibration | config_flags::kCommandKeepAlive));
+    CHECK(cfg->flags ==
+          (config_flags::kUseCalibration | config_flags::kAutoCalibration | config_flags::kCommandKeepAlive));
     CHECK(cfg->packet_interval == 1);  // boot default: 500 Hz
 
     // Bit 7 is not stored; the sample rate is read-only; the reply echoes the SET's command ID.

@@ -31,7 +31,8 @@ public:
     }
     double periodS() const override { return 1e-3; }
     Eigen::Vector3d rate(double t) const {
-        return scale_ * Eigen::Vector3d(1.0 * std::sin(2.0 * kPi * 0.30 * t), 1.5 * std::sin(2.0 * kPi * 0.21 * t + 1.0),
+        return scale_ * Eigen::Vector3d(1.0 * std::sin(2.0 * kPi * 0.30 * t),
+                                        1.5 * std::sin(2.0 * kPi * 0.21 * t + 1.0),
                                         0.6 * std::sin(2.0 * kPi * 0.47 * t + 2.0));
     }
     Eigen::Quaterniond worldFromImu() const { return world_from_imu_; }

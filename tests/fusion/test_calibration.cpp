@@ -4,7 +4,6 @@
 #include <random>
 
 #include "tests/fusion/sim_imu.hpp"
-
 #include "tracker/calibration/gyro_calibration.hpp"
 #include "tracker/calibration/mag_calibration.hpp"
 #include "tracker/calibration/online_hard_iron.hpp"
@@ -33,7 +32,8 @@ Eigen::Quaterniond randomRotation(std::mt19937& rng) {
 TEST_CASE("gyro bias table interpolates linearly and holds at the ends", "[calibration]") {
     GyroCalibrationParams p;
     p.bias_imu = Eigen::Vector3d(9, 9, 9);
-    p.bias_table = {{15.0, Eigen::Vector3d(0.0, 0.2, 0.0)}, {10.0, Eigen::Vector3d(0.1, 0.0, 0.0)},
+    p.bias_table = {{15.0, Eigen::Vector3d(0.0, 0.2, 0.0)},
+                    {10.0, Eigen::Vector3d(0.1, 0.0, 0.0)},
                     {20.0, Eigen::Vector3d(0.0, 0.0, 0.4)}};
     const GyroCalibration g(p);
     CHECK(g.biasAt(12.5).isApprox(Eigen::Vector3d(0.05, 0.1, 0.0)));
@@ -59,7 +59,7 @@ TEST_CASE("gyro calibration inverts K and falls back to identity when K is singu
 TEST_CASE("the ellipsoid fit recovers a simulated hard and soft iron to 1 %", "[calibration]") {
     std::mt19937 rng(42);
     std::normal_distribution<double> noise(0.0, 0.002);  // gauss
-    Eigen::Matrix3d soft;  // symmetric positive definite distortion
+    Eigen::Matrix3d soft;                                // symmetric positive definite distortion
     soft << 1.15, 0.08, -0.05, 0.08, 0.92, 0.04, -0.05, 0.04, 1.03;
     const Eigen::Vector3d hard(0.31, -0.12, 0.22);
     const double field = 0.5;  // gauss
@@ -162,9 +162,10 @@ calibration::OnlineHardIronEstimate fitTumbling(const Eigen::Vector3d& hard, boo
         const double t = i * 0.01;
         const Eigen::Quaterniond q =
             yaw_only ? quatFromAxisAngle(Eigen::Vector3d::UnitY(), 1.5 * std::sin(0.4 * t))
-                     : quatFromRotationVector(Eigen::Vector3d(0.9 * std::sin(0.3 * t), 1.5 * std::sin(0.4 * t),
-                                                              0.6 * std::cos(0.25 * t)));
-        const Eigen::Vector3d y = q.conjugate() * field_world + hard + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+                     : quatFromRotationVector(
+                           Eigen::Vector3d(0.9 * std::sin(0.3 * t), 1.5 * std::sin(0.4 * t), 0.6 * std::cos(0.25 * t)));
+        const Eigen::Vector3d y =
+            q.conjugate() * field_world + hard + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
         calibration::addOnlineHardIron(st, p, q, y, 0.01);
     }
     return calibration::solveOnlineHardIron(st, p, prior);
@@ -194,11 +195,12 @@ TEST_CASE("the on-line hard-iron fit keeps its prior along an axis the rotations
     CHECK(std::abs(e.hard_iron_imu.x() - hard.x()) < 0.01 * hard.norm());
     CHECK(std::abs(e.hard_iron_imu.z() - hard.z()) < 0.01 * hard.norm());
     CHECK(std::abs(e.hard_iron_imu.y()) < 0.02 * hard.norm());  // the prior (0), not the true -0.1
-    CHECK(e.spread > 0.05);  // two axes observed (x and z)
+    CHECK(e.spread > 0.05);                                     // two axes observed (x and z)
     // Without any rotation nothing is observable: not usable.
     calibration::OnlineHardIronState still;
     for (int i = 0; i < 3000; ++i) {
-        calibration::addOnlineHardIron(still, {}, Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.3, -0.5, -0.05), 0.01);
+        calibration::addOnlineHardIron(still, {}, Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.3, -0.5, -0.05),
+                                       0.01);
     }
     const auto none = calibration::solveOnlineHardIron(still, {}, Eigen::Vector3d::Zero());
     CHECK_FALSE(none.usable);
@@ -211,7 +213,8 @@ TEST_CASE("the on-line hard-iron fit refuses readings that one earth field and o
     calibration::OnlineHardIronState st;
     for (int i = 0; i < 3000; ++i) {
         const double t = i * 0.01;
-        const Eigen::Quaterniond q = quatFromRotationVector(Eigen::Vector3d(0.9 * std::sin(0.3 * t), 1.5 * std::sin(0.4 * t), 0.6 * std::cos(0.25 * t)));
+        const Eigen::Quaterniond q = quatFromRotationVector(
+            Eigen::Vector3d(0.9 * std::sin(0.3 * t), 1.5 * std::sin(0.4 * t), 0.6 * std::cos(0.25 * t)));
         const Eigen::Vector3d field_world(0.3 * std::sin(0.7 * t), -0.4, -0.2);
         calibration::addOnlineHardIron(st, {}, q, q.conjugate() * field_world, 0.01);
     }

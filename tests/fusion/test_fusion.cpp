@@ -77,8 +77,8 @@ TEST_CASE("integration multiplies the body-frame rate on the right", "[fusion]")
 
 TEST_CASE("a still, tilted device with a gyro bias converges to gravity and learns the bias", "[fusion]") {
     SimImu sim;
-    const Eigen::Quaterniond truth = riftlab::test::yawPitch(0.4, 0.5) *
-                                     quatFromAxisAngle(Eigen::Vector3d::UnitZ(), -0.3);
+    const Eigen::Quaterniond truth =
+        riftlab::test::yawPitch(0.4, 0.5) * quatFromAxisAngle(Eigen::Vector3d::UnitZ(), -0.3);
     sim.world_from_imu = [&](double) { return truth; };
     sim.gyro_bias_imu = Eigen::Vector3d(0.4, -0.3, 0.5) * kDegToRad;
     FusionParams p;
@@ -119,7 +119,9 @@ TEST_CASE("an injected tilt error decays as the gain predicts", "[fusion]") {
 
 TEST_CASE("with the default averaging an injected tilt error is removed within a few time constants", "[fusion]") {
     SimImu sim;
-    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(0.8 * std::sin(0.7 * t), 0.3 * std::sin(1.3 * t)); };
+    sim.world_from_imu = [](double t) {
+        return riftlab::test::yawPitch(0.8 * std::sin(0.7 * t), 0.3 * std::sin(1.3 * t));
+    };
     // 5 s of motion, then a 5 deg tilt error injected.
     const auto injected = [&](bool motion_bias) {
         FusionParams p;
@@ -160,7 +162,9 @@ TEST_CASE("a gyro bias about up is learned in motion from the magnetometer and t
     // heading residual's slope gives it (the bias in motion); without that estimate the magnetometer would hold the
     // heading at a steady lag of about bias * mag_tau_s (0.5 deg/s * 30 s = 15 deg), and the gyro alone drifts
     // without bound.
-    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
+    sim.world_from_imu = [](double t) {
+        return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t));
+    };
     const double bias = 0.5 * kDegToRad;
     sim.gyro_bias_imu = Eigen::Vector3d(0.0, bias, 0.0);
     FusionParams on;
@@ -180,7 +184,7 @@ TEST_CASE("a gyro bias about up is learned in motion from the magnetometer and t
     }
     const Eigen::Quaterniond truth = sim.world_from_imu(static_cast<double>(n) * sim.period_s);
     INFO("worst heading error in the second half " << worst_late / kDegToRad << " deg, bias "
-                                                     << f_on.state().gyro_bias_imu.transpose() / kDegToRad << " deg/s");
+                                                   << f_on.state().gyro_bias_imu.transpose() / kDegToRad << " deg/s");
     CHECK(worst_late < 0.1 * bias * on.mag_tau_s);
     CHECK(angleBetween(f_off.worldFromImu(), truth) > 2.0 * bias * on.mag_tau_s);
     CHECK((f_on.state().gyro_bias_imu - sim.gyro_bias_imu).norm() < 0.05 * kDegToRad);
@@ -206,7 +210,9 @@ TEST_CASE("a gyro bias about up is learned in motion from the magnetometer and t
 
 TEST_CASE("a disturbed magnetometer is rejected and does not make the estimate worse than without it", "[fusion]") {
     SimImu sim;
-    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
+    sim.world_from_imu = [](double t) {
+        return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t));
+    };
     FusionParams on;
     FusionParams off;
     off.mag_enabled = false;
@@ -222,7 +228,8 @@ TEST_CASE("a disturbed magnetometer is rejected and does not make the estimate w
         if (t > 20.0) {
             const Eigen::Quaterniond q = sim.world_from_imu(t);
             // Compare heading changes since t = 20 s (mag off has an arbitrary heading).
-            worst_on = std::max(worst_on, tiltErrorRad(f_on, q) + std::abs(riftlab::test::yawOf(f_on.worldFromImu() * q.conjugate())));
+            worst_on = std::max(
+                worst_on, tiltErrorRad(f_on, q) + std::abs(riftlab::test::yawOf(f_on.worldFromImu() * q.conjugate())));
             worst_off = std::max(worst_off, tiltErrorRad(f_off, q));
         }
     }
@@ -280,8 +287,8 @@ AttachedMagnetRun runAttachedMagnet(const FusionParams& p) {
 TEST_CASE("a magnet attached to the head that passes the norm and dip tests for moments does not pull the heading",
           "[fusion]") {
     const AttachedMagnetRun run = runAttachedMagnet(FusionParams{});
-    INFO("passing samples " << run.passing_samples << ", worst heading error "
-                            << run.worst_heading_err_rad / kDegToRad << " deg");
+    INFO("passing samples " << run.passing_samples << ", worst heading error " << run.worst_heading_err_rad / kDegToRad
+                            << " deg");
     CHECK(run.passing_samples > 500);  // the scenario does sweep through the reference field
     CHECK(run.worst_heading_err_rad < 0.5 * kDegToRad);
     // Without the hysteresis (mag_recover_time_s = 0) those moments correct yaw with a wrong heading.
@@ -298,7 +305,9 @@ TEST_CASE("after a long disturbance the heading is found again quickly", "[fusio
     // within seconds instead of the ~30 s of alpha_2.
     const auto run = [](const FusionParams& p) {
         SimImu sim;
-        sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
+        sim.world_from_imu = [](double t) {
+            return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t));
+        };
         sim.gyro_bias_imu = Eigen::Vector3d(0.0, 0.3, 0.0) * kDegToRad;
         Fusion f(p);
         double at_end_of_disturbance = 0.0, err_later = 0.0;
@@ -320,8 +329,8 @@ TEST_CASE("after a long disturbance the heading is found again quickly", "[fusio
     FusionParams slow = p;
     slow.mag_reconverge_samples = 0.0;  // only alpha_2 (mag_tau_s)
     const auto [drift_slow, after_slow] = run(slow);
-    INFO("drift " << drift / kDegToRad << " deg, 10 s later " << after / kDegToRad << " deg (without re-finding: "
-                  << after_slow / kDegToRad << " deg)");
+    INFO("drift " << drift / kDegToRad << " deg, 10 s later " << after / kDegToRad
+                  << " deg (without re-finding: " << after_slow / kDegToRad << " deg)");
     CHECK(drift > 3.0 * kDegToRad);
     CHECK(after < 0.3 * drift);
     CHECK(after_slow > 2.0 * after);  // alpha_2 alone is much slower
@@ -331,7 +340,9 @@ TEST_CASE("a field that flickers across the disturbance tests now and then is st
     // 50 ms of a strong disturbance once a second (a cable, a phone): each flicker used to restart the 1.5 s
     // hysteresis, so the field was never used again. With the timers leaking instead, it is used between flickers.
     SimImu sim;
-    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
+    sim.world_from_imu = [](double t) {
+        return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t));
+    };
     sim.gyro_bias_imu = Eigen::Vector3d(0.0, 0.3, 0.0) * kDegToRad;
     Fusion f;
     long used_late = 0, steps_late = 0;
@@ -432,7 +443,9 @@ TEST_CASE("the heading starts from the magnetometer; without it, it is arbitrary
 
 TEST_CASE("mag logic is scale-invariant: uT and gauss give the same estimate", "[fusion]") {
     SimImu gauss;
-    gauss.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.0 * std::sin(0.5 * t), 0.3 * std::sin(0.8 * t)); };
+    gauss.world_from_imu = [](double t) {
+        return riftlab::test::yawPitch(1.0 * std::sin(0.5 * t), 0.3 * std::sin(0.8 * t));
+    };
     SimImu ut = gauss;
     ut.field_world *= kGaussToMicrotesla;
     Fusion a;
@@ -508,9 +521,12 @@ TEST_CASE("a time gap is a reconnect: nothing integrated over it, counted", "[fu
     CHECK(angleBetween(f.worldFromImu(), Eigen::Quaterniond::Identity()) < 1e-12);
 }
 
-TEST_CASE("after a 2 s gap while the head turns the orientation is found again from gravity and the field", "[fusion]") {
+TEST_CASE("after a 2 s gap while the head turns the orientation is found again from gravity and the field",
+          "[fusion]") {
     SimImu sim;
-    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.5 * std::sin(0.6 * t), 0.3 * std::sin(0.9 * t)); };
+    sim.world_from_imu = [](double t) {
+        return riftlab::test::yawPitch(1.5 * std::sin(0.6 * t), 0.3 * std::sin(0.9 * t));
+    };
     Fusion f;
     double err_after = 0.0;
     for (long i = 0; i <= 40000; ++i) {
@@ -562,7 +578,9 @@ TEST_CASE("a slow pan is not taken for rest and not learned as bias", "[fusion]"
 
 TEST_CASE("a sudden heading error is corrected without moving the bias", "[fusion]") {
     SimImu sim;
-    sim.world_from_imu = [](double t) { return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t)); };
+    sim.world_from_imu = [](double t) {
+        return riftlab::test::yawPitch(1.2 * std::sin(0.5 * t), 0.2 * std::sin(0.9 * t));
+    };
     Fusion f;
     for (long i = 0; i <= 60000; ++i) f.update(sim.sample(i));
     const Eigen::Vector3d bias_before = f.state().gyro_bias_imu;

@@ -31,8 +31,8 @@ int fuzzDk1InputReport(const std::uint8_t* data, std::size_t size) {
     fuzzCheck(dk1::describe(r.error) != nullptr, "describe() of a decode error is null");
 
     // Any 62 to 64 bytes starting with report ID 1 are a report (every bit pattern is a valid sample).
-    const bool well_formed = size >= dk1::kSensorReportSize && size <= dk1::kSensorReportMaxSize &&
-                             data[0] == dk1::kSensorReportId;
+    const bool well_formed =
+        size >= dk1::kSensorReportSize && size <= dk1::kSensorReportMaxSize && data[0] == dk1::kSensorReportId;
     fuzzCheck(r.report.has_value() == well_formed, "decoder accepts a malformed or rejects a well-formed report");
     if (!r.report) {
         if (size == 0) fuzzCheck(r.error == dk1::DecodeError::kEmpty, "zero bytes not reported as empty");

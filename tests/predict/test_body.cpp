@@ -1,6 +1,5 @@
 // Neck model (eq. 13) geometry, the torso solver of eqs. (15)-(16) and the double-integration baseline.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "tracker/body/neck_model.hpp"
@@ -66,7 +65,7 @@ TEST_CASE("torso solver: the part of b along the torso is projected away", "[tor
     CHECK(s.b_projected.y() == Approx(0.0).margin(1e-15));
     CHECK(s.b_projected.x() == Approx(0.2));
     CHECK((s.omega_torso_world.cross(r1) - s.b_projected).norm() < 1e-12);  // A omega1 = b_A
-    CHECK(s.omega_torso_world.dot(r1) == Approx(0.0).margin(1e-15));          // minimum norm
+    CHECK(s.omega_torso_world.dot(r1) == Approx(0.0).margin(1e-15));        // minimum norm
 }
 
 TEST_CASE("torso model follows a pure torso lean from exact accelerations", "[torso]") {

@@ -1,6 +1,5 @@
 // Simulated head and DK1 sensors: determinism, scenario figures, sensor model.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstring>
 
@@ -125,15 +124,15 @@ TEST_CASE("sensor errors: bias, noise and quantised values are present", "[sim]"
     }
     CHECK((mean - imu.trueGyroBias()).norm() < 2e-4);  // noise averages out to the bias
     CHECK(imu.trueGyroBias().norm() > 0.0);
-    CHECK(max_step < 1e-6);                             // on the 1e-4 grid
-    CHECK(mag_changes == Approx(440).margin(3));        // 220 Hz for 2 s
+    CHECK(max_step < 1e-6);                       // on the 1e-4 grid
+    CHECK(mag_changes == Approx(440).margin(3));  // 220 Hz for 2 s
 }
 
 TEST_CASE("seated scenario: the head moves like the two-link model", "[sim]") {
     const HeadMotion m = *makeScenario("seated", 60.0, 2);
     double max_dist = 0;
     for (int i = 0; i <= 600; ++i) max_dist = std::max(max_dist, m.truth(i * 0.1).position_world.norm());
-    CHECK(max_dist > 0.1);   // the torso does lean
+    CHECK(max_dist > 0.1);  // the torso does lean
     CHECK(max_dist < 2.0 * (0.55 + std::hypot(0.15, 0.09)));
 }
 

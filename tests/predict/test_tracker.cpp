@@ -105,7 +105,7 @@ TEST_CASE("rest jitter: a noisy still track", "[predict][eval]") {
     ep.horizons_s = {0.04};
     const auto res = eval::evaluatePrediction({&tr}, set, ep);
     CHECK(res[0].rest_jitter_deg == 0.0);
-    CHECK(res[1].rest_jitter_deg > 0.0);                      // unshortened velocity jitters
+    CHECK(res[1].rest_jitter_deg > 0.0);                            // unshortened velocity jitters
     CHECK(res[3].rest_jitter_deg < 0.05 * res[1].rest_jitter_deg);  // adaptive shortens at rest
     CHECK(res[1].rest_count > 3000);
 }

@@ -14,20 +14,21 @@ using riftlab::app::parseConfig;
 
 }  // namespace
 
-TEST_CASE("config fault: a wrong JSON type for each parameter type is an error naming the key", "[reliability][config]") {
+TEST_CASE("config fault: a wrong JSON type for each parameter type is an error naming the key",
+          "[reliability][config]") {
     struct Case {
         const char* json;
         const char* key;
     };
     const Case cases[] = {
-        {R"({"fusion": {"mag_enabled": "yes"}})", "fusion.mag_enabled"},        // bool given a string
-        {R"({"fusion": {"mag_enabled": 1}})", "fusion.mag_enabled"},            // bool given a number
-        {R"({"app": {"headless_frames": 2.5}})", "app.headless_frames"},        // int given a fraction
-        {R"({"app": {"headless_frames": "120"}})", "app.headless_frames"},      // int given a string
-        {R"({"app": {"frame_rate_hz": [60]}})", "app.frame_rate_hz"},           // double given an array
-        {R"({"app": {"frame_rate_hz": null}})", "app.frame_rate_hz"},           // double given null
-        {R"({"app": {"sim_scenario": 3}})", "app.sim_scenario"},                // string given a number
-        {R"({"mag_calibration": {"offset": "0,0,0"}})", "mag_calibration.offset"},  // array given a string
+        {R"({"fusion": {"mag_enabled": "yes"}})", "fusion.mag_enabled"},                // bool given a string
+        {R"({"fusion": {"mag_enabled": 1}})", "fusion.mag_enabled"},                    // bool given a number
+        {R"({"app": {"headless_frames": 2.5}})", "app.headless_frames"},                // int given a fraction
+        {R"({"app": {"headless_frames": "120"}})", "app.headless_frames"},              // int given a string
+        {R"({"app": {"frame_rate_hz": [60]}})", "app.frame_rate_hz"},                   // double given an array
+        {R"({"app": {"frame_rate_hz": null}})", "app.frame_rate_hz"},                   // double given null
+        {R"({"app": {"sim_scenario": 3}})", "app.sim_scenario"},                        // string given a number
+        {R"({"mag_calibration": {"offset": "0,0,0"}})", "mag_calibration.offset"},      // array given a string
         {R"({"mag_calibration": {"offset": [0, "x", 0]}})", "mag_calibration.offset"},  // array with a string
         {R"({"mag_calibration": {"offset": [0, 0]}})", "mag_calibration.offset"},       // array too short
     };
@@ -68,7 +69,8 @@ TEST_CASE("config fault: broken JSON gives line and column", "[reliability][conf
     REQUIRE_FALSE(r.ok());
     CHECK(r.error().code == ErrorCode::kParse);
     CHECK_THAT(r.error().message, Catch::StartsWith("broken.json:3:") && Catch::Contains("not valid JSON"));
-    for (const char* j : {"", "{", "{\"app\": {\"ui_visible\": true}", "\xff\xfe", "{\"app\": {\"sim_scenario\": \"\xc3\x28\"}}"}) {
+    for (const char* j :
+         {"", "{", "{\"app\": {\"ui_visible\": true}", "\xff\xfe", "{\"app\": {\"sim_scenario\": \"\xc3\x28\"}}"}) {
         INFO(j);
         auto e = parseConfig(j, "x.json");
         REQUIRE_FALSE(e.ok());
@@ -94,7 +96,8 @@ TEST_CASE("config fault: non-finite and huge numbers are rejected", "[reliabilit
     }
 }
 
-TEST_CASE("config fault: a damaged file on disk is an error naming the path; a good one loads", "[reliability][config]") {
+TEST_CASE("config fault: a damaged file on disk is an error naming the path; a good one loads",
+          "[reliability][config]") {
     riftlab::test::TempFile f("config.json");
     f.write(R"({"fusion": {"mag_enabled": 0}})");
     auto bad = riftlab::app::loadConfig(f.path(), false);

@@ -25,8 +25,8 @@ using Rig = riftlab::test::DeviceRig;
 TEST_CASE("device fault: a stall longer than the keep-alive window is survived and counted",
           "[reliability][device][threads]") {
     Rig rig;
-    rig.bus = std::make_unique<EmulatedBus>(std::make_unique<riftlab::test::SmoothRotationGenerator>(),
-                                            EmulatedBusParams{});
+    rig.bus =
+        std::make_unique<EmulatedBus>(std::make_unique<riftlab::test::SmoothRotationGenerator>(), EmulatedBusParams{});
     EmulatedBus::install(rig.bus.get());
     DeviceParams dp;
     dp.host_epoch_s = 0.0;
@@ -54,14 +54,15 @@ TEST_CASE("device fault: a stall longer than the keep-alive window is survived a
     }
     const DeviceCounters c = rig.device->counters();
     INFO("stalls " << c.stalls << " lost " << c.lost_samples << " samples " << c.samples << " keep-alives "
-                   << c.keepalives_sent << " firmware keep-alive stops " << rig.bus->firmwareCounters().keepalive_stops);
+                   << c.keepalives_sent << " firmware keep-alive stops "
+                   << rig.bus->firmwareCounters().keepalive_stops);
     CHECK(rig.bus->firmwareCounters().keepalive_stops == 0);  // riftlab's keep-alives kept the firmware streaming
     CHECK(c.keepalives_sent >= 4);                            // every 3 s over 16 s
     CHECK(c.stalls >= 1);                                     // the silence was noticed
     CHECK(c.unplugs == 0);
-    CHECK(c.lost_samples >= 11700);                           // the 12 s of ticks the stall swallowed, counted
+    CHECK(c.lost_samples >= 11700);  // the 12 s of ticks the stall swallowed, counted
     CHECK(c.lost_samples <= 12000);
-    CHECK(after_stall > 2000);                                // about 2.5 s of 1 kHz samples after the stall
+    CHECK(after_stall > 2000);  // about 2.5 s of 1 kHz samples after the stall
     CHECK(not_increasing == 0);
     CHECK(riftlab::test::isFiniteUnit(tracker.fusion().worldFromImu()));
     CHECK(tracker.diagnostics().fusion.rejected_samples == 0);

@@ -75,7 +75,8 @@ TEST_CASE("log fault: +inf and -inf in an accel column are errors", "[reliabilit
     }
 }
 
-TEST_CASE("log fault: NaN magnetometer means no reading: kept, marked invalid, filter stays unit", "[reliability][log]") {
+TEST_CASE("log fault: NaN magnetometer means no reading: kept, marked invalid, filter stays unit",
+          "[reliability][log]") {
     std::string s = goodLog(3) + line(0.004, "0.01", "0.0", "nan") + line(0.005);
     const log::ImuLog l = readOk(s, "nan_mag.csv");
     REQUIRE(l.records.size() == 5);
@@ -94,10 +95,11 @@ TEST_CASE("log fault: infinite magnetometer is an error (only NaN means no value
 }
 
 TEST_CASE("log fault: NaN ground truth is a gap, not an error", "[reliability][log]") {
-    std::string s = "t_s,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z,gt_qw,gt_qx,gt_qy,gt_qz,movement\n"
-                    "0.0035,0,0,0.1,0,0,9.81,1,0,0,0,1\n"
-                    "0.0070,0,0,0.1,0,0,9.81,nan,nan,nan,nan,1\n"
-                    "0.0105,0,0,0.1,0,0,9.81,0.9999,0,0,0.0141,1\n";
+    std::string s =
+        "t_s,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z,gt_qw,gt_qx,gt_qy,gt_qz,movement\n"
+        "0.0035,0,0,0.1,0,0,9.81,1,0,0,0,1\n"
+        "0.0070,0,0,0.1,0,0,9.81,nan,nan,nan,nan,1\n"
+        "0.0105,0,0,0.1,0,0,9.81,0.9999,0,0,0.0141,1\n";
     const log::ImuLog l = readOk(s, "broad_gap.csv");
     REQUIRE(l.records.size() == 3);
     CHECK(l.records[0].gt_orientation.has_value());
@@ -173,7 +175,8 @@ TEST_CASE("log fault: a writer killed mid-line loses only the unfinished line, a
     CHECK(h.dropped_truncated_lines == 0);
 }
 
-TEST_CASE("log fault: time going backwards is an error naming the line; a repeated time is kept", "[reliability][log]") {
+TEST_CASE("log fault: time going backwards is an error naming the line; a repeated time is kept",
+          "[reliability][log]") {
     std::string s = goodLog(5) + line(0.0035);
     const riftlab::Error e = readFails(s, "backwards.csv");
     CHECK(e.code == ErrorCode::kParse);

@@ -24,10 +24,10 @@ std::vector<std::uint8_t> report(int count, std::uint16_t ts) {
     r.timestamp_ms = ts;
     r.temperature_centi_c = 3000;
     for (auto& slot : r.slots) {
-        slot.accel = {120, 98000, -300};   // 1e-4 m/s^2: about +g along +Y
-        slot.gyro = {0, 1000, 0};          // 1e-4 rad/s: 0.1 rad/s about +Y
+        slot.accel = {120, 98000, -300};  // 1e-4 m/s^2: about +g along +Y
+        slot.gyro = {0, 1000, 0};         // 1e-4 rad/s: 0.1 rad/s about +Y
     }
-    r.mag_fields = {500, -2000, -4000};    // 1e-4 gauss, (x, z, y) order on the wire
+    r.mag_fields = {500, -2000, -4000};  // 1e-4 gauss, (x, z, y) order on the wire
     const auto a = dk1::encodeSensorReport(r);
     return {a.begin(), a.end()};
 }
@@ -92,7 +92,7 @@ TEST_CASE("stream fault: reports of every wrong length are rejected with the rea
             CHECK_FALSE(ok);
             CHECK(out.empty());
             ++expected_rejected;
-            const dk1::DecodeError want = len == 0 ? dk1::DecodeError::kEmpty
+            const dk1::DecodeError want = len == 0                       ? dk1::DecodeError::kEmpty
                                           : len < dk1::kSensorReportSize ? dk1::DecodeError::kTooShort
                                                                          : dk1::DecodeError::kTooLong;
             CHECK(d.counters().last_error == want);
@@ -107,7 +107,8 @@ TEST_CASE("stream fault: reports of every wrong length are rejected with the rea
     CHECK(sink.healthy());
 }
 
-TEST_CASE("stream fault: a burst of garbage (wrong IDs, random bytes) is rejected and counted", "[reliability][device]") {
+TEST_CASE("stream fault: a burst of garbage (wrong IDs, random bytes) is rejected and counted",
+          "[reliability][device]") {
     dk1::Dk1StreamDecoder d;
     Sink sink;
     double host = 1.0;

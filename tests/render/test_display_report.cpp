@@ -2,7 +2,6 @@
 // and the same Dk1Device open sequence a real Rift goes through (app/sources/device_source.hpp displayOpticsFor),
 // and the fallback to the DK1 defaults for an absent or unusable report.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 

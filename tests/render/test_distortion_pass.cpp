@@ -2,9 +2,7 @@
 // shaders/distortion.*) against the reference formulas of stereo_math.cpp (distortedSample, timewarpSample), and the
 // interpolation error of meshes carrying the distorted points per vertex (render/distortion_mesh.hpp). GL-free.
 #include <catch2/catch.hpp>
-
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "render/distortion_mesh.hpp"
@@ -45,7 +43,8 @@ TEST_CASE("Per-fragment distortion equals the reference formula (no mesh interpo
                     if (std::abs(pass->x - 0.5f) < 0.499f && std::abs(pass->y - 0.5f) < 0.499f) {
                         CHECK(ref_inside);
                     }
-                    if (!pass_inside) CHECK_FALSE((ref_inside && std::abs(ref.x - 0.5f) < 0.499f && std::abs(ref.y - 0.5f) < 0.499f));
+                    if (!pass_inside)
+                        CHECK_FALSE((ref_inside && std::abs(ref.x - 0.5f) < 0.499f && std::abs(ref.y - 0.5f) < 0.499f));
                 }
             }
         }
@@ -78,8 +77,9 @@ TEST_CASE("Timewarp as a 3x3 matrix on buffer coordinates equals timewarpSample"
                     REQUIRE(ref.has_value() == pass.has_value());
                     if (!ref) continue;
                     ++compared;
-                    worst_frame = std::max(worst_frame, static_cast<double>(glm::length(
-                                                            (*pass - toBuffer(s.viewport, *ref)) * buffer_px)));
+                    worst_frame =
+                        std::max(worst_frame,
+                                 static_cast<double>(glm::length((*pass - toBuffer(s.viewport, *ref)) * buffer_px)));
                 }
             }
         }
@@ -92,8 +92,10 @@ TEST_CASE("Timewarp as a 3x3 matrix on buffer coordinates equals timewarpSample"
             const auto t = distortionPassSample(u, s.viewport, &g0, &g1, top, 1);
             const auto b = distortionPassSample(u, s.viewport, &g0, &g1, bottom, 1);
             REQUIRE((t_ref && t && b_ref && b));
-            worst_top = std::max(worst_top, static_cast<double>(glm::length((*t - toBuffer(s.viewport, *t_ref)) * buffer_px)));
-            worst_bottom = std::max(worst_bottom, static_cast<double>(glm::length((*b - toBuffer(s.viewport, *b_ref)) * buffer_px)));
+            worst_top =
+                std::max(worst_top, static_cast<double>(glm::length((*t - toBuffer(s.viewport, *t_ref)) * buffer_px)));
+            worst_bottom = std::max(worst_bottom,
+                                    static_cast<double>(glm::length((*b - toBuffer(s.viewport, *b_ref)) * buffer_px)));
         }
         INFO("eye " << static_cast<int>(eye) << ": " << compared << " points, worst " << worst_frame << " / top "
                     << worst_top << " / bottom " << worst_bottom << " eye-buffer px");
@@ -104,12 +106,14 @@ TEST_CASE("Timewarp as a 3x3 matrix on buffer coordinates equals timewarpSample"
     }
     // A rotation that turns the view away: directions behind the eye give nullopt (black), as in timewarpSample.
     const EyeSetup s = eyeSetup(params, d, Eye::kLeft);
-    const glm::mat3 away = timewarpBufferMatrix(s, timewarpRotation(glm::quat(1, 0, 0, 0), orientationFromYawPitchRollDeg(180, 0, 0)));
+    const glm::mat3 away =
+        timewarpBufferMatrix(s, timewarpRotation(glm::quat(1, 0, 0, 0), orientationFromYawPitchRollDeg(180, 0, 0)));
     const DistortionUniforms u = distortionUniforms(params, d, Eye::kLeft);
     CHECK_FALSE(distortionPassSample(u, s.viewport, &away, &away, u.lens_center, 1).has_value());
 }
 
-TEST_CASE("A mesh carrying the distorted points per vertex would be off by pixels unless fine", "[render][distortion]") {
+TEST_CASE("A mesh carrying the distorted points per vertex would be off by pixels unless fine",
+          "[render][distortion]") {
     // Why distortion.frag computes the polynomial per fragment: linear interpolation between mapped cell corners, at
     // 1280 x 800 with the 1098 x 1372 eye buffer. The old 40 x 50 mesh stayed within about half an output pixel; a
     // 16 x 20 one is off by several.
@@ -129,8 +133,8 @@ TEST_CASE("A mesh carrying the distorted points per vertex would be off by pixel
         return w;
     };
     const MeshError fine = worst(40, 50), coarse = worst(16, 20);
-    INFO("40 x 50: " << fine.output_px << " output px (" << fine.buffer_px << " eye-buffer px); 16 x 20: "
-                     << coarse.output_px << " (" << coarse.buffer_px << ")");
+    INFO("40 x 50: " << fine.output_px << " output px (" << fine.buffer_px
+                     << " eye-buffer px); 16 x 20: " << coarse.output_px << " (" << coarse.buffer_px << ")");
     CHECK(fine.output_px < 0.6);
     CHECK(coarse.output_px > 2.0);
 }

@@ -2,13 +2,11 @@
 // every output pixel that shows anything, checked pixel by pixel with the pass's own mapping (distortionPassSample),
 // with and without timewarp, for the DK1 and other optics; and they leave out what they should. GL-free.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <functional>
+#include <glm/gtc/quaternion.hpp>
 #include <random>
 #include <vector>
-
-#include <glm/gtc/quaternion.hpp>
 
 #include "render/lens_area.hpp"
 #include "render/optics.hpp"
@@ -33,9 +31,9 @@ bool insideBands(const std::vector<PixelRect>& bands, int x, int y) {
 }
 
 struct Coverage {
-    long visible = 0;        // pixels whose sample (any channel) reaches the picture
-    long missed = 0;         // ... of them outside every band
-    long covered = 0;        // pixels inside the bands
+    long visible = 0;  // pixels whose sample (any channel) reaches the picture
+    long missed = 0;   // ... of them outside every band
+    long covered = 0;  // pixels inside the bands
     long eye_pixels = 0;
 };
 
@@ -113,9 +111,10 @@ LensArea measure(const StereoParams& params, Eye eye) {
 
 }  // namespace
 
-TEST_CASE("The bands and the cover triangles contain every pixel that shows anything, and little else; the "
-          "triangles skip the curved corners and are never clipped",
-          "[render][lens_area]") {
+TEST_CASE(
+    "The bands and the cover triangles contain every pixel that shows anything, and little else; the "
+    "triangles skip the curved corners and are never clipped",
+    "[render][lens_area]") {
     for (const OpticsCase& k : opticsCases()) {
         for (Eye eye : {Eye::kLeft, Eye::kRight}) {
             const LensArea area = measure(k.params, eye);
@@ -124,8 +123,8 @@ TEST_CASE("The bands and the cover triangles contain every pixel that shows anyt
             const Coverage b = coverage(k.params, eye, inBands(bands));
             const Coverage c = coverage(k.params, eye, inCover(cover));
             INFO(k.name << ", eye " << static_cast<int>(eye) << ": visible " << c.visible << " of " << c.eye_pixels
-                        << "; " << bands.size() << " bands cover " << b.covered << ", " << cover.size()
-                        << " triangles " << c.covered);
+                        << "; " << bands.size() << " bands cover " << b.covered << ", " << cover.size() << " triangles "
+                        << c.covered);
             CHECK(b.missed == 0);
             CHECK(c.missed == 0);
             CHECK(bands.size() <= 5);
@@ -239,7 +238,7 @@ TEST_CASE("With timewarp the bands grown by the margin cover what the rotation b
     CHECK(timewarpMarginPx(area, 0.0) == 1);
     CHECK(timewarpMarginPx(area, glm::radians(2.0)) < 30);
     CHECK(timewarpMarginPx(area, glm::radians(10.0)) == 800);  // beyond kMaxMarginAngleRad: the whole eye
-    CHECK(timewarpMarginPx(area, std::nan("")) == 800);  // a broken pose: draw everything
+    CHECK(timewarpMarginPx(area, std::nan("")) == 800);        // a broken pose: draw everything
 }
 
 TEST_CASE("Lens-area bands: nothing visible gives none, a margin larger than the eye gives the whole eye",

@@ -1,16 +1,14 @@
 // SceneDescriptionTest: the scene file parses, errors name the line, the mesh stays cheap and inside the room, and
 // the painter's order (layout, winding, back-to-front order, fallbacks).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <limits>
 #include <sstream>
 #include <tuple>
-
-#include <glm/common.hpp>
-#include <glm/vec2.hpp>
-#include <glm/geometric.hpp>
 
 #include "render/scene_description.hpp"
 
@@ -57,10 +55,10 @@ TEST_CASE("Scene errors name the file and line", "[render][scene]") {
     CHECK(unknown.error().message.find("teapot") != std::string::npos);
 
     CHECK_FALSE(parseSceneDescription("eye_height nan\n", "s").ok());
-    CHECK_FALSE(parseSceneDescription("floor 0.5 0.5 2\n", "s").ok());      // colour out of 0..1
-    CHECK_FALSE(parseSceneDescription("wall up N 1 0 0\n", "s").ok());      // no such side
-    CHECK_FALSE(parseSceneDescription("wall north Q 1 0 0\n", "s").ok());   // no stroke font for Q
-    CHECK_FALSE(parseSceneDescription("room 12 3 4\n", "s").ok());          // trailing value
+    CHECK_FALSE(parseSceneDescription("floor 0.5 0.5 2\n", "s").ok());     // colour out of 0..1
+    CHECK_FALSE(parseSceneDescription("wall up N 1 0 0\n", "s").ok());     // no such side
+    CHECK_FALSE(parseSceneDescription("wall north Q 1 0 0\n", "s").ok());  // no stroke font for Q
+    CHECK_FALSE(parseSceneDescription("room 12 3 4\n", "s").ok());         // trailing value
 }
 
 TEST_CASE("A cube adds 12 triangles around its centre", "[render][scene]") {
@@ -171,9 +169,9 @@ TEST_CASE("Painter's order: far before near, from either side; no order outside 
     const auto from_north = painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, -9.5f), 0.01f);
     REQUIRE(from_north);
     CHECK(*from_north == std::vector<int>{2, 0, 1});
-    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, 12.0f), 0.01f));   // outside the room
-    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, -0.5f, 0.0f), 0.01f));     // under the floor
-    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, -4.1f), 0.01f));   // inside a cube
-    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, -4.305f), 0.01f)); // within the near plane
+    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, 12.0f), 0.01f));    // outside the room
+    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, -0.5f, 0.0f), 0.01f));      // under the floor
+    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, -4.1f), 0.01f));    // inside a cube
+    CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(0.0f, 1.675f, -4.305f), 0.01f));  // within the near plane
     CHECK_FALSE(painterOrder(*scene, layout, glm::vec3(std::nanf(""), 1.0f, 0.0f), 0.01f));
 }

@@ -1,9 +1,7 @@
 // StereoMathTest: DK1 optics, projection, view offsets, distortion and timewarp mapping, against the constants of
 // dk1-reference.md section 4 and values worked out by hand in the comments.
 #include <catch2/catch.hpp>
-
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "render/optics.hpp"
@@ -186,7 +184,7 @@ TEST_CASE("A known world point lands on the expected output pixel in each eye", 
     const auto nl = outputPositionOfWorldPoint(params, d, Eye::kLeft, pose, near_ahead);
     const auto nr = outputPositionOfWorldPoint(params, d, Eye::kRight, pose, near_ahead);
     REQUIRE((nl && nr));
-    CHECK(nl->x > left->x);   // seen from the left eye, a near centred point is to the right
+    CHECK(nl->x > left->x);  // seen from the left eye, a near centred point is to the right
     CHECK(nr->x < right->x);
 
     // Behind the head: nowhere.

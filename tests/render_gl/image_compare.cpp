@@ -7,8 +7,8 @@ namespace riftlab::test {
 
 ImageDelta compareImages(const render::Image& actual, const render::Image& expected) {
     ImageDelta d;
-    d.same_size = actual.width == expected.width && actual.height == expected.height &&
-                  actual.rgb.size() == expected.rgb.size();
+    d.same_size =
+        actual.width == expected.width && actual.height == expected.height && actual.rgb.size() == expected.rgb.size();
     if (!d.same_size) return d;
     d.diff.width = actual.width;
     d.diff.height = actual.height;

@@ -15,9 +15,9 @@ inline constexpr double kGoldenMeanDelta = 0.6;
 
 struct ImageDelta {
     bool same_size = false;
-    int max_delta = 0;          // largest |a - b| over all pixels and channels
-    double mean_delta = 0.0;    // mean |a - b| over all pixels and channels
-    render::Image diff;         // |a - b| per channel, amplified x4 for viewing
+    int max_delta = 0;        // largest |a - b| over all pixels and channels
+    double mean_delta = 0.0;  // mean |a - b| over all pixels and channels
+    render::Image diff;       // |a - b| per channel, amplified x4 for viewing
 };
 
 ImageDelta compareImages(const render::Image& actual, const render::Image& expected);

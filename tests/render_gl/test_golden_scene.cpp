@@ -1,19 +1,18 @@
 // StereoRendererGLTest: the DK1 stereo renderer on OSMesa (llvmpipe) at 320 x 200, compared with golden PNGs, plus
 // checks of the distortion shader and timewarp against the C++ model (render/stereo_math.hpp).
 // RIFTLAB_UPDATE_GOLDEN=1 rewrites the goldens (review the images before committing them).
-#include <catch2/catch.hpp>
+#include <imgui.h>
 
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <memory>
-#include <optional>
-
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec2.hpp>
-#include <imgui.h>
+#include <memory>
+#include <optional>
 
 #include "app/platform/gl_context.hpp"
 #include "app/platform/imgui_gl_backend.hpp"
@@ -41,7 +40,7 @@ constexpr int kHeight = 200;
 //    always exceed this alone, which is why the mean is the main criterion;
 //  - mean 0.6: a 1 deg yaw error already gives a mean above 2 on this scene (checked by the "thresholds detect"
 //    test below), while rounding noise stays well under 0.1.
-constexpr int kMaxDelta = test::kGoldenMaxDelta;         // 128 (image_compare.hpp)
+constexpr int kMaxDelta = test::kGoldenMaxDelta;       // 128 (image_compare.hpp)
 constexpr double kMeanDelta = test::kGoldenMeanDelta;  // 0.6
 
 std::string goldenPath(const std::string& name) { return std::string(RIFTLAB_GOLDEN_DIR) + "/" + name + ".png"; }
@@ -188,7 +187,8 @@ TEST_CASE("Golden: timewarp by a known 5 deg yaw", "[render_gl][golden][timewarp
     checkGolden("timewarp_yaw5", h.render(h.pose(0, 0, 0), h.pose(5, 0, 0)));
 }
 
-TEST_CASE("Golden: per-scan-line timewarp, 0 deg at the top to 10 deg yaw at the bottom", "[render_gl][golden][timewarp]") {
+TEST_CASE("Golden: per-scan-line timewarp, 0 deg at the top to 10 deg yaw at the bottom",
+          "[render_gl][golden][timewarp]") {
     Harness h;
     checkGolden("timewarp_scanline", h.render(h.pose(0, 0, 0), h.pose(0, 0, 0), h.pose(10, 0, 0)));
 }
@@ -247,8 +247,10 @@ std::string writeMarkerScene(const glm::vec3& marker_world) {
     std::filesystem::create_directories(RIFTLAB_GOLDEN_OUT_DIR);
     std::FILE* f = std::fopen(path.c_str(), "w");
     REQUIRE(f != nullptr);
-    std::fprintf(f, "room 12 3.5\nfloor 0 0 0\nceiling 0 0 0\nclear 0 0 0\ngrid 1 0.01 0 0 0\ncross 2 0.1 0 0 0\n"
-                    "cube %.4f %.4f %.4f 0.03 1 1 1\n", marker_world.x, marker_world.y, marker_world.z);
+    std::fprintf(f,
+                 "room 12 3.5\nfloor 0 0 0\nceiling 0 0 0\nclear 0 0 0\ngrid 1 0.01 0 0 0\ncross 2 0.1 0 0 0\n"
+                 "cube %.4f %.4f %.4f 0.03 1 1 1\n",
+                 marker_world.x, marker_world.y, marker_world.z);
     std::fclose(f);
     return path;
 }
@@ -285,10 +287,10 @@ TEST_CASE("Timewarp moves a frame rendered at yaw 0 to where a frame rendered at
     const Image warped = h.render(h.pose(0, 0, 0), h.pose(5, 0, 0));
     for (Eye eye : {Eye::kLeft, Eye::kRight}) {
         const glm::dvec2 d = centroid(direct, eye), s = centroid(stale, eye), t = centroid(warped, eye);
-        INFO("eye " << static_cast<int>(eye) << ": direct (" << d.x << ", " << d.y << "), stale (" << s.x << ", "
-                    << s.y << "), timewarped (" << t.x << ", " << t.y << ")");
-        CHECK(glm::length(s - d) > 10.0);   // 5 deg is about 15 px here: the stale frame is visibly off
-        CHECK(glm::length(t - d) < 1.0);    // timewarp puts it back within a pixel
+        INFO("eye " << static_cast<int>(eye) << ": direct (" << d.x << ", " << d.y << "), stale (" << s.x << ", " << s.y
+                    << "), timewarped (" << t.x << ", " << t.y << ")");
+        CHECK(glm::length(s - d) > 10.0);  // 5 deg is about 15 px here: the stale frame is visibly off
+        CHECK(glm::length(t - d) < 1.0);   // timewarp puts it back within a pixel
     }
 }
 
@@ -305,8 +307,8 @@ TEST_CASE("The distortion shader puts a world point where the C++ model says", "
         const auto expected = outputPositionOfWorldPoint(p, h.renderer->derived(), eye, pose, marker);
         REQUIRE(expected);
         const double ex = expected->x * w, ey = (1.0 - expected->y) * hgt;  // image rows start at the top
-        INFO("eye " << static_cast<int>(eye) << ": centroid (" << c.x << ", " << c.y << "), model (" << ex << ", "
-                    << ey << ")");
+        INFO("eye " << static_cast<int>(eye) << ": centroid (" << c.x << ", " << c.y << "), model (" << ex << ", " << ey
+                    << ")");
         CHECK(std::abs(c.x - ex) < 1.0);
         CHECK(std::abs(c.y - ey) < 1.0);
     }
@@ -353,8 +355,8 @@ TEST_CASE("Back to front without a depth buffer draws what the depth test draws"
     const float near_m = 0.01f;
     const glm::mat4 clip_from_view = glm::perspective(glm::radians(100.0f), 1.0f, near_m, 2000.0f);
     const auto draw = [&](const glm::vec3& eye, double yaw, double pitch, bool back_to_front) {
-        const glm::mat4 world_from_view = glm::translate(glm::mat4(1.0f), eye) *
-                                          glm::mat4_cast(orientationFromYawPitchRollDeg(yaw, pitch, 0.0));
+        const glm::mat4 world_from_view =
+            glm::translate(glm::mat4(1.0f), eye) * glm::mat4_cast(orientationFromYawPitchRollDeg(yaw, pitch, 0.0));
         const glm::mat4 clip_from_world = clip_from_view * glm::inverse(world_from_view);
         glBindFramebuffer(GL_FRAMEBUFFER, target->framebuffer.id());
         glViewport(0, 0, w, h);
@@ -422,8 +424,8 @@ TEST_CASE("Back to front without a depth buffer draws what the depth test draws"
         CHECK(differing <= 40);
         CHECK(d.mean_delta < 0.02);
     }
-    WARN(views.size() << " views (room face left out: none " << left_out[0] << ", floor " << left_out[1]
-                      << ", ceiling " << left_out[2] << "): at most " << worst_pixels << " of " << w * h
+    WARN(views.size() << " views (room face left out: none " << left_out[0] << ", floor " << left_out[1] << ", ceiling "
+                      << left_out[2] << "): at most " << worst_pixels << " of " << w * h
                       << " pixels differ, mean delta " << worst_mean);
     CHECK_FALSE(draw({0.0f, eye_h, 13.0f}, 0.0, 0.0, true));  // outside the room: the caller uses the depth test
 }

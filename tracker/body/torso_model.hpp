@@ -63,7 +63,10 @@ private:
 // Baseline: v += a dt, p += v dt (semi-implicit Euler) of the gravity-free acceleration.
 class DoubleIntegrator {
 public:
-    void reset() { velocity_.setZero(); position_.setZero(); }
+    void reset() {
+        velocity_.setZero();
+        position_.setZero();
+    }
     void update(double dt_s, const Eigen::Vector3d& accel_linear_world);
     Eigen::Vector3d positionWorld() const { return position_; }
     Eigen::Vector3d velocityWorld() const { return velocity_; }

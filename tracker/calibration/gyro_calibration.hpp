@@ -8,7 +8,7 @@
 namespace riftlab::tracker::calibration {
 
 struct GyroBiasAtTemperature {
-    double temperature_c = 25.0;                       // deg C
+    double temperature_c = 25.0;                         // deg C
     Eigen::Vector3d bias_imu = Eigen::Vector3d::Zero();  // rad/s, zero-rate offset at that temperature
 };
 

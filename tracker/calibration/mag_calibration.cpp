@@ -21,8 +21,8 @@ Expected<EllipsoidFitResult> fitEllipsoid(const std::vector<Eigen::Vector3d>& sa
         }
     }
     if (pts.size() < 9) {
-        return makeError(ErrorCode::kInvalidArgument, "ellipsoid fit: needs at least 9 finite samples, got " +
-                                                          std::to_string(pts.size()));
+        return makeError(ErrorCode::kInvalidArgument,
+                         "ellipsoid fit: needs at least 9 finite samples, got " + std::to_string(pts.size()));
     }
     mean /= static_cast<double>(pts.size());
     double scale = 0.0;  // centre and scale the data for conditioning

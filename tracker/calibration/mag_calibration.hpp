@@ -20,8 +20,8 @@ struct MagCalibration {
 };
 
 struct EllipsoidFitResult {
-    MagCalibration calibration;  // maps the samples onto a sphere of radius `radius`
-    double radius = 0.0;          // mag unit: geometric mean radius of the fitted ellipsoid
+    MagCalibration calibration;     // maps the samples onto a sphere of radius `radius`
+    double radius = 0.0;            // mag unit: geometric mean radius of the fitted ellipsoid
     double rms_residual_rel = 0.0;  // RMS of (|m_cal| / radius - 1) over the samples
 };
 
@@ -34,7 +34,7 @@ Expected<EllipsoidFitResult> fitEllipsoid(const std::vector<Eigen::Vector3d>& sa
 std::optional<Eigen::Vector3d> sphereCenterFrom4(const std::array<Eigen::Vector3d, 4>& points);
 
 struct FourPointParams {
-    double min_angle_rad = 0.5;           // rad, each point's orientation differs from all earlier ones (SDK 0.5)
+    double min_angle_rad = 0.5;  // rad, each point's orientation differs from all earlier ones (SDK 0.5)
     // Each point's mag differs from all earlier ones by this fraction of the field norm (SDK: 0.2 gauss for a
     // ~0.5 gauss field, so 0.4), and the 4th lies this far off the plane of the first three. Default 0.4.
     double min_separation_rel = 0.4;

@@ -37,7 +37,7 @@ OnlineHardIronEstimate solveOnlineHardIron(const OnlineHardIronState& st, const 
     const Eigen::Vector3d rhs = st.sum_y - m.transpose() * st.sum_ry / s;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
     eig.computeDirect(c / s, Eigen::EigenvaluesOnly);  // closed form for 3 x 3 (no iterations)
-    e.spread = eig.eigenvalues()(1);  // ascending: the middle one (two axes of rotation)
+    e.spread = eig.eigenvalues()(1);                   // ascending: the middle one (two axes of rotation)
     const Eigen::Matrix3d c_r = c + p.ridge * s * Eigen::Matrix3d::Identity();
     const Eigen::Vector3d b = c_r.ldlt().solve(rhs + p.ridge * s * prior);
     // Weighted residual sum of |y - R^T m - b|^2 with m its best value for b, from the sums.
@@ -57,9 +57,9 @@ OnlineHardIronEstimate solveOnlineHardIron(const OnlineHardIronState& st, const 
     e.field_world = field;
     e.residual_rel = std::sqrt(residual / s) / field_norm;
     e.prior_residual_rel = std::sqrt(prior_residual / s) / field_norm;
-    const bool spread_ok = e.spread >= p.min_spread ||
-                           (e.spread >= p.min_spread_misfit && e.prior_residual_rel > p.max_residual_rel &&
-                            e.prior_residual_rel > 2.0 * e.residual_rel);
+    const bool spread_ok =
+        e.spread >= p.min_spread || (e.spread >= p.min_spread_misfit && e.prior_residual_rel > p.max_residual_rel &&
+                                     e.prior_residual_rel > 2.0 * e.residual_rel);
     e.usable = st.time_s >= p.min_time_s && spread_ok && e.residual_rel <= p.max_residual_rel;
     return e;
 }

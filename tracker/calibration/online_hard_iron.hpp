@@ -14,34 +14,34 @@
 namespace riftlab::tracker::calibration {
 
 struct OnlineHardIronParams {
-    double tau_s = 60.0;            // s, forgetting time of the sums (the window), default 60
-    double min_time_s = 10.0;       // s of readings before an estimate is offered, default 10
-    double min_spread = 0.3;        // rotation spread: 2nd eigenvalue of the offset's information / weight, default 0.3
+    double tau_s = 60.0;       // s, forgetting time of the sums (the window), default 60
+    double min_time_s = 10.0;  // s of readings before an estimate is offered, default 10
+    double min_spread = 0.3;   // rotation spread: 2nd eigenvalue of the offset's information / weight, default 0.3
     // A smaller spread is enough when the applied offset plainly does not explain the readings (its residual above
     // max_residual_rel and over twice the fit's: an uncalibrated sensor) and the fit does: turns of about +-15 deg
     // about one axis observe the offset across that axis, the part that moves the heading. Default 0.02.
     double min_spread_misfit = 0.02;
-    double max_residual_rel = 0.04; // RMS model residual / |m_world| above which no estimate is offered, default 0.04
-    double ridge = 1e-3;            // pull towards the prior in unobservable directions (fraction of the weight)
+    double max_residual_rel = 0.04;  // RMS model residual / |m_world| above which no estimate is offered, default 0.04
+    double ridge = 1e-3;             // pull towards the prior in unobservable directions (fraction of the weight)
 };
 
 struct OnlineHardIronState {
-    double weight = 0.0;                                // sum w
-    double time_s = 0.0;                                // s of readings added
-    Eigen::Matrix3d sum_r = Eigen::Matrix3d::Zero();    // sum w R
-    Eigen::Vector3d sum_ry = Eigen::Vector3d::Zero();   // sum w R y (world frame)
-    Eigen::Vector3d sum_y = Eigen::Vector3d::Zero();    // sum w y (imu frame)
-    double sum_yy = 0.0;                                // sum w |y|^2
+    double weight = 0.0;                                        // sum w
+    double time_s = 0.0;                                        // s of readings added
+    Eigen::Matrix3d sum_r = Eigen::Matrix3d::Zero();            // sum w R
+    Eigen::Vector3d sum_ry = Eigen::Vector3d::Zero();           // sum w R y (world frame)
+    Eigen::Vector3d sum_y = Eigen::Vector3d::Zero();            // sum w y (imu frame)
+    double sum_yy = 0.0;                                        // sum w |y|^2
     double last_dt = -1.0, last_tau_s = -1.0, last_keep = 0.0;  // exp(-dt / tau_s) cached for the last dt, tau
 };
 
 struct OnlineHardIronEstimate {
     Eigen::Vector3d hard_iron_imu = Eigen::Vector3d::Zero();  // b, mag unit: subtract from the readings
     Eigen::Vector3d field_world = Eigen::Vector3d::Zero();    // m_world, mag unit
-    double spread = 0.0;        // 2nd eigenvalue of the offset's normalised information (0: no rotation, 1: all)
-    double residual_rel = 0.0;  // RMS residual of the fit / |m_world|
+    double spread = 0.0;              // 2nd eigenvalue of the offset's normalised information (0: no rotation, 1: all)
+    double residual_rel = 0.0;        // RMS residual of the fit / |m_world|
     double prior_residual_rel = 0.0;  // the same with the offset held at the prior (the applied one)
-    bool usable = false;        // enough time, spread and a small residual
+    bool usable = false;              // enough time, spread and a small residual
 };
 
 // Adds one reading y (imu frame, after the static calibration) at orientation world_from_imu, covering dt seconds.

@@ -36,7 +36,10 @@ void DeviceClockFilter::refit() {
     const std::size_t n = closed_.size();
     if (n == 0) return;
     double mt = 0.0, mo = 0.0;
-    for (const Window& w : closed_) { mt += w.t_s; mo += w.min_offset_s; }
+    for (const Window& w : closed_) {
+        mt += w.t_s;
+        mo += w.min_offset_s;
+    }
     mt /= static_cast<double>(n);
     mo /= static_cast<double>(n);
     double stt = 0.0, sto = 0.0;
@@ -50,12 +53,14 @@ void DeviceClockFilter::refit() {
 }
 
 double DeviceClockFilter::offsetAt(double device_t_s) const {
-    if (state_.observations == 0 && !std::isfinite(current_.min_offset_s)) return std::numeric_limits<double>::quiet_NaN();
+    if (state_.observations == 0 && !std::isfinite(current_.min_offset_s))
+        return std::numeric_limits<double>::quiet_NaN();
     if (closed_.empty()) return current_.min_offset_s;
     const double fit = fit_a_ + fit_b_ * (device_t_s - fit_t_ref_s_);
     // A fresh minimum below the line means the line is too high (e.g. the last windows were all delayed).
-    return std::isfinite(current_.min_offset_s) ? std::min(fit, current_.min_offset_s + fit_b_ * (device_t_s - current_.t_s))
-                                                : fit;
+    return std::isfinite(current_.min_offset_s)
+               ? std::min(fit, current_.min_offset_s + fit_b_ * (device_t_s - current_.t_s))
+               : fit;
 }
 
 double DeviceClockFilter::hostTime(double device_t_s) const { return device_t_s + offsetAt(device_t_s); }

@@ -8,22 +8,25 @@
 namespace riftlab::tracker::dk1 {
 
 struct ClockFilterParams {
-    double window_s = 0.5;   // s; each window keeps its minimum host-minus-device offset (jitter only adds delay); 0.5
-    int windows = 20;        // minima in the drift line fit (10 s at the defaults); 20
-    double max_drift = 1e-3; // s/s, clamp of the fitted drift (crystals are ~1e-5..1e-4); 1e-3
+    double window_s = 0.5;    // s; each window keeps its minimum host-minus-device offset (jitter only adds delay); 0.5
+    int windows = 20;         // minima in the drift line fit (10 s at the defaults); 20
+    double max_drift = 1e-3;  // s/s, clamp of the fitted drift (crystals are ~1e-5..1e-4); 1e-3
 };
 
 struct ClockFilterState {
     double offset_s = std::numeric_limits<double>::quiet_NaN();  // host - device at the newest observation, s
-    double drift = 0.0;          // s/s, d(offset)/d(device time)
+    double drift = 0.0;                                          // s/s, d(offset)/d(device time)
     long observations = 0;
-    int windows_used = 0;        // closed windows in the fit
+    int windows_used = 0;  // closed windows in the fit
 };
 
 class DeviceClockFilter {
 public:
     explicit DeviceClockFilter(const ClockFilterParams& params = {}) : params_(params) {}
-    void setParams(const ClockFilterParams& params) { params_ = params; reset(); }
+    void setParams(const ClockFilterParams& params) {
+        params_ = params;
+        reset();
+    }
     void reset();
 
     // One report: device time of its newest sample and the host time it arrived. Device times must not go back.
@@ -35,7 +38,10 @@ public:
     const ClockFilterState& state() const { return state_; }
 
 private:
-    struct Window { double t_s; double min_offset_s; };
+    struct Window {
+        double t_s;
+        double min_offset_s;
+    };
     void refit();
 
     ClockFilterParams params_;

@@ -1,9 +1,9 @@
 #include "tracker/dk1/dk1_protocol.hpp"
 
-#include "tracker/units.hpp"
-
 #include <cmath>
 #include <cstring>
+
+#include "tracker/units.hpp"
 
 namespace riftlab::tracker::dk1 {
 
@@ -69,15 +69,24 @@ Eigen::Matrix3d scaleMatrix(const std::array<std::array<std::int32_t, 3>, 3>& m)
 
 std::size_t featureReportSize(FeatureId id) {
     switch (id) {
-        case FeatureId::kConfig: return kConfigSize;
-        case FeatureId::kCalibrate: return kCalibrateSize;
-        case FeatureId::kRange: return kRangeSize;
-        case FeatureId::kRegister: return 6;
-        case FeatureId::kDfu: return 4;
-        case FeatureId::kGpio: return 5;
-        case FeatureId::kKeepAlive: return kKeepAliveSize;
-        case FeatureId::kDisplayInfo: return kDisplayInfoSize;
-        case FeatureId::kSerial: return kSerialSize;
+        case FeatureId::kConfig:
+            return kConfigSize;
+        case FeatureId::kCalibrate:
+            return kCalibrateSize;
+        case FeatureId::kRange:
+            return kRangeSize;
+        case FeatureId::kRegister:
+            return 6;
+        case FeatureId::kDfu:
+            return 4;
+        case FeatureId::kGpio:
+            return 5;
+        case FeatureId::kKeepAlive:
+            return kKeepAliveSize;
+        case FeatureId::kDisplayInfo:
+            return kDisplayInfoSize;
+        case FeatureId::kSerial:
+            return kSerialSize;
     }
     return 0;
 }
@@ -117,20 +126,36 @@ Eigen::Vector3d SensorReport::mag() const {
 
 const char* describe(DecodeError e) {
     switch (e) {
-        case DecodeError::kEmpty: return "empty report";
-        case DecodeError::kWrongId: return "not a sensor report (report ID is not 1)";
-        case DecodeError::kTooShort: return "sensor report shorter than 62 bytes";
-        case DecodeError::kTooLong: return "sensor report longer than 64 bytes";
+        case DecodeError::kEmpty:
+            return "empty report";
+        case DecodeError::kWrongId:
+            return "not a sensor report (report ID is not 1)";
+        case DecodeError::kTooShort:
+            return "sensor report shorter than 62 bytes";
+        case DecodeError::kTooLong:
+            return "sensor report longer than 64 bytes";
     }
     return "unknown";
 }
 
 DecodeResult decodeSensorReport(std::span<const std::uint8_t> b) {
     DecodeResult out;
-    if (b.empty()) { out.error = DecodeError::kEmpty; return out; }
-    if (b[0] != kSensorReportId) { out.error = DecodeError::kWrongId; return out; }
-    if (b.size() < kSensorReportSize) { out.error = DecodeError::kTooShort; return out; }
-    if (b.size() > kSensorReportMaxSize) { out.error = DecodeError::kTooLong; return out; }
+    if (b.empty()) {
+        out.error = DecodeError::kEmpty;
+        return out;
+    }
+    if (b[0] != kSensorReportId) {
+        out.error = DecodeError::kWrongId;
+        return out;
+    }
+    if (b.size() < kSensorReportSize) {
+        out.error = DecodeError::kTooShort;
+        return out;
+    }
+    if (b.size() > kSensorReportMaxSize) {
+        out.error = DecodeError::kTooLong;
+        return out;
+    }
     SensorReport r;
     r.sample_count = b[1];
     r.timestamp_ms = le16(b, 2);

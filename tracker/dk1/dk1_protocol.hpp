@@ -18,8 +18,8 @@
 namespace riftlab::tracker::dk1 {
 
 // ---- USB identity -------------------------------------------------------------------------------------------------
-inline constexpr std::uint16_t kVendorId = 0x2833;   // Oculus VR
-inline constexpr std::uint16_t kProductId = 0x0001;  // DK1 tracker
+inline constexpr std::uint16_t kVendorId = 0x2833;               // Oculus VR
+inline constexpr std::uint16_t kProductId = 0x0001;              // DK1 tracker
 inline constexpr const char* kManufacturer = "Oculus VR, Inc.";  // also required: VR-Tek and others reuse 2833:0001
 
 // ---- Report IDs and lengths (lengths include the report-ID byte) --------------------------------------------------
@@ -45,7 +45,7 @@ inline constexpr std::size_t kDisplayInfoSize = 56;
 inline constexpr std::size_t kSerialSize = 15;
 std::size_t featureReportSize(FeatureId id);  // 0 for IDs riftlab does not handle
 
-inline constexpr double kCountsToSi = 1e-4;  // accel m/s^2, gyro rad/s, mag gauss, per count
+inline constexpr double kCountsToSi = 1e-4;            // accel m/s^2, gyro rad/s, mag gauss, per count
 inline constexpr std::int32_t kMax21 = (1 << 20) - 1;  // +1,048,575
 inline constexpr std::int32_t kMin21 = -(1 << 20);     // -1,048,576
 
@@ -62,9 +62,9 @@ struct RawSensorSlot {
 };
 
 struct SensorReport {
-    std::uint8_t sample_count = 0;     // samples accumulated since the last report (may exceed 3; see valid_slots)
-    std::uint16_t timestamp_ms = 0;    // 1 kHz tick of the oldest sample, wraps at 65536
-    std::uint16_t last_command_id = 0; // command ID of the last SET_FEATURE the tracker received
+    std::uint8_t sample_count = 0;         // samples accumulated since the last report (may exceed 3; see valid_slots)
+    std::uint16_t timestamp_ms = 0;        // 1 kHz tick of the oldest sample, wraps at 65536
+    std::uint16_t last_command_id = 0;     // command ID of the last SET_FEATURE the tracker received
     std::int16_t temperature_centi_c = 0;  // 0.01 deg C, from slot 0
     std::array<RawSensorSlot, 3> slots{};  // only valid_slots are meaningful; the rest hold stale bytes
     std::array<std::int16_t, 3> mag_fields{};  // raw field order as sent: (x, z, y) of the HMC5983, 1e-4 gauss
@@ -79,10 +79,10 @@ struct SensorReport {
 };
 
 enum class DecodeError {
-    kEmpty,        // zero bytes
-    kWrongId,      // byte 0 is not report 1
-    kTooShort,     // fewer than 62 bytes
-    kTooLong,      // more than 64 bytes
+    kEmpty,     // zero bytes
+    kWrongId,   // byte 0 is not report 1
+    kTooShort,  // fewer than 62 bytes
+    kTooLong,   // more than 64 bytes
 };
 const char* describe(DecodeError e);
 
@@ -111,8 +111,8 @@ struct ConfigReport {  // report 2
     std::uint16_t command_id = 0;
     std::uint8_t flags = config_flags::kUseCalibration | config_flags::kAutoCalibration |
                          config_flags::kCommandKeepAlive;  // firmware boot default
-    std::uint8_t packet_interval = 1;  // ticks; rate = 1000 / (interval + 1) Hz; default 1 (500 Hz)
-    std::uint16_t sample_rate_hz = 1000;  // read-only, fixed by the firmware
+    std::uint8_t packet_interval = 1;                      // ticks; rate = 1000 / (interval + 1) Hz; default 1 (500 Hz)
+    std::uint16_t sample_rate_hz = 1000;                   // read-only, fixed by the firmware
     double reportRateHz() const { return 1000.0 / (packet_interval + 1.0); }
 };
 
@@ -144,8 +144,8 @@ struct DisplayInfoReport {  // report 9
 
 struct CalibrationReport {  // report 3 (read-only): factory IMU calibration, already applied by the firmware
     std::uint16_t command_id = 0;
-    std::array<std::int32_t, 3> accel_offset{};  // counts, 1e-4 m/s^2
-    std::array<std::int32_t, 3> gyro_offset{};   // counts, 1e-4 rad/s
+    std::array<std::int32_t, 3> accel_offset{};                 // counts, 1e-4 m/s^2
+    std::array<std::int32_t, 3> gyro_offset{};                  // counts, 1e-4 rad/s
     std::array<std::array<std::int32_t, 3>, 3> accel_matrix{};  // diag (scale - 1)(2^20 - 1), off-diag value (2^20 - 1)
     std::array<std::array<std::int32_t, 3>, 3> gyro_matrix{};
     std::int16_t temperature_centi_c = 0;
@@ -181,12 +181,12 @@ struct DerivedOptics {
     double v_screen_size_m = 0.0936;
     double v_center_m = 0.0468;
     double lens_separation_m = 0.0635;
-    double eye_to_screen_m = 0.041;            // SDK's 7-inch DK1 value when distortion_type is 1
+    double eye_to_screen_m = 0.041;  // SDK's 7-inch DK1 value when distortion_type is 1
     std::array<double, 4> distortion_k{1.0, 0.22, 0.24, 0.0};
-    double lens_center_offset = 0.15198;       // 4 (h/4 - lens_sep/2) / h, in per-eye normalized units
-    double distortion_scale = 1.7146;          // S = f(r_fit)/r_fit at the fit point (-1, 0); render target enlarged by S
-    double fov_y_deg = 125.9;                  // deg, 2 atan(v_screen / 2 * S / eye_to_screen)
-    bool uses_report_distortion = false;       // true when distortion_type & 0x0F == 2 (K and eye distance taken)
+    double lens_center_offset = 0.15198;  // 4 (h/4 - lens_sep/2) / h, in per-eye normalized units
+    double distortion_scale = 1.7146;     // S = f(r_fit)/r_fit at the fit point (-1, 0); render target enlarged by S
+    double fov_y_deg = 125.9;             // deg, 2 atan(v_screen / 2 * S / eye_to_screen)
+    bool uses_report_distortion = false;  // true when distortion_type & 0x0F == 2 (K and eye distance taken)
 };
 DerivedOptics deriveOptics(const DisplayInfoReport& d);
 

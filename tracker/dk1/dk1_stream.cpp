@@ -59,7 +59,8 @@ void Dk1StreamDecoder::emitGap(std::int64_t lost, const ImuSample& next, std::in
         // A gap of days (a host suspended with the device open) exceeds int's ms: the span saturates.
         b.span_ms = static_cast<int>(std::min<std::int64_t>(lost, std::numeric_limits<int>::max()));
         s.t_s = static_cast<double>(next_ms - 1) * 1e-3;
-        s.gyro_imu = interpolate ? Eigen::Vector3d(0.5 * (last_sample_.gyro_imu + next.gyro_imu)) : Eigen::Vector3d::Zero();
+        s.gyro_imu =
+            interpolate ? Eigen::Vector3d(0.5 * (last_sample_.gyro_imu + next.gyro_imu)) : Eigen::Vector3d::Zero();
         s.accel_imu = interpolate ? Eigen::Vector3d(0.5 * (last_sample_.accel_imu + next.accel_imu)) : next.accel_imu;
         s.host_t_s = clock_.hostTime(s.t_s);
         out.push_back(b);
@@ -105,8 +106,8 @@ bool Dk1StreamDecoder::addReport(std::span<const std::uint8_t> bytes, double arr
         // The newest sample may not map to a host time (much) after the report arrived.
         const std::int64_t newest_ms_if_continuous = last_oldest_local_ms_ + delta + n - 1 + offset_ms_;
         const double lead_s = clock_.hostTime(static_cast<double>(newest_ms_if_continuous) * 1e-3) - arrival;
-        const double tolerance_s = std::max(params_.max_timestamp_lead_s,
-                                            params_.max_timestamp_lead_fraction * std::max(0.0, host_elapsed_ms) * 1e-3);
+        const double tolerance_s = std::max(
+            params_.max_timestamp_lead_s, params_.max_timestamp_lead_fraction * std::max(0.0, host_elapsed_ms) * 1e-3);
         if (steps_back || (std::isfinite(lead_s) && lead_s > tolerance_s)) {
             ++counters_.timestamp_discontinuities;
             reanchor = true;
@@ -138,8 +139,9 @@ bool Dk1StreamDecoder::addReport(std::span<const std::uint8_t> bytes, double arr
     clock_.addObservation(static_cast<double>(newest_ms) * 1e-3, arrival);
 
     const Eigen::Vector3d mag = params_.sensor_coordinates
-        ? Eigen::Vector3d(r.mag_fields[0] * kCountsToSi, r.mag_fields[1] * kCountsToSi, -r.mag_fields[2] * kCountsToSi)
-        : r.mag();  // sensor mode: firmware sends (f0, f2, -f1); HMD mode: fields (x, z, y)
+                                    ? Eigen::Vector3d(r.mag_fields[0] * kCountsToSi, r.mag_fields[1] * kCountsToSi,
+                                                      -r.mag_fields[2] * kCountsToSi)
+                                    : r.mag();  // sensor mode: firmware sends (f0, f2, -f1); HMD mode: fields (x, z, y)
     const double temp_c = r.temperatureC();
 
     // Slots in time order. Every tick between the last delivered sample and the start of the next one is lost
@@ -151,7 +153,10 @@ bool Dk1StreamDecoder::addReport(std::span<const std::uint8_t> bytes, double arr
         const std::int64_t t_ms = end_local + offset_ms_;
         Eigen::Vector3d accel = r.accel(i);
         Eigen::Vector3d gyro = r.gyro(i);
-        if (params_.sensor_coordinates) { accel = fromSensorCoordinates(accel); gyro = fromSensorCoordinates(gyro); }
+        if (params_.sensor_coordinates) {
+            accel = fromSensorCoordinates(accel);
+            gyro = fromSensorCoordinates(gyro);
+        }
         // Slot 0 cannot be trusted after a reset, nor as the first average of a session (it may hold a reset's
         // zero sample from before the host listened).
         if (impossibleSlot(accel) || (i == 0 && (after_reset || (first_of_session && span > 1)))) {

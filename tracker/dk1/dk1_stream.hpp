@@ -21,12 +21,12 @@ enum class SampleKind : std::uint8_t {
 };
 
 struct Dk1Sample {
-    ImuSample sample;        // t_s on the tracker timeline (end of the span), host_t_s from the clock filter
+    ImuSample sample;  // t_s on the tracker timeline (end of the span), host_t_s from the clock filter
     SampleKind kind = SampleKind::kMeasured;
-    int span_ms = 1;         // ms covered by this sample (integration interval ending at t_s)
-    int mean_of_ms = 1;      // its values are the mean over this many ticks (an averaged slot), else 1
-    int mean_end_ms = 0;     // that mean's last tick is this many ms after t_s (split averaged slots), else 0
-    int session = 0;         // connection number (0 for the first), bumped by beginSession()
+    int span_ms = 1;              // ms covered by this sample (integration interval ending at t_s)
+    int mean_of_ms = 1;           // its values are the mean over this many ticks (an averaged slot), else 1
+    int mean_end_ms = 0;          // that mean's last tick is this many ms after t_s (split averaged slots), else 0
+    int session = 0;              // connection number (0 for the first), bumped by beginSession()
     double arrival_host_s = 0.0;  // host time its report arrived, s
 };
 
@@ -35,7 +35,7 @@ struct StreamParams {
     // of the rate); longer gaps by one sample with zero rate (hold): an interpolation over a long unknown stretch
     // is not better. s; 0.25
     double max_interpolated_gap_s = 0.25;
-    bool bridge_gaps = true;        // emit kBridged samples for gaps; false: the next sample simply spans the gap
+    bool bridge_gaps = true;  // emit kBridged samples for gaps; false: the next sample simply spans the gap
     // One sample per 1 ms tick: an averaged slot (count > 3) becomes count - 2 samples carrying the mean, and an
     // interpolated gap one linearly interpolated sample per lost tick, so the tracker keeps a regular 1 kHz stream
     // (its low-pass coefficients depend on dt: a long step is a transient). false: one sample spanning the ticks,
@@ -54,17 +54,17 @@ struct StreamParams {
 };
 
 struct StreamCounters {
-    std::int64_t reports = 0;          // sensor reports accepted
-    std::int64_t rejected_reports = 0; // malformed (short, oversize, wrong ID): see last_error
-    std::int64_t samples = 0;          // measured + averaged samples delivered
-    std::int64_t measured_ticks = 0;   // ticks covered by delivered samples (averaged count span_ms each)
-    std::int64_t lost_samples = 0;     // ticks known to be missing (gaps, resets, corrupt slots)
-    std::int64_t gaps = 0;             // gaps detected (each bridged by one kBridged sample)
-    std::int64_t corrupt_slots = 0;    // zero-filled or otherwise impossible slots dropped
-    std::int64_t overlap_samples = 0;  // ticks at or before the last delivered one, dropped (whole samples, or the
-                                       // older ticks of an averaged slot)
-    std::int64_t sessions = 0;         // sessions seen (first report and each reconnect)
-    std::int64_t wraps = 0;            // 16-bit timestamp wraps
+    std::int64_t reports = 0;           // sensor reports accepted
+    std::int64_t rejected_reports = 0;  // malformed (short, oversize, wrong ID): see last_error
+    std::int64_t samples = 0;           // measured + averaged samples delivered
+    std::int64_t measured_ticks = 0;    // ticks covered by delivered samples (averaged count span_ms each)
+    std::int64_t lost_samples = 0;      // ticks known to be missing (gaps, resets, corrupt slots)
+    std::int64_t gaps = 0;              // gaps detected (each bridged by one kBridged sample)
+    std::int64_t corrupt_slots = 0;     // zero-filled or otherwise impossible slots dropped
+    std::int64_t overlap_samples = 0;   // ticks at or before the last delivered one, dropped (whole samples, or the
+                                        // older ticks of an averaged slot)
+    std::int64_t sessions = 0;          // sessions seen (first report and each reconnect)
+    std::int64_t wraps = 0;             // 16-bit timestamp wraps
     std::int64_t timestamp_discontinuities = 0;  // steps back / leads over the host clock, re-anchored (StreamParams)
     DecodeError last_error = DecodeError::kEmpty;
 };
@@ -99,15 +99,15 @@ private:
     StreamParams params_;
     StreamCounters counters_;
     DeviceClockFilter clock_;
-    bool have_session_ = false;    // a report of the current session was seen
-    bool ever_ = false;            // any sample was delivered
+    bool have_session_ = false;  // a report of the current session was seen
+    bool ever_ = false;          // any sample was delivered
     int session_ = 0;
     std::uint16_t last_ts_ = 0;
     int last_count_ = 0;
     std::int64_t last_oldest_local_ms_ = 0;  // session-local unwrapped tick of the last report's oldest sample
     double last_arrival_s_ = 0.0;
-    std::int64_t offset_ms_ = 0;             // tracker ms = session-local ms + offset_ms_
-    std::int64_t last_ms_ = 0;               // tracker ms of the last delivered sample
+    std::int64_t offset_ms_ = 0;  // tracker ms = session-local ms + offset_ms_
+    std::int64_t last_ms_ = 0;    // tracker ms of the last delivered sample
     ImuSample last_sample_;
 };
 

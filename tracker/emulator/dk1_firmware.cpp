@@ -11,7 +11,8 @@ namespace {
 
 template <std::size_t N>
 std::uint16_t snapUp(std::uint16_t v, const std::array<std::uint16_t, N>& choices) {
-    for (std::uint16_t c : choices) if (v <= c) return c;
+    for (std::uint16_t c : choices)
+        if (v <= c) return c;
     return choices.back();
 }
 
@@ -74,7 +75,8 @@ ConvertedSample Dk1Firmware::convert(const ImuSample& s, std::uint16_t timestamp
         c.sample.accel_imu[k] = castWithCarry(x.accel[k] * 1e4, convert_remainder_[ku]) * 1e-4;
         c.sample.gyro_imu[k] = castWithCarry(x.gyro[k] * 1e4, convert_remainder_[3 + ku]) * 1e-4;
         // int16 register, wrapping like the packed field (never reached inside the 2.5 gauss range)
-        const std::int32_t m = castWithCarry(mag_gauss_[k] * 1e4, convert_remainder_[static_cast<std::size_t>(6 + (k == 0 ? 0 : 3 - k))]);
+        const std::int32_t m =
+            castWithCarry(mag_gauss_[k] * 1e4, convert_remainder_[static_cast<std::size_t>(6 + (k == 0 ? 0 : 3 - k))]);
         c.sample.mag_imu[k] = static_cast<std::int16_t>(static_cast<std::uint16_t>(m & 0xFFFF)) * 1e-4;
     }
     c.sample.temperature_c = static_cast<double>(static_cast<std::int16_t>(std::lround(x.temp_c * 100.0))) / 100.0;
@@ -159,8 +161,10 @@ std::array<std::uint8_t, dk1::kSensorReportSize> Dk1Firmware::buildReport() {
         const double div = i == 0 ? div0 : 1.0;
         auto& w = wire_.slots[static_cast<std::size_t>(i)];
         for (int k = 0; k < 3; ++k) {
-            w.accel[static_cast<std::size_t>(k)] = castWithCarry(s.accel[k] / div * 1e4, remainder_[static_cast<std::size_t>(k)]);
-            w.gyro[static_cast<std::size_t>(k)] = castWithCarry(s.gyro[k] / div * 1e4, remainder_[static_cast<std::size_t>(3 + k)]);
+            w.accel[static_cast<std::size_t>(k)] =
+                castWithCarry(s.accel[k] / div * 1e4, remainder_[static_cast<std::size_t>(k)]);
+            w.gyro[static_cast<std::size_t>(k)] =
+                castWithCarry(s.gyro[k] / div * 1e4, remainder_[static_cast<std::size_t>(3 + k)]);
         }
         if (i == 0) wire_.temperature_centi_c = static_cast<std::int16_t>(std::lround(s.temp_c / div * 100.0));
     }
@@ -179,13 +183,38 @@ int Dk1Firmware::getFeature(std::span<std::uint8_t> buf) const {
     const std::uint16_t cmd = id < last_set_command_.size() ? last_set_command_[id] : 0;
     std::vector<std::uint8_t> b;
     switch (static_cast<dk1::FeatureId>(id)) {
-        case dk1::FeatureId::kConfig: { auto c = config_; c.command_id = cmd; b = dk1::encodeConfig(c); break; }
-        case dk1::FeatureId::kRange: { auto r = range_; r.command_id = cmd; b = dk1::encodeRange(r); break; }
-        case dk1::FeatureId::kKeepAlive: b = dk1::encodeKeepAlive({cmd, keepalive_ms_}); break;
-        case dk1::FeatureId::kDisplayInfo: { auto d = display_; d.command_id = cmd; b = dk1::encodeDisplayInfo(d); break; }
-        case dk1::FeatureId::kCalibrate: { auto c = params_.calibration; c.command_id = cmd; b = dk1::encodeCalibration(c); break; }
-        case dk1::FeatureId::kSerial: b = dk1::encodeSerial({cmd, params_.serial}); break;
-        default: return -1;
+        case dk1::FeatureId::kConfig: {
+            auto c = config_;
+            c.command_id = cmd;
+            b = dk1::encodeConfig(c);
+            break;
+        }
+        case dk1::FeatureId::kRange: {
+            auto r = range_;
+            r.command_id = cmd;
+            b = dk1::encodeRange(r);
+            break;
+        }
+        case dk1::FeatureId::kKeepAlive:
+            b = dk1::encodeKeepAlive({cmd, keepalive_ms_});
+            break;
+        case dk1::FeatureId::kDisplayInfo: {
+            auto d = display_;
+            d.command_id = cmd;
+            b = dk1::encodeDisplayInfo(d);
+            break;
+        }
+        case dk1::FeatureId::kCalibrate: {
+            auto c = params_.calibration;
+            c.command_id = cmd;
+            b = dk1::encodeCalibration(c);
+            break;
+        }
+        case dk1::FeatureId::kSerial:
+            b = dk1::encodeSerial({cmd, params_.serial});
+            break;
+        default:
+            return -1;
     }
     const std::size_t n = std::min(buf.size(), b.size());
     std::copy_n(b.begin(), n, buf.begin());
@@ -213,11 +242,21 @@ int Dk1Firmware::setFeature(std::span<const std::uint8_t> buf) {
             range_.mag_range_mgauss = snapUp<8>(r->mag_range_mgauss, {880, 1300, 1900, 2500, 4000, 4700, 5600, 8100});
             break;
         }
-        case dk1::FeatureId::kKeepAlive: keepalive_ms_ = dk1::decodeKeepAlive(buf)->interval_ms; break;
-        case dk1::FeatureId::kDisplayInfo: display_ = *dk1::decodeDisplayInfo(buf); break;
-        case dk1::FeatureId::kSerial: ++counters_.serial_writes; params_.serial = dk1::decodeSerial(buf)->serial; break;
-        case dk1::FeatureId::kDfu: ++counters_.dfu_requests; break;
-        default: break;  // register and GPIO writes are accepted and ignored
+        case dk1::FeatureId::kKeepAlive:
+            keepalive_ms_ = dk1::decodeKeepAlive(buf)->interval_ms;
+            break;
+        case dk1::FeatureId::kDisplayInfo:
+            display_ = *dk1::decodeDisplayInfo(buf);
+            break;
+        case dk1::FeatureId::kSerial:
+            ++counters_.serial_writes;
+            params_.serial = dk1::decodeSerial(buf)->serial;
+            break;
+        case dk1::FeatureId::kDfu:
+            ++counters_.dfu_requests;
+            break;
+        default:
+            break;  // register and GPIO writes are accepted and ignored
     }
     if (id < last_set_command_.size()) last_set_command_[id] = cmd;
     last_command_id_ = cmd;

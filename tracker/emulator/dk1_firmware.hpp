@@ -24,18 +24,18 @@ namespace riftlab::tracker::emulator {
 // packed counts; ticks accumulated into one report (slow host, 500 Hz) are converted one by one, while the report
 // holds the mean in slot 0 and a single magnetometer reading.
 struct ConvertedSample {
-    ImuSample sample;              // accel/gyro/mag/temperature in the fixed steps above; mag_valid = true
+    ImuSample sample;                // accel/gyro/mag/temperature in the fixed steps above; mag_valid = true
     std::uint16_t timestamp_ms = 0;  // the 16-bit tick counter of this sample
-    bool streamed = true;          // false when read while not streaming (the sample is discarded, never sent)
+    bool streamed = true;            // false when read while not streaming (the sample is discarded, never sent)
 };
 
 struct FirmwareParams {
-    std::string serial = "RLEMU0000001";     // 12 characters, report 10
-    std::uint16_t boot_tick = 0;             // tick counter at power-on; near 65535 puts the first wrap early; 0
-    double default_temperature_c = 31.5;     // deg C when a sample has none; 31.5
-    double mag_rate_hz = 220.0;              // HMC5983 output rate, Hz; readings repeat between updates; 220
+    std::string serial = "RLEMU0000001";            // 12 characters, report 10
+    std::uint16_t boot_tick = 0;                    // tick counter at power-on; near 65535 puts the first wrap early; 0
+    double default_temperature_c = 31.5;            // deg C when a sample has none; 31.5
+    double mag_rate_hz = 220.0;                     // HMC5983 output rate, Hz; readings repeat between updates; 220
     dk1::RangeReport boot_range{0, 4, 1000, 1300};  // g, deg/s, mgauss at power-on (SDK raises mag to 2500)
-    dk1::DisplayInfoReport display{};        // firmware defaults (type 1, 1280x800, 149760 x 93600 um, ...)
+    dk1::DisplayInfoReport display{};               // firmware defaults (type 1, 1280x800, 149760 x 93600 um, ...)
     // Factory calibration answered by report 3 (applied by the firmware before packing, so only reported): small
     // plausible offsets (counts of 1e-4 SI) and identity matrices, at 25 C.
     dk1::CalibrationReport calibration{0, {150, -80, 40}, {12, -7, 3}, {}, {}, 2500};
@@ -46,14 +46,14 @@ struct FirmwareParams {
 };
 
 struct FirmwareCounters {
-    std::int64_t ticks = 0;             // IMU samples read since power-on
-    std::int64_t reports = 0;           // input reports built
-    std::int64_t resets_254 = 0;        // times the 254-sample accumulation was dropped
-    std::int64_t keepalive_stops = 0;   // times streaming stopped because no SET_FEATURE arrived in time
-    std::int64_t discarded_ticks = 0;   // samples read while not streaming
-    std::int64_t set_reports = 0;       // SET_FEATUREs accepted
-    std::int64_t serial_writes = 0;     // SETs of report 10 (riftlab must never send one)
-    std::int64_t dfu_requests = 0;      // SETs of report 6 (riftlab must never send one)
+    std::int64_t ticks = 0;            // IMU samples read since power-on
+    std::int64_t reports = 0;          // input reports built
+    std::int64_t resets_254 = 0;       // times the 254-sample accumulation was dropped
+    std::int64_t keepalive_stops = 0;  // times streaming stopped because no SET_FEATURE arrived in time
+    std::int64_t discarded_ticks = 0;  // samples read while not streaming
+    std::int64_t set_reports = 0;      // SET_FEATUREs accepted
+    std::int64_t serial_writes = 0;    // SETs of report 10 (riftlab must never send one)
+    std::int64_t dfu_requests = 0;     // SETs of report 6 (riftlab must never send one)
 };
 
 class Dk1Firmware {
@@ -80,7 +80,10 @@ public:
     const FirmwareCounters& counters() const { return counters_; }
 
 private:
-    struct Slot { Eigen::Vector3d accel, gyro; double temp_c; };
+    struct Slot {
+        Eigen::Vector3d accel, gyro;
+        double temp_c;
+    };
     void clearPacket();
     std::array<std::uint8_t, dk1::kSensorReportSize> buildReport();
     Slot readImu(const ImuSample& s) const;
@@ -109,7 +112,7 @@ private:
 
     // Persistent report: unused slots keep the bytes of earlier reports; rounding remainders carry over.
     dk1::SensorReport wire_;
-    std::array<double, 9> remainder_{};  // accel xyz, gyro xyz, mag fields 0..2
+    std::array<double, 9> remainder_{};          // accel xyz, gyro xyz, mag fields 0..2
     std::array<double, 9> convert_remainder_{};  // the same carries, per tick, for on_converted_sample
 };
 

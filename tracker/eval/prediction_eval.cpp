@@ -324,11 +324,9 @@ PredictionSeries predictionErrorSeries(const OrientationTrack& track, const std:
         Eigen::Quaterniond truth = Eigen::Quaterniond::Identity();
         if (ok) truth = cursor.at(s, target);
         for (std::size_t k = 0; k < pred.size(); ++k) {
-            ser.error_deg[k].push_back(ok ? static_cast<float>(angleUnit(pred[k].predict(now.world_from_head,
-                                                                                          horizon_s),
-                                                                         truth) *
-                                                               kRadToDeg)
-                                          : std::numeric_limits<float>::quiet_NaN());
+            ser.error_deg[k].push_back(
+                ok ? static_cast<float>(angleUnit(pred[k].predict(now.world_from_head, horizon_s), truth) * kRadToDeg)
+                   : std::numeric_limits<float>::quiet_NaN());
         }
     }
     return ser;

@@ -20,7 +20,7 @@ namespace riftlab::tracker::eval {
 struct OrientationSample {
     double t_s = 0.0;                                                     // s
     Eigen::Quaterniond world_from_head = Eigen::Quaterniond::Identity();  // the display orientation (what is shown)
-    Eigen::Vector3d omega_head = Eigen::Vector3d::Zero();                // rad/s, bias-corrected, head frame
+    Eigen::Vector3d omega_head = Eigen::Vector3d::Zero();                 // rad/s, bias-corrected, head frame
     bool movement = true;  // BROAD's movement flag (true elsewhere); used only with movement_only
 };
 
@@ -62,9 +62,8 @@ struct OrientationTrack {
 // Runs the filter and the display orientation over the samples, as the tracker does, and records the display
 // orientation after each accepted sample (rejected samples are left out): predictions are scored on what the wearer
 // is shown. movement, when not empty, is copied per input sample.
-OrientationTrack runFilter(const std::string& name, const std::vector<ImuSample>& samples,
-                           const FusionParams& params, const std::vector<bool>& movement = {},
-                           const DisplayParams& display = {});
+OrientationTrack runFilter(const std::string& name, const std::vector<ImuSample>& samples, const FusionParams& params,
+                           const std::vector<bool>& movement = {}, const DisplayParams& display = {});
 
 // The same over any indexed input without copying it: sample(i) gives input i (an ImuSample), moving(i) its movement
 // flag, for i < count (eval prediction filters a log's records in place).

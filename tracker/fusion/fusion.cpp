@@ -139,7 +139,10 @@ void rotateWorldTilt(FusionState& st, const Eigen::Quaterniond& corr) {
 
 }  // namespace
 
-Fusion::Fusion(const FusionParams& params) { setParams(params); reset(); }
+Fusion::Fusion(const FusionParams& params) {
+    setParams(params);
+    reset();
+}
 
 void Fusion::setParams(const FusionParams& params) {
     params_ = params;
@@ -182,7 +185,8 @@ void Fusion::updateCoefficients(double dt) {
     c.k_mag = p.mag_tau_s > 0.0 ? std::min(1.0, dt / p.mag_tau_s) : 1.0;
     c.alpha_tilt = p.tilt_tau_s > 0.0 ? std::min(1.0, dt / p.tilt_tau_s) : 1.0;
     // Squared rest thresholds (|d| < thr as |d|^2 < thr^2, no square roots; never true for thr <= 0 or NaN).
-    c.rest_gyro_threshold_sq = p.rest_gyro_threshold_rad_s > 0.0 ? p.rest_gyro_threshold_rad_s * p.rest_gyro_threshold_rad_s : 0.0;
+    c.rest_gyro_threshold_sq =
+        p.rest_gyro_threshold_rad_s > 0.0 ? p.rest_gyro_threshold_rad_s * p.rest_gyro_threshold_rad_s : 0.0;
     c.rest_accel_threshold_sq =
         p.rest_accel_threshold_m_s2 > 0.0 ? p.rest_accel_threshold_m_s2 * p.rest_accel_threshold_m_s2 : 0.0;
     c.accel_spike_check = p.accel_reject_spike_m_s2 < std::numeric_limits<double>::infinity();
@@ -200,7 +204,7 @@ void Fusion::initialize(const ImuSample& s) {
         const Eigen::Vector3d a = s.accel_imu / n;
         const Eigen::Vector3d axis = a.cross(kUpWorld);
         const double sn = axis.norm();
-        state_.world_from_imu = sn > 1e-12 ? quatFromAxisAngle(axis / sn, std::atan2(sn, a.dot(kUpWorld)))
+        state_.world_from_imu = sn > 1e-12              ? quatFromAxisAngle(axis / sn, std::atan2(sn, a.dot(kUpWorld)))
                                 : a.dot(kUpWorld) > 0.0 ? Eigen::Quaterniond::Identity()
                                                         : quatFromAxisAngle(Eigen::Vector3d::UnitX(), kPi);
     }
@@ -427,8 +431,8 @@ void Fusion::biasStep(double dt) {
     } else {
         st.rest_gyro_hist_count = 0;
     }
-    const bool rest_known = diag_.at_rest && st.rest_gyro_hist_count > delay &&
-                            st.rest_time_s >= p.rest_min_time_s + delay * dt;
+    const bool rest_known =
+        diag_.at_rest && st.rest_gyro_hist_count > delay && st.rest_time_s >= p.rest_min_time_s + delay * dt;
     if (rest_known && p.rest_bias_enabled) {
         // At rest the true rate is zero: the low-passed calibrated gyro (of a moment known to be still) is the bias.
         h.setIdentity();
@@ -589,11 +593,11 @@ void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
             st.rest_mag_lp += k * (s.mag_imu - st.rest_mag_lp);
         }
     }
-    bool still = (gyro_cal - st.rest_gyro_lp).squaredNorm() < coef_.rest_gyro_threshold_sq &&
-                 (accel - st.rest_acc_lp).squaredNorm() < coef_.rest_accel_threshold_sq &&
-                 st.rest_gyro_lp.cwiseAbs().maxCoeff() < params_.bias_clip_rad_s &&
-                 (st.rest_gyro_lp - st.gyro_bias_imu).squaredNorm() <
-                     std::max(coef_.rest_bias_change_sq, st.bias_p_max3_sq);
+    bool still =
+        (gyro_cal - st.rest_gyro_lp).squaredNorm() < coef_.rest_gyro_threshold_sq &&
+        (accel - st.rest_acc_lp).squaredNorm() < coef_.rest_accel_threshold_sq &&
+        st.rest_gyro_lp.cwiseAbs().maxCoeff() < params_.bias_clip_rad_s &&
+        (st.rest_gyro_lp - st.gyro_bias_imu).squaredNorm() < std::max(coef_.rest_bias_change_sq, st.bias_p_max3_sq);
     if (still && st.rest_mag_ready && coef_.rest_mag_sin_sq > 0.0) {
         if (st.rest_time_s == 0.0) st.rest_mag_start = st.rest_mag_lp;
         // sin^2 of the angle between the low-passed field now and at the rest's start, without a square root.
@@ -740,8 +744,8 @@ Eigen::Vector3d Fusion::onlineHardIronStep(const Eigen::Vector3d& m, double dt) 
         diag_.mag_online_residual_rel = e.residual_rel;
         diag_.mag_online_usable = e.usable;
         // The applied model explains the window's readings (whether or not the head turned enough to fit a new one).
-        st.mag_model_fits = st.mag_online.time_s >= p.mag_online.min_time_s &&
-                            e.prior_residual_rel <= p.mag_online.max_residual_rel;
+        st.mag_model_fits =
+            st.mag_online.time_s >= p.mag_online.min_time_s && e.prior_residual_rel <= p.mag_online.max_residual_rel;
         // A window the readings no longer fit for half its length while the field is undisturbed now (a magnet
         // passed before the first fit) is started afresh rather than waited out: the fit cannot stay stuck. (While
         // the field is disturbed, e.g. a magnet fixed to the head, the window is kept.)
@@ -789,7 +793,8 @@ void Fusion::magStep(const ImuSample& s, double dt) {
     FusionState& st = state_;
     const FusionParams& p = params_;
     const bool per_sample = dt == coef_.dt;
-    // The accumulated interval is nearly always the same (to rounding): its gains are cached, as updateCoefficients does.
+    // The accumulated interval is nearly always the same (to rounding): its gains are cached, as updateCoefficients
+    // does.
     if (!per_sample && !(std::abs(dt - coef_.corr_dt) <= 1e-9 * coef_.corr_dt)) {
         coef_.corr_dt = dt;
         coef_.corr_k_mag_current = lowpassGain(dt, p.mag_current_tau_s);
@@ -828,7 +833,8 @@ void Fusion::magStep(const ImuSample& s, double dt) {
         st.mag_dip_lp_rad += kc * (dip - st.mag_dip_lp_rad);
     }
     const bool have_ref = st.mag_ref_norm > 0.0;
-    bool disturbed = !have_ref || std::abs(st.mag_norm_lp - st.mag_ref_norm) > p.mag_norm_threshold_rel * st.mag_ref_norm ||
+    bool disturbed = !have_ref ||
+                     std::abs(st.mag_norm_lp - st.mag_ref_norm) > p.mag_norm_threshold_rel * st.mag_ref_norm ||
                      std::abs(st.mag_dip_lp_rad - st.mag_ref_dip_rad) > p.mag_dip_threshold_rad;
 
     const double kr = per_sample ? coef_.k_mag_ref : coef_.corr_k_mag_ref;

@@ -30,8 +30,8 @@ namespace riftlab::tracker {
 
 struct FusionParams {
     // --- which corrections run (for the paper's Fig. 7: none / tilt / tilt + yaw) ---
-    bool mag_enabled = true;          // use the magnetometer for yaw correction (default on)
-    bool tilt_enabled = true;         // gravity tilt correction (default on)
+    bool mag_enabled = true;   // use the magnetometer for yaw correction (default on)
+    bool tilt_enabled = true;  // gravity tilt correction (default on)
     // Learn the gyro bias while at rest (default on). The bias comes from the gyro alone, never from the tilt or yaw
     // corrections: a correction read as bias would turn every later view.
     bool rest_bias_enabled = true;
@@ -39,15 +39,15 @@ struct FusionParams {
     // --- calibration ---
     calibration::GyroCalibrationParams gyro_calibration;  // K, b, temperature table (default identity, 0)
     calibration::MagCalibration mag_calibration;          // hard/soft iron (default none)
-    bool mag_auto_calibration = false;  // collect the SDK's 4-point hard-iron fit while in use (default off)
-    calibration::FourPointParams mag_four_point;           // its separation rules
+    bool mag_auto_calibration = false;            // collect the SDK's 4-point hard-iron fit while in use (default off)
+    calibration::FourPointParams mag_four_point;  // its separation rules
     // On-line hard-iron estimate from the tracked orientation (calibration/online_hard_iron.hpp), applied on top of
     // mag_calibration once the head has turned about two axes and the readings fit it: an uncalibrated or badly
     // calibrated DK1 magnetometer (offsets of the order of the earth field) then gives consistent headings.
     // Default on.
     bool mag_online_hard_iron = true;
-    calibration::OnlineHardIronParams mag_online;          // its window and acceptance tests
-    double mag_online_solve_interval_s = 1.0;  // s between solves, default 1
+    calibration::OnlineHardIronParams mag_online;  // its window and acceptance tests
+    double mag_online_solve_interval_s = 1.0;      // s between solves, default 1
     // The on-line offset is applied only when it exceeds this fraction of the field, default 0.1: on a calibrated
     // sensor the fit's own error is a few percent (BROAD, fitted with the optical ground truth: 3-4 %), so smaller
     // offsets would only add that error.
@@ -75,17 +75,17 @@ struct FusionParams {
     double accel_reject_spike_m_s2 = std::numeric_limits<double>::infinity();
 
     // --- gyro bias ---
-    double bias_clip_rad_s = 2.0 * kDegToRad;  // rad/s, |bias| limit, default 2 deg/s
-    double rest_filter_tau_s = 0.5;            // s, low-pass of the rest detector, default 0.5
+    double bias_clip_rad_s = 2.0 * kDegToRad;            // rad/s, |bias| limit, default 2 deg/s
+    double rest_filter_tau_s = 0.5;                      // s, low-pass of the rest detector, default 0.5
     double rest_gyro_threshold_rad_s = 2.0 * kDegToRad;  // rad/s, gyro deviation limit at rest, default 2 deg/s
-    double rest_accel_threshold_m_s2 = 0.5;    // m/s^2, accel deviation limit at rest, default 0.5
-    double rest_min_time_s = 1.5;              // s, rest must last this long before the bias is learned, default 1.5
+    double rest_accel_threshold_m_s2 = 0.5;              // m/s^2, accel deviation limit at rest, default 0.5
+    double rest_min_time_s = 1.5;  // s, rest must last this long before the bias is learned, default 1.5
     // A slow pan (1-2 deg/s) turns the gyro steadily, which the gyro's deviation from its low-pass cannot tell from
     // a bias. So at rest the low-passed gyro must also be within rest_bias_change_rad_s of the current bias
-    // estimate (rad/s, default 0.5 deg/s; or within 3 sd of it, while it is that uncertain), and the magnetometer (when it reads) must keep still: the angle between
-    // its low-passed reading and the one at the rest's start below rest_mag_threshold_rad (rad, default 0.5 deg; a
-    // yaw turns the field by cos(dip) of the angle, 0.47 at 62 deg; BROAD's low-passed field wanders up to 0.56 deg
-    // in 1.5 s at rest).
+    // estimate (rad/s, default 0.5 deg/s; or within 3 sd of it, while it is that uncertain), and the magnetometer (when
+    // it reads) must keep still: the angle between its low-passed reading and the one at the rest's start below
+    // rest_mag_threshold_rad (rad, default 0.5 deg; a yaw turns the field by cos(dip) of the angle, 0.47 at 62 deg;
+    // BROAD's low-passed field wanders up to 0.56 deg in 1.5 s at rest).
     double rest_bias_change_rad_s = 0.5 * kDegToRad;
     double rest_mag_threshold_rad = 0.5 * kDegToRad;
     // The bias at rest is read from the low-passed gyro this long ago (s, default 1, at most 1.2), and only while the
@@ -97,7 +97,7 @@ struct FusionParams {
     // update on the bias with its own covariance. Default on.
     bool motion_bias_enabled = true;
     double bias_sigma_init_rad_s = 0.5 * kDegToRad;    // rad/s, prior sd of the bias, default 0.5 deg/s
-    double bias_forgetting_time_s = 100.0;            // s, the covariance grows by (0.1 deg/s)^2 in this time, 100
+    double bias_forgetting_time_s = 100.0;             // s, the covariance grows by (0.1 deg/s)^2 in this time, 100
     double bias_sigma_motion_rad_s = 0.1 * kDegToRad;  // rad/s, steady sd in motion (tilt residual), 0.1 deg/s
     // About world up only the magnetometer sees the bias: the heading error with the yaw corrections added back
     // drifts at the remaining bias (its slope between means over bias_mag_interval_s, s, default 1); sd of one such
@@ -107,20 +107,20 @@ struct FusionParams {
     // default 0.1 (docs/orientation.md, "Cost").
     double bias_update_interval_s = 0.1;
     double bias_sigma_mag_rad_s = 0.5 * kDegToRad;
-    double bias_sigma_rest_rad_s = 0.03 * kDegToRad;   // rad/s, steady sd at rest, default 0.03 deg/s
+    double bias_sigma_rest_rad_s = 0.03 * kDegToRad;  // rad/s, steady sd at rest, default 0.03 deg/s
 
     // --- yaw correction ---
-    double mag_tau_s = 20.0;                // s, alpha_2 = dt / mag_tau_s, default 20 (cross-validated: docs/orientation.md)
-    double mag_norm_threshold_rel = 0.1;    // relative norm change counted as a disturbance, default 0.1
+    double mag_tau_s = 20.0;  // s, alpha_2 = dt / mag_tau_s, default 20 (cross-validated: docs/orientation.md)
+    double mag_norm_threshold_rel = 0.1;              // relative norm change counted as a disturbance, default 0.1
     double mag_dip_threshold_rad = 10.0 * kDegToRad;  // dip change counted as a disturbance, default 10 deg
-    double mag_current_tau_s = 0.05;        // s, low-pass of norm and dip before comparing them, default 0.05
-    double mag_ref_tau_s = 20.0;            // s, how fast the undisturbed reference norm/dip follow, default 20
-    double mag_new_time_s = 20.0;           // s, of steady motion before a new field is accepted, default 20
+    double mag_current_tau_s = 0.05;                  // s, low-pass of norm and dip before comparing them, default 0.05
+    double mag_ref_tau_s = 20.0;   // s, how fast the undisturbed reference norm/dip follow, default 20
+    double mag_new_time_s = 20.0;  // s, of steady motion before a new field is accepted, default 20
     // s, the same for the very first field, default 2 (docs/orientation.md, "Cross-validated defaults")
     double mag_new_first_time_s = 2.0;
     double mag_new_min_gyro_rad_s = 20.0 * kDegToRad;  // rad/s, motion needed to count that time, default 20 deg/s
-    double mag_max_rejection_time_s = 60.0; // s, after this much rejection a steady new field is taken faster
-    double mag_min_horizontal_rel = 0.05;   // horizontal part of the field below this fraction: no heading
+    double mag_max_rejection_time_s = 60.0;  // s, after this much rejection a steady new field is taken faster
+    double mag_min_horizontal_rel = 0.05;    // horizontal part of the field below this fraction: no heading
     // A field that only passes the norm and dip tests for moments during a disturbance (a magnet attached to the
     // head sweeps through the reference's norm and dip as the head turns) must not correct yaw: after a
     // disturbance the field has to stay undisturbed this long before it is used again, default 1.5 s
@@ -134,7 +134,7 @@ struct FusionParams {
     // one global reference (best with a calibrated magnetometer); 0.5 rad = the paper's scattered references,
     // robust to uncalibrated hard iron.
     double yaw_reference_radius_rad = kPi;
-    int yaw_max_references = 200;           // default 200
+    int yaw_max_references = 200;  // default 200
 
     // Where the magnetic north is first taken, the first readings' turn of the world is the choice of frame, not a
     // correction: the yaw corrections of the first mag_north_readings readings (default 50, 0.5 s at 100 Hz) are
@@ -161,13 +161,13 @@ struct MagReference {
     double heading_rad = 0.0;  // horizontal mag heading (east of -Z) in the world frame stored with it
     double heading_sin = 0.0;  // sin and cos of heading_rad (kept with it)
     double heading_cos = 1.0;
-    int score = 0;             // consistency score (+ on agreement, - on vertical disagreement)
+    int score = 0;  // consistency score (+ on agreement, - on vertical disagreement)
 };
 
 struct FusionState {
     Eigen::Quaterniond world_from_imu = Eigen::Quaterniond::Identity();
     Eigen::Vector3d gyro_bias_imu = Eigen::Vector3d::Zero();  // rad/s, on-line bias estimate (after eq. 4)
-    double t_s = 0.0;     // time of the last sample, s
+    double t_s = 0.0;                                         // time of the last sample, s
     bool initialized = false;
     double run_time_s = 0.0;  // s since the first sample
 
@@ -186,7 +186,7 @@ struct FusionState {
     Eigen::Vector3d rest_gyro_lp = Eigen::Vector3d::Zero();  // rad/s
     Eigen::Vector3d rest_acc_lp = Eigen::Vector3d::Zero();   // m/s^2
     bool rest_lp_ready = false;
-    double rest_time_s = 0.0;  // s of continuous rest
+    double rest_time_s = 0.0;                                  // s of continuous rest
     Eigen::Vector3d rest_mag_lp = Eigen::Vector3d::Zero();     // mag unit, low-passed reading (imu frame)
     Eigen::Vector3d rest_mag_start = Eigen::Vector3d::Zero();  // its value when the current rest began
     bool rest_mag_ready = false;
@@ -214,15 +214,15 @@ struct FusionState {
     double yaw_eu_prev = 0.0, yaw_eu_prev_t = 0.0;
     Eigen::Vector3d yaw_eu_prev_r = Eigen::Vector3d::Zero();
     bool yaw_eu_prev_valid = false;
-    int yaw_eu_intervals = 0;  // intervals completed since the anchor
+    int yaw_eu_intervals = 0;      // intervals completed since the anchor
     bool yaw_slope_ready = false;  // a slope waits for the next bias update
     double yaw_slope_rad_s = 0.0;
     Eigen::Vector3d yaw_slope_r = Eigen::Vector3d::Zero();
     Eigen::Vector3d tilt_corr_world = Eigen::Vector3d::Zero();  // rad, rotation vector of the tilt corrections since
-                                                                 // the last bias update
-    double bias_corr_dt_s = 0.0;       // s since the last bias update
+                                                                // the last bias update
+    double bias_corr_dt_s = 0.0;                                // s since the last bias update
 
-    int north_readings = 0;            // readings used since north was taken (booked as the frame's choice)
+    int north_readings = 0;  // readings used since north was taken (booked as the frame's choice)
     // The north readings in the fit frame (yaw corrections left out): sum R, sum R m, m after the static
     // calibration, to rebook the frame when the on-line offset changes; the yaw booked so far and the reference
     // heading it was booked against.
@@ -230,22 +230,22 @@ struct FusionState {
     Eigen::Vector3d north_sum_rm = Eigen::Vector3d::Zero();
     double north_booked_rad = 0.0;
     double north_ref_heading_rad = 0.0;
-    bool north_sums_ready = false;     // the first north's readings are complete
-    double reacquire_left_s = 0.0;     // s of re-acquisition left after a gap
+    bool north_sums_ready = false;  // the first north's readings are complete
+    double reacquire_left_s = 0.0;  // s of re-acquisition left after a gap
 
     // Magnetometer.
-    double mag_ref_norm = 0.0;      // learned undisturbed field norm, mag unit (0 = none yet)
-    double mag_ref_dip_rad = 0.0;   // learned dip (angle below horizontal), rad
-    double mag_norm_lp = 0.0;       // low-passed current norm
-    double mag_dip_lp_rad = 0.0;    // low-passed current dip
+    double mag_ref_norm = 0.0;     // learned undisturbed field norm, mag unit (0 = none yet)
+    double mag_ref_dip_rad = 0.0;  // learned dip (angle below horizontal), rad
+    double mag_norm_lp = 0.0;      // low-passed current norm
+    double mag_dip_lp_rad = 0.0;   // low-passed current dip
     double mag_candidate_norm = 0.0;
     double mag_candidate_dip_rad = 0.0;
     double mag_candidate_time_s = 0.0;
-    double mag_reject_time_s = 0.0;  // s of current rejection
-    double mag_clear_time_s = 0.0;   // s the field has been undisturbed since the last disturbance
-    double mag_episode_s = 0.0;      // s since the field was last used (disturbance plus hysteresis)
-    bool mag_disturbed = true;       // true until a reference field exists
-    double mag_init_k = 1.0;         // start-up gain 1/n of the heading (0 when done)
+    double mag_reject_time_s = 0.0;   // s of current rejection
+    double mag_clear_time_s = 0.0;    // s the field has been undisturbed since the last disturbance
+    double mag_episode_s = 0.0;       // s since the field was last used (disturbance plus hysteresis)
+    bool mag_disturbed = true;        // true until a reference field exists
+    double mag_init_k = 1.0;          // start-up gain 1/n of the heading (0 when done)
     double heading_offset_rad = 0.0;  // recenterYaw(): world heading of magnetic north
     double mag_north_taken_s = 0.0;   // s, run time when the first reference of the current field was stored
     bool mag_north_defined = false;   // the first reference (magnetic north) has been stored
@@ -253,49 +253,49 @@ struct FusionState {
     std::vector<MagReference> mag_references;
     calibration::MagCalibration mag_auto_calibration;  // from the 4-point collector, when enabled
     bool mag_auto_calibrated = false;
-    calibration::OnlineHardIronState mag_online;        // sums of the on-line hard-iron fit
+    calibration::OnlineHardIronState mag_online;                     // sums of the on-line hard-iron fit
     Eigen::Vector3d mag_online_hard_iron = Eigen::Vector3d::Zero();  // mag unit, the applied on-line offset
     bool mag_online_applied = false;
-    double mag_online_misfit_s = 0.0;  // s the on-line fit's window has not fitted the readings
-    bool mag_model_fits = false;     // the last on-line solve found the readings consistent with one earth field
-                                     // under the applied offset
-    bool mag_startup_done = false;   // the start-up 1/n heading is complete
-    double mag_online_solve_dt_s = 0.0;  // s since the last solve
+    double mag_online_misfit_s = 0.0;      // s the on-line fit's window has not fitted the readings
+    bool mag_model_fits = false;           // the last on-line solve found the readings consistent with one earth field
+                                           // under the applied offset
+    bool mag_startup_done = false;         // the start-up 1/n heading is complete
+    double mag_online_solve_dt_s = 0.0;    // s since the last solve
     double mag_online_pending_dt_s = 0.0;  // s since the last reading given to the fit
     // The inverse of all yaw corrections applied (a rotation about up): the on-line fit's frame leaves them out.
     Eigen::Quaterniond mag_fit_from_world = Eigen::Quaterniond::Identity();
 };
 
 struct FusionDiagnostics {
-    long samples = 0;           // samples processed
-    long rejected_samples = 0;  // non-finite, physically impossible or out-of-order samples skipped
+    long samples = 0;              // samples processed
+    long rejected_samples = 0;     // non-finite, physically impossible or out-of-order samples skipped
     long implausible_samples = 0;  // of those, finite but beyond what a head and the sensors can do (kMaxGyroRadS ...)
     long mag_implausible = 0;      // mag readings beyond kMaxMagNorm (treated as absent)
     double dt_s = 0.0;             // s, the interval integrated for the last sample (gaps clamped to max_dt_s)
-    long time_gaps = 0;         // dt above max_dt_s
-    long accel_rejected = 0;    // accel samples kept out of the tilt average (norm or spike)
-    long mag_rejected = 0;      // mag samples not used for yaw (disturbed, no reference, too vertical)
-    long mag_absent = 0;        // samples without a mag reading (mag_valid false or non-finite)
-    long mag_used = 0;          // mag samples that corrected yaw
+    long time_gaps = 0;            // dt above max_dt_s
+    long accel_rejected = 0;       // accel samples kept out of the tilt average (norm or spike)
+    long mag_rejected = 0;         // mag samples not used for yaw (disturbed, no reference, too vertical)
+    long mag_absent = 0;           // samples without a mag reading (mag_valid false or non-finite)
+    long mag_used = 0;             // mag samples that corrected yaw
     long mag_fields_accepted = 0;  // reference fields accepted (first one included)
-    long mag_auto_fits = 0;     // 4-point hard-iron fits applied
-    long mag_online_resets = 0; // yaw reference restarts after a change of the on-line offset
+    long mag_auto_fits = 0;        // 4-point hard-iron fits applied
+    long mag_online_resets = 0;    // yaw reference restarts after a change of the on-line offset
     long mag_online_restarts = 0;  // on-line fit windows started afresh after half a window of misfit
     double mag_online_spread = 0.0;        // rotation spread of the on-line fit's window (0..1)
     double mag_online_residual_rel = 0.0;  // its RMS residual / field norm
     bool mag_online_usable = false;        // the last solve passed its tests
-    bool at_rest = false;       // rest detector output of the last sample
-    bool mag_disturbed = false;  // last sample's field judged disturbed
-    int reference_count = 0;    // magnetometer reference points stored
-    double tilt_error_rad = 0.0;       // angle between the averaged accel and up, before this step's correction
-    double tilt_correction_rad = 0.0;  // correction applied this step
-    double yaw_error_rad = 0.0;        // heading error of the last mag sample used
-    double yaw_correction_rad = 0.0;   // correction applied this step
+    bool at_rest = false;                  // rest detector output of the last sample
+    bool mag_disturbed = false;            // last sample's field judged disturbed
+    int reference_count = 0;               // magnetometer reference points stored
+    double tilt_error_rad = 0.0;           // angle between the averaged accel and up, before this step's correction
+    double tilt_correction_rad = 0.0;      // correction applied this step
+    double yaw_error_rad = 0.0;            // heading error of the last mag sample used
+    double yaw_correction_rad = 0.0;       // correction applied this step
     // The part of yaw_correction_rad that finds north (the 1/n start-up gain above alpha_2 after north was (re)taken):
     // a change of the heading origin, not a drift correction (DisplayOrientation keeps it off the display).
     double yaw_north_rad = 0.0;
-    long reconnects = 0;        // gaps over max_dt_s handled as a reconnect
-    bool reacquiring = false;   // this sample is in the re-acquisition after a gap (the display keeps its offset)
+    long reconnects = 0;       // gaps over max_dt_s handled as a reconnect
+    bool reacquiring = false;  // this sample is in the re-acquisition after a gap (the display keeps its offset)
     Eigen::Vector3d bias_sd_rad_s = Eigen::Vector3d::Zero();  // sqrt of the bias covariance's diagonal, rad/s
 };
 
@@ -337,17 +337,17 @@ private:
     void tiltStep(const Eigen::Vector3d& accel_imu, double dt);
     void restStep(const Eigen::Vector3d& gyro_cal_imu, const ImuSample& s, double dt);
     void magStep(const ImuSample& s, double dt);  // uses this sample's bias-corrected rate omega_imu_
-    void restartMagField();   // learn the field's norm and dip again, fresh references
-    void refindHeading();     // the 1/n gains again, from n = mag_reconverge_samples
+    void restartMagField();                       // learn the field's norm and dip again, fresh references
+    void refindHeading();                         // the 1/n gains again, from n = mag_reconverge_samples
     // Feeds the on-line hard-iron fit and returns the reading with its offset removed once applied.
     Eigen::Vector3d onlineHardIronStep(const Eigen::Vector3d& m, double dt);
-    void rotateWorld(const Eigen::Quaterniond& corr_world);  // world frame turns: q and the accel average
+    void rotateWorld(const Eigen::Quaterniond& corr_world);     // world frame turns: q and the accel average
     void rotateWorldYaw(const Eigen::Quaterniond& corr_world);  // the same for a rotation about world up only
     void updateCoefficients(double dt);
-    void biasStep(double dt);  // the bias Kalman update from the residuals since the last one
+    void biasStep(double dt);            // the bias Kalman update from the residuals since the last one
     void reconnect(const ImuSample& s);  // a gap: take the orientation again
     void yawResidualStep(double err, const Eigen::Vector3d& up_row, double dt);  // one used mag reading
-    void resetYawResidual();             // the heading's reference changed: a new anchor
+    void resetYawResidual();  // the heading's reference changed: a new anchor
 
     FusionParams params_;
     calibration::GyroCalibration gyro_cal_;
@@ -358,16 +358,16 @@ private:
     bool mag_soft_identity_ = true;  // params_.mag_calibration.soft_iron is exactly I (setParams)
     // Coefficients derived from params and dt (VQF's Coefficients), recomputed when dt or the params change.
     struct Coefficients {
-        double dt = -1.0;                            // s, the sample interval they were computed for
+        double dt = -1.0;                               // s, the sample interval they were computed for
         double b0 = 0, b1 = 0, b2 = 0, a1 = 0, a2 = 0;  // Butterworth low-pass of the accel average
-        double k_rest_lp = 1.0;    // first-order gains 1 - exp(-dt / tau)
+        double k_rest_lp = 1.0;                         // first-order gains 1 - exp(-dt / tau)
         double k_mag_current = 1.0;
         double k_mag_ref = 1.0;
-        double k_mag = 1.0;        // alpha_2 of eq. (12)
-        double corr_dt = -1.0;     // s, the last accumulated yaw-step interval, and its gains
+        double k_mag = 1.0;     // alpha_2 of eq. (12)
+        double corr_dt = -1.0;  // s, the last accumulated yaw-step interval, and its gains
         double corr_k_mag_current = 1.0;
         double corr_k_mag_ref = 1.0;
-        double alpha_tilt = 1.0;   // alpha of eq. (10)
+        double alpha_tilt = 1.0;  // alpha of eq. (10)
         // From the params alone (no square roots or divisions per sample).
         double rest_gyro_threshold_sq = 0.0;   // (rad/s)^2
         double rest_accel_threshold_sq = 0.0;  // (m/s^2)^2

@@ -38,8 +38,9 @@ Expected<Found> findDk1(const HidApi& api) {
     for (hid_device_info* d = list; d; d = d->next) {
         const std::string manufacturer = narrow(d->manufacturer_string);
         if (manufacturer == dk1::kManufacturer) {
-            if (!found) found = Found{d->path ? d->path : "", manufacturer, narrow(d->product_string),
-                                      narrow(d->serial_number), d->release_number};
+            if (!found)
+                found = Found{d->path ? d->path : "", manufacturer, narrow(d->product_string), narrow(d->serial_number),
+                              d->release_number};
         } else {
             lookalikes += " '" + manufacturer + "' at " + (d->path ? d->path : "?") + ";";
         }
@@ -68,7 +69,8 @@ Error classifyOpenFailure(const HidApi& api, const std::string& path) {
                                                "): another program holds it (another riftlab, OpenHMD, SteamVR). "
                                                "Close it and try again.");
     }
-    return makeError(ErrorCode::kIo, "Could not open the DK1 at " + path + ": " + (why.empty() ? "unknown error" : why));
+    return makeError(ErrorCode::kIo,
+                     "Could not open the DK1 at " + path + ": " + (why.empty() ? "unknown error" : why));
 }
 
 }  // namespace
@@ -85,7 +87,10 @@ std::string udevHelp() {
 }
 
 Dk1Device::Dk1Device(const HidApi& api, const DeviceParams& params)
-    : api_(&api), params_(params), decoder_(params.stream), queue_(params.queue_capacity),
+    : api_(&api),
+      params_(params),
+      decoder_(params.stream),
+      queue_(params.queue_capacity),
       raw_queue_(params.capture_raw ? params.queue_capacity : 1) {}
 
 Dk1Device::~Dk1Device() {
@@ -95,8 +100,8 @@ Dk1Device::~Dk1Device() {
 
 Expected<std::unique_ptr<Dk1Device>> Dk1Device::open(const HidApi& api, const DeviceParams& params) {
     if (params.report_rate_hz != 1000 && params.report_rate_hz != 500) {
-        return makeError(ErrorCode::kInvalidArgument, "DK1 report rate must be 1000 or 500 Hz, not " +
-                                                          std::to_string(params.report_rate_hz));
+        return makeError(ErrorCode::kInvalidArgument,
+                         "DK1 report rate must be 1000 or 500 Hz, not " + std::to_string(params.report_rate_hz));
     }
     std::unique_ptr<Dk1Device> d(new Dk1Device(api, params));
     if (api.init() != 0) return makeError(ErrorCode::kIo, "hid_init failed (" + narrow(api.error(nullptr)) + ")");
@@ -140,7 +145,8 @@ Expected<std::vector<std::uint8_t>> Dk1Device::getFeature(hid_device* dev, dk1::
     std::vector<std::uint8_t> b(dk1::featureReportSize(id), 0);
     b[0] = static_cast<std::uint8_t>(id);
     const int n = api_->get_feature_report(dev, b.data(), b.size());
-    if (n < 0) return makeError(ErrorCode::kIo, std::string("DK1: GET ") + what + " failed: " + narrow(api_->error(dev)));
+    if (n < 0)
+        return makeError(ErrorCode::kIo, std::string("DK1: GET ") + what + " failed: " + narrow(api_->error(dev)));
     b.resize(static_cast<std::size_t>(n));
     return b;
 }
@@ -172,8 +178,7 @@ Expected<void> Dk1Device::configure(hid_device* dev) {
     if (!config) return config.error();
     // riftlab's imu frame is the HMD frame, whatever the display type says; keep the firmware calibration on.
     config->flags = static_cast<std::uint8_t>((config->flags & ~dk1::config_flags::kSensorCoordinates) |
-                                              dk1::config_flags::kUseCalibration |
-                                              dk1::config_flags::kAutoCalibration |
+                                              dk1::config_flags::kUseCalibration | dk1::config_flags::kAutoCalibration |
                                               dk1::config_flags::kCommandKeepAlive);
     config->command_id = ++command_id_;
     if (auto ok = setFeature(dev, dk1::encodeConfig(*config), "config (coordinates)"); !ok) return ok;

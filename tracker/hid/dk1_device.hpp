@@ -24,29 +24,29 @@
 namespace riftlab::tracker::hid {
 
 struct DeviceParams {
-    int report_rate_hz = 1000;                 // 1000 (packet interval 0) or 500 (interval 1); 1000
+    int report_rate_hz = 1000;                    // 1000 (packet interval 0) or 500 (interval 1); 1000
     std::uint16_t keepalive_interval_ms = 10000;  // firmware keep-alive window sent in report 8, ms; 10000
-    double keepalive_period_s = 3.0;           // s between keep-alives (SDK: 3 s); 0 disables them (tests); 3
-    double stall_timeout_s = 0.5;              // s without a report while connected: send a keep-alive now; 0.5
-    bool reconnect = true;                     // reopen automatically after an unplug; true
-    double reconnect_period_s = 0.25;          // s between reopen attempts; 0.25
-    int read_timeout_ms = 20;                  // hid_read_timeout per loop, ms; bounds stop() latency; 20
-    std::size_t queue_capacity = 8192;         // samples held for the tracker before the oldest is dropped; 8192
-    bool capture_raw = false;                  // also queue each raw report (riftlab record --raw); false
+    double keepalive_period_s = 3.0;              // s between keep-alives (SDK: 3 s); 0 disables them (tests); 3
+    double stall_timeout_s = 0.5;                 // s without a report while connected: send a keep-alive now; 0.5
+    bool reconnect = true;                        // reopen automatically after an unplug; true
+    double reconnect_period_s = 0.25;             // s between reopen attempts; 0.25
+    int read_timeout_ms = 20;                     // hid_read_timeout per loop, ms; bounds stop() latency; 20
+    std::size_t queue_capacity = 8192;            // samples held for the tracker before the oldest is dropped; 8192
+    bool capture_raw = false;                     // also queue each raw report (riftlab record --raw); false
     double host_epoch_s = std::numeric_limits<double>::quiet_NaN();  // host time that is t = 0; NaN: at open
-    dk1::StreamParams stream;                  // decoder parameters (gap bridging, clock filter)
+    dk1::StreamParams stream;                                        // decoder parameters (gap bridging, clock filter)
 };
 
 struct DeviceCounters {
-    std::int64_t packets = 0;          // input reports read
-    std::int64_t samples = 0;          // measured and averaged samples delivered to the queue
-    std::int64_t lost_samples = 0;     // 1 ms ticks known to be missing
-    std::int64_t queue_overruns = 0;   // samples dropped because the tracker did not drain in time
-    std::int64_t bad_reports = 0;      // reports rejected by the decoder (short, oversize, wrong ID)
-    std::int64_t corrupt_slots = 0;    // zero-filled slots after a firmware reset
-    std::int64_t gaps = 0;             // lost stretches (each bridged for the tracker)
-    std::int64_t unplugs = 0;          // read errors that closed the device
-    std::int64_t reconnects = 0;       // successful reopens
+    std::int64_t packets = 0;         // input reports read
+    std::int64_t samples = 0;         // measured and averaged samples delivered to the queue
+    std::int64_t lost_samples = 0;    // 1 ms ticks known to be missing
+    std::int64_t queue_overruns = 0;  // samples dropped because the tracker did not drain in time
+    std::int64_t bad_reports = 0;     // reports rejected by the decoder (short, oversize, wrong ID)
+    std::int64_t corrupt_slots = 0;   // zero-filled slots after a firmware reset
+    std::int64_t gaps = 0;            // lost stretches (each bridged for the tracker)
+    std::int64_t unplugs = 0;         // read errors that closed the device
+    std::int64_t reconnects = 0;      // successful reopens
     std::int64_t keepalives_sent = 0;
     std::int64_t stalls = 0;           // stall timeouts (no report for stall_timeout_s)
     std::int64_t raw_overruns = 0;     // raw reports dropped from the capture queue
@@ -56,18 +56,18 @@ struct DeviceCounters {
 enum class LinkState { kConnected, kReconnecting, kStopped };
 
 struct DeviceInfo {
-    std::string backend;               // "hidapi-hidraw" or "emulated"
-    std::string path;                  // hidraw node (or the emulator's name)
+    std::string backend;  // "hidapi-hidraw" or "emulated"
+    std::string path;     // hidraw node (or the emulator's name)
     std::string manufacturer, product, usb_serial;
-    std::uint16_t release = 0;         // bcdDevice
-    std::string serial;                // report 10
-    dk1::RangeReport range;            // after the open sequence
-    dk1::ConfigReport config;          // after the open sequence
+    std::uint16_t release = 0;  // bcdDevice
+    std::string serial;         // report 10
+    dk1::RangeReport range;     // after the open sequence
+    dk1::ConfigReport config;   // after the open sequence
     dk1::DisplayInfoReport display;
     std::optional<dk1::CalibrationReport> calibration;  // report 3, when readable
     dk1::KeepAliveReport keepalive;
     dk1::DerivedOptics optics;
-    bool hmd_mode = true;              // false: the firmware ignored HMD mode and the host remaps
+    bool hmd_mode = true;  // false: the firmware ignored HMD mode and the host remaps
 };
 
 // Raw input report with its host arrival time (riftlab record --raw).
@@ -103,9 +103,9 @@ public:
     bool waitForSamples(double timeout_s) { return queue_.waitNotEmpty(timeout_s); }
     std::size_t drainRaw(std::vector<RawReport>& out) { return raw_queue_.drain(out); }
 
-    DeviceCounters counters() const;        // thread-safe snapshot
+    DeviceCounters counters() const;  // thread-safe snapshot
     LinkState state() const { return state_.load(); }
-    std::string lastEvent() const;          // e.g. "unplugged: ...", "reconnected"; thread-safe
+    std::string lastEvent() const;  // e.g. "unplugged: ...", "reconnected"; thread-safe
     double hostEpochS() const { return epoch_s_; }
     double nowS() const { return api_->now_s() - epoch_s_; }  // the device's host clock, s since the epoch
 
@@ -128,7 +128,7 @@ private:
     int session_ = 0;  // connection number (raw capture), reader thread only
     double epoch_s_ = 0.0;
 
-    dk1::Dk1StreamDecoder decoder_;   // reader thread only
+    dk1::Dk1StreamDecoder decoder_;  // reader thread only
     BoundedQueue<dk1::Dk1Sample> queue_;
     BoundedQueue<RawReport> raw_queue_;
     std::thread thread_;

@@ -28,9 +28,7 @@ wchar_t* wideCopy(const std::string& s) {
 
 std::wstring wide(const std::string& s) { return std::wstring(s.begin(), s.end()); }
 
-double steadyS() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double steadyS() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 }  // namespace
 
@@ -59,7 +57,10 @@ void EmulatedBus::processUntil(double t) {
         const double tick_t = static_cast<double>(next_tick_) * 1e-3;
         const ImuSample s = generator_->next();
         ++next_tick_;
-        if (!plugged_) { ++counters_.ticks_unplugged; continue; }
+        if (!plugged_) {
+            ++counters_.ticks_unplugged;
+            continue;
+        }
         bool endpoint_free = tick_t >= stall_until_s_;
         bool heard = false;
         for (const Handle* h : handles_) {
@@ -70,7 +71,10 @@ void EmulatedBus::processUntil(double t) {
         auto report = firmware_.tick(s, endpoint_free);
         if (!report) continue;
         ++counters_.reports_built;
-        if (!heard) { ++counters_.reports_unheard; continue; }  // the kernel drops reports nobody has open
+        if (!heard) {
+            ++counters_.reports_unheard;
+            continue;
+        }  // the kernel drops reports nobody has open
         std::uniform_real_distribution<double> u(0.0, 1.0);
         if (params_.drop_probability > 0.0 && u(rng_) < params_.drop_probability) {
             ++counters_.reports_dropped;
@@ -83,10 +87,10 @@ void EmulatedBus::processUntil(double t) {
             if (kind == 0) {
                 bytes.resize(20);  // short
             } else if (kind == 1) {
-                bytes[0] = 0x55;   // foreign report ID
+                bytes[0] = 0x55;  // foreign report ID
                 for (std::size_t i = 1; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(rng_());
             } else {
-                bytes[1] = 0;      // zero samples, random timestamp
+                bytes[1] = 0;  // zero samples, random timestamp
                 bytes[2] = static_cast<std::uint8_t>(rng_());
                 bytes[3] = static_cast<std::uint8_t>(rng_());
             }
@@ -158,7 +162,10 @@ EmulatedBus::Handle* EmulatedBus::live(hid_device* dev) {
 
 void EmulatedBus::unplug() {
     Lock lock(m_);
-    if (params_.real_time) { now_s_ = std::max(now_s_, realNow()); processUntil(now_s_); }
+    if (params_.real_time) {
+        now_s_ = std::max(now_s_, realNow());
+        processUntil(now_s_);
+    }
     plugged_ = false;
     ++generation_;
     for (Handle* h : handles_) h->buffer.clear();
@@ -167,13 +174,19 @@ void EmulatedBus::unplug() {
 
 void EmulatedBus::replug() {
     Lock lock(m_);
-    if (params_.real_time) { now_s_ = std::max(now_s_, realNow()); processUntil(now_s_); }
+    if (params_.real_time) {
+        now_s_ = std::max(now_s_, realNow());
+        processUntil(now_s_);
+    }
     plugged_ = true;
     firmware_.powerOn();
     cv_.notify_all();
 }
 
-bool EmulatedBus::plugged() const { std::lock_guard<std::mutex> lock(m_); return plugged_; }
+bool EmulatedBus::plugged() const {
+    std::lock_guard<std::mutex> lock(m_);
+    return plugged_;
+}
 
 void EmulatedBus::stall(double seconds) {
     Lock lock(m_);
@@ -189,18 +202,39 @@ void EmulatedBus::injectReport(std::vector<std::uint8_t> bytes) {
     cv_.notify_all();
 }
 
-void EmulatedBus::setDropProbability(double p) { std::lock_guard<std::mutex> lock(m_); params_.drop_probability = p; }
-void EmulatedBus::setGarbageProbability(double p) { std::lock_guard<std::mutex> lock(m_); params_.garbage_probability = p; }
-void EmulatedBus::setHostReadDelay(double s) { std::lock_guard<std::mutex> lock(m_); params_.host_read_delay_s = s; }
-void EmulatedBus::setJitter(double s) { std::lock_guard<std::mutex> lock(m_); params_.usb_jitter_s = s; }
-void EmulatedBus::setOpenFailure(int e) { std::lock_guard<std::mutex> lock(m_); open_failure_errno_ = e; }
+void EmulatedBus::setDropProbability(double p) {
+    std::lock_guard<std::mutex> lock(m_);
+    params_.drop_probability = p;
+}
+void EmulatedBus::setGarbageProbability(double p) {
+    std::lock_guard<std::mutex> lock(m_);
+    params_.garbage_probability = p;
+}
+void EmulatedBus::setHostReadDelay(double s) {
+    std::lock_guard<std::mutex> lock(m_);
+    params_.host_read_delay_s = s;
+}
+void EmulatedBus::setJitter(double s) {
+    std::lock_guard<std::mutex> lock(m_);
+    params_.usb_jitter_s = s;
+}
+void EmulatedBus::setOpenFailure(int e) {
+    std::lock_guard<std::mutex> lock(m_);
+    open_failure_errno_ = e;
+}
 
-EmulatedBusCounters EmulatedBus::counters() const { std::lock_guard<std::mutex> lock(m_); return counters_; }
+EmulatedBusCounters EmulatedBus::counters() const {
+    std::lock_guard<std::mutex> lock(m_);
+    return counters_;
+}
 emulator::FirmwareCounters EmulatedBus::firmwareCounters() const {
     std::lock_guard<std::mutex> lock(m_);
     return firmware_.counters();
 }
-emulator::Dk1Firmware EmulatedBus::firmwareSnapshot() const { std::lock_guard<std::mutex> lock(m_); return firmware_; }
+emulator::Dk1Firmware EmulatedBus::firmwareSnapshot() const {
+    std::lock_guard<std::mutex> lock(m_);
+    return firmware_;
+}
 
 hid_device_info* EmulatedBus::enumerate(unsigned short vid, unsigned short pid) {
     Lock lock(m_);
@@ -226,12 +260,14 @@ hid_device* EmulatedBus::openPath(const char* path) {
     Lock lock(m_);
     woken_ = false;
     if (!path || params_.path != path || !plugged_) {
-        global_error_ = L"Failed to open a device with path '" + wide(path ? path : "") + L"': No such file or directory";
+        global_error_ =
+            L"Failed to open a device with path '" + wide(path ? path : "") + L"': No such file or directory";
         ++counters_.failed_opens;
         return nullptr;
     }
     if (open_failure_errno_ != 0) {
-        global_error_ = L"Failed to open a device with path '" + wide(path) + L"': " + wide(std::strerror(open_failure_errno_));
+        global_error_ =
+            L"Failed to open a device with path '" + wide(path) + L"': " + wide(std::strerror(open_failure_errno_));
         ++counters_.failed_opens;
         return nullptr;
     }
@@ -252,7 +288,10 @@ void EmulatedBus::close(hid_device* dev) {
 
 int EmulatedBus::readTimeout(hid_device* dev, unsigned char* data, std::size_t length, int milliseconds) {
     Lock lock(m_);
-    if (params_.real_time) { now_s_ = std::max(now_s_, realNow()); processUntil(now_s_); }
+    if (params_.real_time) {
+        now_s_ = std::max(now_s_, realNow());
+        processUntil(now_s_);
+    }
     if (!live(dev)) return -1;
     if (params_.host_read_delay_s > 0.0) sleepLocked(lock, params_.host_read_delay_s);
     const double deadline = milliseconds < 0 ? kInf : now_s_ + milliseconds * 1e-3;
@@ -315,14 +354,23 @@ const wchar_t* EmulatedBus::error(hid_device* dev) {
 
 void EmulatedBus::sleepS(double s) {
     Lock lock(m_);
-    if (params_.real_time) { now_s_ = std::max(now_s_, realNow()); processUntil(now_s_); }
+    if (params_.real_time) {
+        now_s_ = std::max(now_s_, realNow());
+        processUntil(now_s_);
+    }
     sleepLocked(lock, s);
 }
 
-void EmulatedBus::clearWake() { std::lock_guard<std::mutex> lock(m_); woken_ = false; }
+void EmulatedBus::clearWake() {
+    std::lock_guard<std::mutex> lock(m_);
+    woken_ = false;
+}
 
 void EmulatedBus::wake() {
-    { std::lock_guard<std::mutex> lock(m_); woken_ = true; }
+    {
+        std::lock_guard<std::mutex> lock(m_);
+        woken_ = true;
+    }
     cv_.notify_all();
 }
 
@@ -387,8 +435,9 @@ void emuWake() {
 
 const HidApi& emulatedHidApi() {
     static const HidApi api{
-        "emulated",  emuInit,        emuExit,        emuEnumerate, emuFreeEnumeration, emuOpenPath, emuClose,
-        emuReadTimeout, emuSendFeature, emuGetFeature, emuError,   emuNow,             emuSleep,    emuWake,
+        "emulated",  emuInit,  emuExit,        emuEnumerate,   emuFreeEnumeration,
+        emuOpenPath, emuClose, emuReadTimeout, emuSendFeature, emuGetFeature,
+        emuError,    emuNow,   emuSleep,       emuWake,
     };
     return api;
 }

@@ -49,7 +49,7 @@ struct EmulatedBusCounters {
     std::int64_t failed_opens = 0;
     std::int64_t feature_gets = 0;
     std::int64_t feature_sets = 0;
-    std::int64_t ticks_unplugged = 0;    // generator samples that passed while unplugged
+    std::int64_t ticks_unplugged = 0;  // generator samples that passed while unplugged
 };
 
 class EmulatedBus {
@@ -66,10 +66,10 @@ public:
     double nowS() const;
 
     // Faults, effective at the current emulated time.
-    void unplug();                       // reads fail (-1), handles go stale; the generator keeps running
-    void replug();                       // the firmware boots again (defaults, tick counter from boot_tick)
+    void unplug();  // reads fail (-1), handles go stale; the generator keeps running
+    void replug();  // the firmware boots again (defaults, tick counter from boot_tick)
     bool plugged() const;
-    void stall(double seconds);          // the firmware's endpoint is not polled: samples accumulate (averaging)
+    void stall(double seconds);  // the firmware's endpoint is not polled: samples accumulate (averaging)
     void injectReport(std::vector<std::uint8_t> bytes);  // delivered to the host before anything newer
     void setDropProbability(double p);
     void setGarbageProbability(double p);
@@ -94,7 +94,10 @@ public:
     void clearWake();  // hid_init: a new device thread starts unwoken
 
 private:
-    struct Pending { std::vector<std::uint8_t> bytes; double available_s; };
+    struct Pending {
+        std::vector<std::uint8_t> bytes;
+        double available_s;
+    };
     struct Handle {
         std::uint64_t generation;
         std::deque<Pending> buffer;
@@ -102,7 +105,7 @@ private:
     };
     using Lock = std::unique_lock<std::mutex>;
     double realNow() const;
-    void processUntil(double t);                 // runs firmware ticks up to emulated time t
+    void processUntil(double t);                   // runs firmware ticks up to emulated time t
     bool advanceClock(Lock& lock, double target);  // moves time toward target (may block); false when woken
     void sleepLocked(Lock& lock, double dt);
     Handle* live(hid_device* dev);

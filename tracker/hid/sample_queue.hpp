@@ -22,7 +22,10 @@ public:
         std::size_t dropped = 0;
         {
             std::lock_guard<std::mutex> lock(m_);
-            while (q_.size() >= capacity_) { q_.pop_front(); ++dropped; }
+            while (q_.size() >= capacity_) {
+                q_.pop_front();
+                ++dropped;
+            }
             q_.push_back(v);
             overruns_ += static_cast<std::int64_t>(dropped);
         }
@@ -46,12 +49,21 @@ public:
                !q_.empty();
     }
     void wake() {
-        { std::lock_guard<std::mutex> lock(m_); woken_ = true; }
+        {
+            std::lock_guard<std::mutex> lock(m_);
+            woken_ = true;
+        }
         cv_.notify_all();
     }
 
-    std::int64_t overruns() const { std::lock_guard<std::mutex> lock(m_); return overruns_; }
-    std::size_t size() const { std::lock_guard<std::mutex> lock(m_); return q_.size(); }
+    std::int64_t overruns() const {
+        std::lock_guard<std::mutex> lock(m_);
+        return overruns_;
+    }
+    std::size_t size() const {
+        std::lock_guard<std::mutex> lock(m_);
+        return q_.size();
+    }
     std::size_t capacity() const { return capacity_; }
 
 private:

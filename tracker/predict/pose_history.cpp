@@ -18,11 +18,16 @@ Eigen::Quaterniond extrapolate(const Eigen::Quaterniond& q, const Eigen::Vector3
 
 const char* poseStatusName(PoseStatus status) {
     switch (status) {
-        case PoseStatus::kInvalid: return "invalid";
-        case PoseStatus::kExact: return "exact";
-        case PoseStatus::kInterpolated: return "interpolated";
-        case PoseStatus::kPredicted: return "predicted";
-        case PoseStatus::kBeforeStart: return "before-start";
+        case PoseStatus::kInvalid:
+            return "invalid";
+        case PoseStatus::kExact:
+            return "exact";
+        case PoseStatus::kInterpolated:
+            return "interpolated";
+        case PoseStatus::kPredicted:
+            return "predicted";
+        case PoseStatus::kBeforeStart:
+            return "before-start";
     }
     return "invalid";
 }
@@ -79,8 +84,10 @@ PoseQuery PoseHistory::at(double t_s) const {
     std::size_t lo = 0, hi = size_ - 1;
     while (lo < hi) {
         const std::size_t mid = (lo + hi) / 2;
-        if (entry(mid).t_s < t_s - kExactTolS) lo = mid + 1;
-        else hi = mid;
+        if (entry(mid).t_s < t_s - kExactTolS)
+            lo = mid + 1;
+        else
+            hi = mid;
     }
     const PoseEntry& b = entry(lo);
     if (std::abs(b.t_s - t_s) <= kExactTolS || lo == 0) {

@@ -20,9 +20,9 @@ enum class PoseStatus {
 const char* poseStatusName(PoseStatus status);
 
 struct PoseEntry {
-    double t_s = 0.0;                                                   // s
+    double t_s = 0.0;                                                     // s
     Eigen::Quaterniond world_from_head = Eigen::Quaterniond::Identity();  // unit
-    Eigen::Vector3d omega_head = Eigen::Vector3d::Zero();              // rad/s, head frame
+    Eigen::Vector3d omega_head = Eigen::Vector3d::Zero();                 // rad/s, head frame
 };
 
 struct PoseQuery {

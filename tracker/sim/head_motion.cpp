@@ -220,8 +220,7 @@ Eigen::Quaterniond HeadMotion::worldFromHead(double t) const {
     if (head_trajectory) {
         return (quatFromAxisAngle(Eigen::Vector3d::UnitY(), start_heading_rad) * head_trajectory->at(t)).normalized();
     }
-    return (worldFromTorso(t) * yawPitchRoll(head_yaw.value(t), head_pitch.value(t), head_roll.value(t)))
-        .normalized();
+    return (worldFromTorso(t) * yawPitchRoll(head_yaw.value(t), head_pitch.value(t), head_roll.value(t))).normalized();
 }
 
 double HeadMotion::walkEnvelope(double t) const {

@@ -49,9 +49,9 @@ struct HeadTruth {
 
 // Body geometry of the simulated user (the tracker's NeckModelParams / TorsoParams defaults).
 struct BodyGeometry {
-    double torso_length_m = 0.55;         // m, seat to neck pivot. Default 0.55
-    double neck_to_eye_vertical_m = 0.15; // m. Default 0.15
-    double neck_to_eye_forward_m = 0.09;  // m. Default 0.09
+    double torso_length_m = 0.55;          // m, seat to neck pivot. Default 0.55
+    double neck_to_eye_vertical_m = 0.15;  // m. Default 0.15
+    double neck_to_eye_forward_m = 0.09;   // m. Default 0.09
 };
 
 class HeadMotion {
@@ -61,9 +61,9 @@ public:
     MinJerkTrack head_yaw, head_pitch, head_roll;
     MinJerkTrack torso_yaw, torso_pitch, torso_roll;
     MinJerkTrack seat_x, seat_y, seat_z;
-    double bob_amplitude_m = 0.0;   // m, vertical bob while walking (scaled by the walking speed profile)
-    double sway_amplitude_m = 0.0;  // m, lateral sway while walking
-    double step_rate_hz = 2.0;      // steps per second
+    double bob_amplitude_m = 0.0;                 // m, vertical bob while walking (scaled by the walking speed profile)
+    double sway_amplitude_m = 0.0;                // m, lateral sway while walking
+    double step_rate_hz = 2.0;                    // steps per second
     double walk_start_s = 0.0, walk_end_s = 0.0;  // the walking segment (bob and sway only inside it)
     // rad, the direction the user faces at t = 0, about +Y from magnetic north (world -Z): the whole motion (torso,
     // head, seat) is turned by it, so the filter has to find north (makeScenario draws it from the seed by default).

@@ -37,7 +37,9 @@ Eigen::Vector3d gaussianVector(Rng& rng, double sigma) {
     return {x, y, z};
 }
 
-Eigen::Vector3d quantizeVec(const Eigen::Vector3d& v) { return {quantizeDk1(v.x()), quantizeDk1(v.y()), quantizeDk1(v.z())}; }
+Eigen::Vector3d quantizeVec(const Eigen::Vector3d& v) {
+    return {quantizeDk1(v.x()), quantizeDk1(v.y()), quantizeDk1(v.z())};
+}
 
 }  // namespace
 
@@ -97,8 +99,8 @@ ImuSample SimulatedImu::next() {
     const Eigen::Vector3d omega_imu = kHeadFromImu.inverse() * omega_true_;
     q_prev_ = q_now_imu;
 
-    const double temp_c = params_.temperature_start_c +
-                          params_.temperature_rise_c * (1.0 - std::exp(-t / params_.temperature_tau_s));
+    const double temp_c =
+        params_.temperature_start_c + params_.temperature_rise_c * (1.0 - std::exp(-t / params_.temperature_tau_s));
 
     ImuSample s;
     s.t_s = t;
@@ -114,10 +116,9 @@ ImuSample SimulatedImu::next() {
     gyro_bias_now_ = gyro_bias_ + gyro_tempco_ * (temp_c - 25.0);
     Eigen::Vector3d gyro = gyro_k_ * omega_imu + gyro_bias_now_ + (err ? gn : Eigen::Vector3d::Zero());
 
-    const Eigen::Vector3d specific_world =
-        motion_.linearAccelerationWorld(t) + params_.accel.gravity_m_s2 * kUpWorld;
-    Eigen::Vector3d accel = accel_k_ * (imu_from_world * specific_world) + accel_bias_ +
-                            (err ? an : Eigen::Vector3d::Zero());
+    const Eigen::Vector3d specific_world = motion_.linearAccelerationWorld(t) + params_.accel.gravity_m_s2 * kUpWorld;
+    Eigen::Vector3d accel =
+        accel_k_ * (imu_from_world * specific_world) + accel_bias_ + (err ? an : Eigen::Vector3d::Zero());
 
     // The HMC5983 updates at 220 Hz; the DK1 repeats the last reading in between.
     const std::int64_t tick = static_cast<std::int64_t>(std::floor(t * params_.mag.rate_hz));
