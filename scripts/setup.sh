@@ -6,7 +6,7 @@ packages=(
     build-essential cmake ninja-build pkg-config git
     libeigen3-dev libglm-dev libglfw3-dev libosmesa6-dev libgl-dev libhidapi-dev libimgui-dev libstb-dev
     catch2 python3-glad zlib1g-dev libdeflate-dev libcli11-dev nlohmann-json3-dev
-    xvfb x11-utils xauth imagemagick clang
+    xvfb x11-utils xauth imagemagick clang clang-format
     xserver-xorg-core xserver-xorg-video-dummy x11-xserver-utils xdotool openbox
     help2man dpkg-dev file lintian
 )

@@ -7,6 +7,7 @@
 #   4. libFuzzer: a short run of every fuzz target but fuzz_cli (scripts/ci/fuzz.sh --light; RIFTLAB_FUZZ_SECONDS, default 45).
 #   5. package: the Debian package from the Release build, unpacked elsewhere and run from an unrelated folder; its
 #      frame must match the golden image (scripts/ci/package_check.sh).
+#   6. format: every tracked C/C++ file as .clang-format lays it out (scripts/ci/format_check.sh).
 # Every stage runs even when an earlier one failed; the exit code is non-zero if any failed.
 # Usage: bash scripts/test.sh [--quick]     (--quick: stage 1 only)
 set -uo pipefail
@@ -43,6 +44,7 @@ if [ $quick -eq 0 ]; then
     run_stage "tsan" bash scripts/ci/tsan.sh
     run_stage "fuzz" bash scripts/ci/fuzz.sh --light --seconds "${RIFTLAB_FUZZ_SECONDS:-45}"
     run_stage "package" bash scripts/ci/package_check.sh build
+    run_stage "format" bash scripts/ci/format_check.sh
 fi
 
 echo "=============== summary ($(( $(date +%s) - t_start )) s in all)"

@@ -47,7 +47,8 @@ trap 'rm -rf "$tmp"' EXIT
 
 scenarios=$("$riftlab" sim --list | awk '{print $1}')
 gap=0
-if "$riftlab" sim --help 2>&1 | grep -q -- '--gap'; then gap=1; fi
+sim_help="$("$riftlab" sim --help 2>&1 || true)"  # read whole: `| grep -q` under pipefail can fail on SIGPIPE
+if grep -q -- '--gap' <<<"$sim_help"; then gap=1; fi
 
 logs=()
 : >"$tmp/headings.txt"

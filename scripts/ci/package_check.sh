@@ -70,8 +70,9 @@ grep -q 'TAG+="uaccess"' "${rules[0]}" && grep -q 'GROUP="plugdev"' "${rules[0]}
 echo "udev rule: /usr/lib/udev/rules.d/$rule (sorts before 73-seat-late.rules)"
 echo "--- the man pages' sections"
 for page in "$root"/usr/share/man/man1/*.1.gz; do
+    text="$(zcat "$page")"  # whole first: zcat | grep -q under pipefail fails when grep stops reading early
     for section in FILES ENVIRONMENT EXAMPLES "SEE ALSO"; do
-        zcat "$page" | grep -q "^\.SH \"\{0,1\}$section\"\{0,1\}\$" ||
+        grep -q "^\.SH \"\{0,1\}$section\"\{0,1\}\$" <<<"$text" ||
             { echo "package: $(basename "$page") has no $section section"; exit 1; }
     done
 done

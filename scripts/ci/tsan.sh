@@ -12,7 +12,7 @@ stage_begin tsan
 export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$(cd "$(dirname "$0")" && pwd)/tsan.supp}"
 
 # Test executable (CMake target) and the Catch2 test spec to run in it ("" = all of its test cases).
-# A target that does not exist yet (its area has not landed) is skipped with a message.
+# Every one must exist (a renamed target would otherwise leave the stage passing with nothing run).
 tsan_tests=(
     "riftlab_device_tests|"
     "riftlab_reliability_device_tests|"
@@ -21,17 +21,20 @@ tsan_tests=(
 
 step cmake --preset tsan
 targets=()
+# The target list is read whole first: `ninja ... | grep -q` under pipefail fails when grep stops reading early
+# (ninja gets SIGPIPE), which skipped every target and let the stage pass having run nothing.
+all_targets="$(ninja -C build-tsan -t targets all 2>/dev/null)"
 for entry in "${tsan_tests[@]}"; do
     t="${entry%%|*}"
-    if ninja -C build-tsan -t targets all 2>/dev/null | grep -q "^${t}:"; then
+    if grep -q "^${t}:" <<<"$all_targets"; then
         targets+=("$t")
     else
         echo "tsan: target ${t} does not exist (yet): skipped"
     fi
 done
-if [ ${#targets[@]} -eq 0 ]; then
-    echo "tsan: no threaded test targets exist yet"
-    exit 0
+if [ ${#targets[@]} -ne ${#tsan_tests[@]} ]; then
+    echo "tsan: ${#targets[@]} of the ${#tsan_tests[@]} threaded test targets exist: the stage fails rather than pass untested"
+    exit 1
 fi
 step cmake --build build-tsan -j"$RIFTLAB_JOBS" --target "${targets[@]}"
 
