@@ -75,9 +75,12 @@ int fail(const Error& e) {
 }
 
 // What a summary says about samples that did not make it into the log.
-std::string lossText(const tracker::dk1::StreamCounters& c, long dropped_time) {
+std::string lossText(const tracker::dk1::StreamCounters& c, long dropped_time, std::int64_t duplicate_reports = 0) {
     std::string t =
         "lost " + std::to_string(c.lost_samples) + ", rejected reports " + std::to_string(c.rejected_reports);
+    if (duplicate_reports > 0) {
+        t += ", duplicate reports skipped " + std::to_string(duplicate_reports) + " (the same report twice in a row)";
+    }
     if (c.overlap_samples > 0) t += ", overlapping samples dropped " + std::to_string(c.overlap_samples);
     if (c.corrupt_slots > 0) t += ", corrupt slots " + std::to_string(c.corrupt_slots);
     if (c.timestamp_discontinuities > 0) {
@@ -173,7 +176,7 @@ int recordFromRaw(const RecordOptions& o) {
     const long n = static_cast<long>(kept.size());
     if (n < 2 || c.overlap_samples + dropped_time > n) {
         std::cerr << "riftlab record: only " << n << " sample(s) usable from " << (*src)->stats().packets
-                  << " reports (" << lossText(c, dropped_time)
+                  << " reports (" << lossText(c, dropped_time, (*src)->duplicateReports())
                   << "): the raw file's device timestamps do not advance; nothing written\n";
         return kExitFailure;
     }
@@ -184,7 +187,8 @@ int recordFromRaw(const RecordOptions& o) {
     }
     if (auto ok = rec.finish(); !ok) return fail(ok.error());
     std::cout << "recorded " << rec.written() << " samples from " << (*src)->description() << " ("
-              << (*src)->stats().packets << " reports) to " << o.out << " (" << lossText(c, dropped_time) << ")\n";
+              << (*src)->stats().packets << " reports) to " << o.out << " ("
+              << lossText(c, dropped_time, (*src)->duplicateReports()) << ")\n";
     return kExitOk;
 }
 

@@ -107,6 +107,7 @@ Expected<std::unique_ptr<RawReplaySource>> RawReplaySource::open(const std::stri
     auto decoded = tracker::hid::decodeRawReports(*reports);
     s->samples_ = std::move(decoded.samples);
     s->counters_ = decoded.counters;
+    s->duplicate_reports_ = decoded.duplicate_reports;
     s->stats_.packets = static_cast<std::int64_t>(reports->size());
     s->stats_.lost_samples = s->counters_.lost_samples;
     s->stats_.reconnects = std::max<std::int64_t>(0, s->counters_.sessions - 1);

@@ -88,12 +88,15 @@ public:
     std::string description() const override;
     SourceStats stats() const override { return stats_; }
     const tracker::dk1::StreamCounters& decoderCounters() const { return counters_; }
+    // Reports skipped as the same as the one before (tracker::hid::DecodedRawReports::duplicate_reports).
+    std::int64_t duplicateReports() const { return duplicate_reports_; }
 
 private:
     std::string path_;
     std::vector<tracker::dk1::Dk1Sample> samples_;
     std::size_t next_ = 0;
     tracker::dk1::StreamCounters counters_;
+    std::int64_t duplicate_reports_ = 0;
     SourceStats stats_;
 };
 

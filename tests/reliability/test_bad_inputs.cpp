@@ -605,6 +605,23 @@ TEST_CASE("bad inputs: raw report files and record (items 3, 4, 5, 8, 13)", "[re
              auto log = riftlab::tracker::log::readImuLog((d / "out.csv").string());
              return log ? "" : "out.csv does not read back: " + log.error().message;
          }},
+        {"low item: every report twice in a row records the log and says so", rec, 0, "duplicate reports skipped",
+         raw_with([](auto& l) {
+             std::vector<std::string> doubled(l.begin(), l.begin() + 2);
+             for (std::size_t i = 2; i < l.size(); ++i) {
+                 doubled.push_back(l[i]);
+                 doubled.push_back(l[i]);
+             }
+             l = doubled;
+         }),
+         [](const fs::path& d, const std::string&) -> std::string {
+             auto log = riftlab::tracker::log::readImuLog((d / "out.csv").string());
+             if (!log) return "out.csv does not read back: " + log.error().message;
+             const std::size_t reports = rawLines().size() - 2;  // one sample per report (the emulator's 1 kHz)
+             return log->records.size() + 2 >= reports
+                        ? ""
+                        : std::to_string(log->records.size()) + " samples from " + std::to_string(reports) + " reports";
+         }},
         {"item 13: all device timestamps zero",
          rec,
          1,

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -148,11 +149,17 @@ DecodedRawReports decodeRawReports(const std::vector<RawReport>& reports, const 
     DecodedRawReports d;
     dk1::Dk1StreamDecoder dec(params);
     int session = reports.empty() ? 0 : reports.front().session;
+    const RawReport* prev = nullptr;
     for (const RawReport& r : reports) {
         if (r.session != session) {
             dec.beginSession();
             session = r.session;
+        } else if (prev && prev->length == r.length &&
+                   std::equal(r.bytes.begin(), r.bytes.begin() + r.length, prev->bytes.begin())) {
+            ++d.duplicate_reports;
+            continue;
         }
+        prev = &r;
         dec.addReport(std::span<const std::uint8_t>(r.bytes.data(), r.length), r.host_t_s, d.samples);
     }
     d.counters = dec.counters();

@@ -44,10 +44,13 @@ Expected<std::vector<RawReport>> parseRawReports(std::string_view content, const
 std::string formatRawReport(const RawReport& r);
 
 // The sensor samples of a recording, decoded as a replay delivers them: one Dk1StreamDecoder over the reports in
-// file order, with a new decoder session wherever the session number changes.
+// file order, with a new decoder session wherever the session number changes. A report byte for byte the same as
+// the one before it in its session is skipped and counted (a DK1 report carries its own timestamp and sample
+// count, so it is the same report captured twice), not left to the decoder to read as overlapping samples.
 struct DecodedRawReports {
     std::vector<dk1::Dk1Sample> samples;
     dk1::StreamCounters counters;
+    std::int64_t duplicate_reports = 0;
 };
 DecodedRawReports decodeRawReports(const std::vector<RawReport>& reports, const dk1::StreamParams& params = {});
 
