@@ -110,6 +110,21 @@ Expected<RenderTarget> makeRenderTarget(int width, int height, bool with_depth) 
         return makeError(ErrorCode::kInvalidArgument, "render target size must be positive, got " +
                                                           std::to_string(width) + "x" + std::to_string(height));
     }
+    // Over the implementation's limits the framebuffer is only 'incomplete': say which limit, in pixels.
+    GLint max_texture = 0, max_renderbuffer = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
+    const GLint max_side = with_depth ? std::min(max_texture, max_renderbuffer) : max_texture;
+    if (max_side > 0 && std::max(width, height) > max_side) {
+        return makeError(ErrorCode::kUnsupported, "a render target of " + std::to_string(width) + "x" +
+                                                      std::to_string(height) + " px is over this OpenGL's largest of " +
+                                                      std::to_string(max_side) + "x" + std::to_string(max_side) +
+                                                      " (GL_MAX_TEXTURE_SIZE" +
+                                                      (with_depth ? ", GL_MAX_RENDERBUFFER_SIZE" : "") +
+                                                      "): lower the render scale or the output size");
+    }
+    for (int i = 0; i < 16 && glGetError() != GL_NO_ERROR; ++i) {
+    }  // earlier errors cleared, so an out-of-memory below is this target's
     RenderTarget t;
     t.width = width;
     t.height = height;
@@ -138,6 +153,11 @@ Expected<RenderTarget> makeRenderTarget(int width, int height, bool with_depth) 
     }
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (glGetError() == GL_OUT_OF_MEMORY) {
+        return makeError(ErrorCode::kUnsupported, "not enough memory for a render target of " + std::to_string(width) +
+                                                      "x" + std::to_string(height) +
+                                                      " px: lower the render scale or the output size");
+    }
     if (status != GL_FRAMEBUFFER_COMPLETE) {
         return makeError(
             ErrorCode::kUnsupported, "framebuffer " + std::to_string(width) + "x" + std::to_string(height) +
