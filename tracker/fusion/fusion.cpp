@@ -338,6 +338,8 @@ void Fusion::reconnect(const ImuSample& s) {
     st.rest_mag_ready = false;
     st.rest_time_s = 0.0;
     st.bias_lp_ready = false;
+    st.bias_lp_turn_c = 1.0;
+    st.bias_lp_turn_s = 0.0;
     st.bias_corr_dt_s = 0.0;
     st.tilt_corr_world.setZero();
     resetYawResidual();
@@ -394,6 +396,7 @@ void Fusion::biasStep(double dt) {
         }
     }
     const double b0 = coef_.bias_b0, a1 = coef_.bias_a1, a2 = coef_.bias_a2;
+    flushBiasLpTurn();
     if (!st.bias_lp_ready) {  // started in the steady state at the current value
         st.bias_r_lp[0] = r;
         st.bias_r_lp[1] = (1.0 - b0) * r;
@@ -490,6 +493,7 @@ void Fusion::rotateWorld(const Eigen::Quaterniond& corr) {
     state_.acc_lp_s1 = r * state_.acc_lp_s1;
     state_.acc_lp_world = r * state_.acc_lp_world;
     state_.acc_init_sum = r * state_.acc_init_sum;
+    flushBiasLpTurn();  // the turns about up before this one
     for (int i = 0; i < 3; ++i) {
         state_.bias_r_lp[i] = r * state_.bias_r_lp[i];
         state_.bias_rb_lp[i] = r * state_.bias_rb_lp[i];
@@ -556,15 +560,30 @@ void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
         v.z() = c * v.z() - sn * x;
     };
     turnAccelStates(state_, turn);
-    if (state_.bias_lp_ready) {  // the tilt loop's low-passes of R and R b are world vectors too
-        for (int i = 0; i < 3; ++i) {
-            for (int col = 0; col < 3; ++col) {
-                Eigen::Vector3d c = state_.bias_r_lp[i].col(col);
-                turn(c);
-                state_.bias_r_lp[i].col(col) = c;
-            }
-            turn(state_.bias_rb_lp[i]);
-        }
+    if (state_.bias_lp_ready) {
+        // The tilt loop's low-passes of R and R b are world vectors too; they are read only at the next bias
+        // update, so the turns about up are composed (their angles add) and applied to them once, there.
+        FusionState& st = state_;
+        const double pc = st.bias_lp_turn_c, ps = st.bias_lp_turn_s;
+        st.bias_lp_turn_c = c * pc - sn * ps;
+        st.bias_lp_turn_s = sn * pc + c * ps;
+    }
+}
+
+void Fusion::flushBiasLpTurn() {
+    FusionState& st = state_;
+    const double c = st.bias_lp_turn_c, sn = st.bias_lp_turn_s;
+    st.bias_lp_turn_c = 1.0;
+    st.bias_lp_turn_s = 0.0;
+    if (sn == 0.0 && c == 1.0) return;
+    const auto turn = [c, sn](auto&& v) {
+        const double x = v.x();
+        v.x() = c * x + sn * v.z();
+        v.z() = c * v.z() - sn * x;
+    };
+    for (int i = 0; i < 3; ++i) {
+        for (int col = 0; col < 3; ++col) turn(st.bias_r_lp[i].col(col));
+        turn(st.bias_rb_lp[i]);
     }
 }
 

@@ -203,6 +203,10 @@ struct FusionState {
     Eigen::Matrix3d bias_r_lp[3] = {Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero()};
     Eigen::Vector3d bias_rb_lp[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     bool bias_lp_ready = false;
+    // The turn about up the low-passes above still owe (cos, sin of the summed yaw corrections since the last bias
+    // update; Fusion::flushBiasLpTurn applies it).
+    double bias_lp_turn_c = 1.0;
+    double bias_lp_turn_s = 0.0;
     // The yaw residual: the heading error plus every yaw correction since the anchor (rad), averaged over
     // bias_mag_interval_s with the up row of R and the time; the previous interval's mean to take the slope from.
     double yaw_corr_sum_rad = 0.0;
@@ -343,6 +347,7 @@ private:
     Eigen::Vector3d onlineHardIronStep(const Eigen::Vector3d& m, double dt);
     void rotateWorld(const Eigen::Quaterniond& corr_world);     // world frame turns: q and the accel average
     void rotateWorldYaw(const Eigen::Quaterniond& corr_world);  // the same for a rotation about world up only
+    void flushBiasLpTurn();  // the yaw turns owed to the bias loop's low-passes (FusionState::bias_lp_turn_c)
     void updateCoefficients(double dt);
     void biasStep(double dt);            // the bias Kalman update from the residuals since the last one
     void reconnect(const ImuSample& s);  // a gap: take the orientation again
