@@ -6,9 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
-#include <cwchar>
 
 #include "tracker/dk1/dk1_protocol.hpp"
 #include "tracker/hid/dk1_device.hpp"
@@ -20,20 +18,6 @@
 namespace riftlab::app {
 
 namespace {
-
-std::string narrow(const wchar_t* w) {
-    std::string s;
-    if (w == nullptr) return s;
-    for (; *w; ++w) s += (*w >= 0x20 && *w < 0x7f) ? static_cast<char>(*w) : '?';
-    return s;
-}
-
-bool containsNoCase(const std::string& s, const std::string& what) {
-    const auto it = std::search(s.begin(), s.end(), what.begin(), what.end(), [](char a, char b) {
-        return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
-    });
-    return it != s.end();
-}
 
 // "crw-rw---- root plugdev" for a node that can be stat'ed; "" otherwise.
 std::string nodeMode(const std::string& path, gid_t* group_out) {
@@ -114,9 +98,9 @@ std::vector<Dk1Node> probeDk1Nodes(const tracker::hid::HidApi& api) {
     for (hid_device_info* d = list; d; d = d->next) {
         Dk1Node n;
         n.path = d->path ? d->path : "";
-        n.manufacturer = narrow(d->manufacturer_string);
-        n.product = narrow(d->product_string);
-        n.serial = narrow(d->serial_number);
+        n.manufacturer = tracker::hid::narrowHidString(d->manufacturer_string);
+        n.product = tracker::hid::narrowHidString(d->product_string);
+        n.serial = tracker::hid::narrowHidString(d->serial_number);
         n.oculus = n.manufacturer == tracker::dk1::kManufacturer;
         nodes.push_back(std::move(n));
     }
@@ -131,16 +115,20 @@ std::vector<Dk1Node> probeDk1Nodes(const tracker::hid::HidApi& api) {
             continue;
         }
         const int err = errno;
-        n.why = narrow(api.error(nullptr));
-        if (containsNoCase(n.why, "permission denied") || err == EACCES ||
-            (!n.path.empty() && n.path[0] == '/' && ::access(n.path.c_str(), R_OK | W_OK) != 0 && errno == EACCES)) {
-            n.access = NodeAccess::kPermissionDenied;
-        } else if (containsNoCase(n.why, "busy") || err == EBUSY) {
-            n.access = NodeAccess::kBusy;
-        } else if (containsNoCase(n.why, "no such file") || err == ENOENT) {
-            n.access = NodeAccess::kGone;
-        } else {
-            n.access = NodeAccess::kOther;
+        n.why = tracker::hid::narrowHidString(api.error(nullptr));
+        switch (tracker::hid::classifyOpenFailure(n.why, err, n.path)) {  // as Dk1Device::open classifies it
+            case tracker::hid::OpenFailure::kPermissionDenied:
+                n.access = NodeAccess::kPermissionDenied;
+                break;
+            case tracker::hid::OpenFailure::kBusy:
+                n.access = NodeAccess::kBusy;
+                break;
+            case tracker::hid::OpenFailure::kGone:
+                n.access = NodeAccess::kGone;
+                break;
+            case tracker::hid::OpenFailure::kOther:
+                n.access = NodeAccess::kOther;
+                break;
         }
         if (n.access == NodeAccess::kPermissionDenied && !n.node_mode.empty()) {
             n.node_mode += inGroup(group) ? " (you are in its group: log in again if you were added since)"

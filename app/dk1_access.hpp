@@ -19,8 +19,8 @@ const char* udevRuleName();
 // by hand, the plugdev fallback (and what to do on Fedora and Arch, which have no plugdev group) and how to check.
 std::string udevAccessHelp();
 
-// A permission-denied error of the device code (Dk1Device::open) with the app's udev help in place of the device
-// code's (which may name an older rule file); any other error unchanged.
+// A permission-denied error of the device code (Dk1Device::open) with the app's udev help (the installed rule's
+// name, plugdev, other distributions) in place of the device code's shorter one; any other error unchanged.
 Error withUdevAccessHelp(Error e);
 
 enum class NodeAccess { kOpens, kPermissionDenied, kBusy, kGone, kOther };

@@ -12,19 +12,6 @@ namespace riftlab::tracker::hid {
 
 namespace {
 
-std::string narrow(const wchar_t* w) {
-    std::string out;
-    if (!w) return out;
-    for (; *w; ++w) out.push_back(*w >= 0x20 && *w < 0x7F ? static_cast<char>(*w) : '?');
-    return out;
-}
-
-bool containsNoCase(std::string hay, std::string needle) {
-    for (char& c : hay) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    for (char& c : needle) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return hay.find(needle) != std::string::npos;
-}
-
 struct Found {
     std::string path, manufacturer, product, usb_serial;
     std::uint16_t release = 0;
@@ -36,11 +23,11 @@ Expected<Found> findDk1(const HidApi& api) {
     std::optional<Found> found;
     std::string lookalikes;
     for (hid_device_info* d = list; d; d = d->next) {
-        const std::string manufacturer = narrow(d->manufacturer_string);
+        const std::string manufacturer = narrowHidString(d->manufacturer_string);
         if (manufacturer == dk1::kManufacturer) {
             if (!found)
-                found = Found{d->path ? d->path : "", manufacturer, narrow(d->product_string), narrow(d->serial_number),
-                              d->release_number};
+                found = Found{d->path ? d->path : "", manufacturer, narrowHidString(d->product_string),
+                              narrowHidString(d->serial_number), d->release_number};
         } else {
             lookalikes += " '" + manufacturer + "' at " + (d->path ? d->path : "?") + ";";
         }
@@ -54,17 +41,14 @@ Expected<Found> findDk1(const HidApi& api) {
     return makeError(ErrorCode::kNotFound, msg);
 }
 
-Error classifyOpenFailure(const HidApi& api, const std::string& path) {
-    const std::string why = narrow(api.error(nullptr));
-    bool denied = containsNoCase(why, "permission denied");
-    if (!denied && !path.empty() && path[0] == '/' && ::access(path.c_str(), R_OK | W_OK) != 0 && errno == EACCES) {
-        denied = true;
-    }
-    if (denied) {
+Error openFailureError(const HidApi& api, const std::string& path, int err) {
+    const std::string why = narrowHidString(api.error(nullptr));
+    const OpenFailure f = classifyOpenFailure(why, err, path);
+    if (f == OpenFailure::kPermissionDenied) {
         return makeError(ErrorCode::kPermissionDenied,
                          "Permission denied opening the DK1 at " + path + " (" + why + ").\n" + udevHelp());
     }
-    if (containsNoCase(why, "busy")) {
+    if (f == OpenFailure::kBusy) {
         return makeError(ErrorCode::kBusy, "The DK1 at " + path + " is busy (" + why +
                                                "): another program holds it (another riftlab, OpenHMD, SteamVR). "
                                                "Close it and try again.");
@@ -74,6 +58,26 @@ Error classifyOpenFailure(const HidApi& api, const std::string& path) {
 }
 
 }  // namespace
+
+std::string narrowHidString(const wchar_t* w) {
+    std::string out;
+    if (!w) return out;
+    for (; *w; ++w) out.push_back(*w >= 0x20 && *w < 0x7F ? static_cast<char>(*w) : '?');
+    return out;
+}
+
+OpenFailure classifyOpenFailure(const std::string& why, int err, const std::string& path) {
+    std::string text = why;
+    for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const auto mentions = [&text](const char* needle) { return text.find(needle) != std::string::npos; };
+    if (mentions("permission denied") || err == EACCES ||
+        (!path.empty() && path[0] == '/' && ::access(path.c_str(), R_OK | W_OK) != 0 && errno == EACCES)) {
+        return OpenFailure::kPermissionDenied;
+    }
+    if (mentions("busy") || err == EBUSY) return OpenFailure::kBusy;
+    if (mentions("no such file") || err == ENOENT) return OpenFailure::kGone;
+    return OpenFailure::kOther;
+}
 
 std::string udevHelp() {
     return "riftlab needs read/write access to the DK1's hidraw node. Install the udev rule shipped in "
@@ -104,7 +108,8 @@ Expected<std::unique_ptr<Dk1Device>> Dk1Device::open(const HidApi& api, const De
                          "DK1 report rate must be 1000 or 500 Hz, not " + std::to_string(params.report_rate_hz));
     }
     std::unique_ptr<Dk1Device> d(new Dk1Device(api, params));
-    if (api.init() != 0) return makeError(ErrorCode::kIo, "hid_init failed (" + narrow(api.error(nullptr)) + ")");
+    if (api.init() != 0)
+        return makeError(ErrorCode::kIo, "hid_init failed (" + narrowHidString(api.error(nullptr)) + ")");
     d->epoch_s_ = std::isfinite(params.host_epoch_s) ? params.host_epoch_s : std::floor(api.now_s() * 1000.0) / 1000.0;
     if (auto ok = d->openFirst(); !ok) return ok.error();
     return d;
@@ -113,8 +118,9 @@ Expected<std::unique_ptr<Dk1Device>> Dk1Device::open(const HidApi& api, const De
 Expected<void> Dk1Device::openFirst() {
     auto found = findDk1(*api_);
     if (!found) return found.error();
+    errno = 0;
     hid_device* dev = api_->open_path(found->path.c_str());
-    if (!dev) return classifyOpenFailure(*api_, found->path);
+    if (!dev) return openFailureError(*api_, found->path, errno);
     info_.backend = api_->name;
     info_.path = found->path;
     info_.manufacturer = found->manufacturer;
@@ -136,7 +142,8 @@ Expected<void> Dk1Device::setFeature(hid_device* dev, std::vector<std::uint8_t> 
         return makeError(ErrorCode::kInternal, "refusing to send DK1 feature report " + std::to_string(b[0]));
     }
     if (api_->send_feature_report(dev, b.data(), b.size()) < 0) {
-        return makeError(ErrorCode::kIo, std::string("DK1: SET ") + what + " failed: " + narrow(api_->error(dev)));
+        return makeError(ErrorCode::kIo,
+                         std::string("DK1: SET ") + what + " failed: " + narrowHidString(api_->error(dev)));
     }
     return {};
 }
@@ -146,7 +153,8 @@ Expected<std::vector<std::uint8_t>> Dk1Device::getFeature(hid_device* dev, dk1::
     b[0] = static_cast<std::uint8_t>(id);
     const int n = api_->get_feature_report(dev, b.data(), b.size());
     if (n < 0)
-        return makeError(ErrorCode::kIo, std::string("DK1: GET ") + what + " failed: " + narrow(api_->error(dev)));
+        return makeError(ErrorCode::kIo,
+                         std::string("DK1: GET ") + what + " failed: " + narrowHidString(api_->error(dev)));
     b.resize(static_cast<std::size_t>(n));
     return b;
 }
@@ -312,7 +320,7 @@ void Dk1Device::run() {
         const int n = api_->read_timeout(dev_, buf.data(), 64, params_.read_timeout_ms);
         const double now = api_->now_s() - epoch_s_;
         if (n < 0) {
-            const std::string why = narrow(api_->error(dev_));
+            const std::string why = narrowHidString(api_->error(dev_));
             closeHandle();
             std::lock_guard<std::mutex> lock(counters_mutex_);
             ++counters_.unplugs;

@@ -81,6 +81,14 @@ struct RawReport {
 // The udev rule riftlab ships (assets/udev/70-riftlab-dk1.rules) and how to install it; printed on EACCES.
 std::string udevHelp();
 
+// A hidapi wide string as ASCII (other characters as '?'; "" for null).
+std::string narrowHidString(const wchar_t* w);
+
+// Why a DK1 node did not open, from hidapi's error text after the failed open, that open's errno, and (for a /dev
+// path) whether this user may read and write the node.
+enum class OpenFailure { kPermissionDenied, kBusy, kGone, kOther };
+OpenFailure classifyOpenFailure(const std::string& why, int err, const std::string& path);
+
 class Dk1Device {
 public:
     // Finds the DK1 (2833:0001, manufacturer "Oculus VR, Inc.") and runs the open sequence.

@@ -71,10 +71,10 @@ void EmulatedBus::processUntil(double t) {
         auto report = firmware_.tick(s, endpoint_free);
         if (!report) continue;
         ++counters_.reports_built;
-        if (!heard) {
+        if (!heard) {  // the kernel drops reports nobody has open
             ++counters_.reports_unheard;
             continue;
-        }  // the kernel drops reports nobody has open
+        }
         std::uniform_real_distribution<double> u(0.0, 1.0);
         if (params_.drop_probability > 0.0 && u(rng_) < params_.drop_probability) {
             ++counters_.reports_dropped;
