@@ -86,6 +86,14 @@ Eigen::Quaterniond yawTimes(const Eigen::Quaterniond& a, const Eigen::Quaternion
                               a.w() * b.y() + a.y() * b.w(), a.w() * b.z() - a.y() * b.x());
 }
 
+// A world vector (or a matrix column) turned about up by the angle whose cos and sin are c and sn.
+template <typename V>
+void turnAboutUp(V&& v, double c, double sn) {
+    const double x = v.x();
+    v.x() = c * x + sn * v.z();
+    v.z() = c * v.z() - sn * x;
+}
+
 template <typename Turn>
 void turnAccelStates(FusionState& st, const Turn& turn) {
     // The accel average lives in the world frame and turns with it. Only the states in use: the Butterworth states
@@ -554,12 +562,7 @@ void Fusion::rotateWorldYaw(const Eigen::Quaterniond& corr) {
     // s = 2 w y); the dropped terms are exact zeros, so the result is the same.
     const double c = 1.0 - 2.0 * corr.y() * corr.y();
     const double sn = 2.0 * corr.y() * corr.w();
-    const auto turn = [c, sn](Eigen::Vector3d& v) {
-        const double x = v.x();
-        v.x() = c * x + sn * v.z();
-        v.z() = c * v.z() - sn * x;
-    };
-    turnAccelStates(state_, turn);
+    turnAccelStates(state_, [c, sn](Eigen::Vector3d& v) { turnAboutUp(v, c, sn); });
     if (state_.bias_lp_ready) {
         // The tilt loop's low-passes of R and R b are world vectors too; they are read only at the next bias
         // update, so the turns about up are composed (their angles add) and applied to them once, there.
@@ -576,14 +579,9 @@ void Fusion::flushBiasLpTurn() {
     st.bias_lp_turn_c = 1.0;
     st.bias_lp_turn_s = 0.0;
     if (sn == 0.0 && c == 1.0) return;
-    const auto turn = [c, sn](auto&& v) {
-        const double x = v.x();
-        v.x() = c * x + sn * v.z();
-        v.z() = c * v.z() - sn * x;
-    };
     for (int i = 0; i < 3; ++i) {
-        for (int col = 0; col < 3; ++col) turn(st.bias_r_lp[i].col(col));
-        turn(st.bias_rb_lp[i]);
+        for (int col = 0; col < 3; ++col) turnAboutUp(st.bias_r_lp[i].col(col), c, sn);
+        turnAboutUp(st.bias_rb_lp[i], c, sn);
     }
 }
 
@@ -973,8 +971,8 @@ void Fusion::magStep(const ImuSample& s, double dt) {
     // The start-up heading is taken from readings while the head is slow (< mag_new_min_gyro_rad_s), unless the
     // on-line offset is in use: with an uncalibrated offset the heading a reading gives changes with orientation,
     // and the large 1/n gains would follow it around while the head turns.
-    // (For its first mag_startup_slow_readings readings; then the 1/n mean goes on with every reading.)
-    // (For at most mag_startup_slow_max_s: a head that is never slow is not left without a heading.)
+    // (For its first mag_startup_slow_readings readings, and at most mag_startup_slow_max_s after north is taken, so
+    // a head that is never slow is not left without a heading; then the 1/n mean goes on with every reading.)
     if (st.mag_init_k > 0.0 && ref->score < p.mag_startup_slow_readings && !st.mag_online_applied &&
         !st.mag_startup_done && omega_imu_.norm() >= p.mag_new_min_gyro_rad_s &&
         st.run_time_s - st.mag_north_taken_s < p.mag_startup_slow_max_s) {
