@@ -14,7 +14,7 @@
 #include "app/atomic_file.hpp"
 #include "app/commands.hpp"
 #include "tracker/hid/raw_log.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 namespace riftlab::app {
 

@@ -15,7 +15,7 @@
 #include "app/progress.hpp"
 #include "app/sources/device_source.hpp"
 #include "tracker/hid/raw_log.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_writer.hpp"
 #include "tracker/sim/head_motion.hpp"
 
 namespace riftlab::app {

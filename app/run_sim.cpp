@@ -14,7 +14,7 @@
 #include "app/commands.hpp"
 #include "app/progress.hpp"
 #include "tracker/frames.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_writer.hpp"
 #include "tracker/sim/imu_model.hpp"
 #include "tracker/sim/trajectory.hpp"
 #include "tracker/units.hpp"

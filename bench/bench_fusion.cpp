@@ -11,7 +11,7 @@
 
 #include "bench/bench.hpp"
 #include "tracker/fusion/fusion.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 namespace riftlab::bench {
 

@@ -21,7 +21,7 @@
 
 #include "app/atomic_file.hpp"
 #include "bench/bench.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 namespace riftlab::bench {
 

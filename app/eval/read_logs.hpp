@@ -16,7 +16,7 @@
 #include "app/parallel_eval.hpp"
 #include "app/sources/replay_source.hpp"
 #include "tracker/expected.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 namespace riftlab::app {
 

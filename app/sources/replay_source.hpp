@@ -13,7 +13,7 @@
 
 #include "app/sources/sample_source.hpp"
 #include "tracker/expected.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 namespace riftlab::app {
 

@@ -10,6 +10,7 @@
 
 #include "app/parallel_eval.hpp"
 #include "app/ui/toasts.hpp"
+#include "tracker/log/log_reader.hpp"
 #include "tracker/units.hpp"
 
 namespace riftlab::app::ui {

@@ -7,7 +7,7 @@
 
 #include "tracker/eval/orientation_eval.hpp"
 #include "tracker/fusion/fusion.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 using namespace riftlab::tracker;
 

@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "tests/fuzz/fuzz_targets.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 namespace riftlab::fuzz {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 namespace riftlab::tracker::log::reference {
 

@@ -8,8 +8,9 @@
 #include <string>
 
 #include "tests/log/gzip_for_tests.hpp"
-#include "tracker/log/imu_log.hpp"
 #include "tracker/log/log_cut.hpp"
+#include "tracker/log/log_reader.hpp"
+#include "tracker/log/log_writer.hpp"
 
 using namespace riftlab;
 using namespace riftlab::tracker;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "tests/log/reference_imu_log.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 using namespace riftlab::tracker::log;
 

@@ -13,8 +13,9 @@
 
 #include "tests/log/gzip_for_tests.hpp"
 #include "tests/log/reference_imu_log.hpp"
-#include "tracker/log/imu_log.hpp"
-#include "tracker/log/imu_log_parser.hpp"
+#include "tracker/log/log_parser.hpp"
+#include "tracker/log/log_reader.hpp"
+#include "tracker/log/log_writer.hpp"
 
 using namespace riftlab;
 using namespace riftlab::tracker;

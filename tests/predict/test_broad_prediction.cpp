@@ -6,7 +6,7 @@
 #include <string>
 
 #include "tracker/eval/prediction_eval.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 using namespace riftlab::tracker;
 

@@ -27,7 +27,8 @@
 #include <vector>
 
 #include "tests/reliability/reliability_support.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
+#include "tracker/log/log_writer.hpp"
 
 namespace fs = std::filesystem;
 

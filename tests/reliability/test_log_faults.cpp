@@ -8,7 +8,8 @@
 #include "tests/fuzz/fuzz_targets.hpp"
 #include "tests/reliability/reliability_support.hpp"
 #include "tracker/fusion/fusion.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
+#include "tracker/log/log_writer.hpp"
 
 namespace {
 

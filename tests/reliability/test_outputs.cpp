@@ -25,7 +25,7 @@
 
 #include "app/atomic_file.hpp"
 #include "tests/reliability/reliability_support.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 namespace fs = std::filesystem;
 using riftlab::app::AtomicFile;

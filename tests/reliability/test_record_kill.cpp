@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "tests/reliability/reliability_support.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 
 extern char** environ;
 

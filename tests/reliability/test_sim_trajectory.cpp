@@ -14,7 +14,7 @@
 
 #include "tests/app/run_command.hpp"
 #include "tracker/frames.hpp"
-#include "tracker/log/imu_log.hpp"
+#include "tracker/log/log_reader.hpp"
 #include "tracker/math.hpp"
 #include "tracker/sim/random.hpp"
 

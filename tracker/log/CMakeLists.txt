@@ -1,5 +1,5 @@
 # riftlab_log: IMU logs on disk (riftlab CSV, BROAD .csv.gz). IO lives here, at the edge, not in riftlab_tracker.
-add_library(riftlab_log STATIC imu_log.cpp imu_log_parser.cpp log_cut.cpp)
+add_library(riftlab_log STATIC imu_log.cpp log_parser.cpp log_reader.cpp log_writer.cpp log_cut.cpp)
 target_include_directories(riftlab_log PUBLIC ${PROJECT_SOURCE_DIR})
 # libdeflate (Debian's libdeflate-dev, scripts/setup.sh) inflates whole gzip members; zlib reads what it refuses.
 find_library(RIFTLAB_LIBDEFLATE deflate)

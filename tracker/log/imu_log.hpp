@@ -1,12 +1,12 @@
-// IMU logs: the riftlab CSV format (docs/log-format.md) and the BROAD recordings (.csv.gz), read into one model.
-// Units as in ImuSample (SI; mag in the file's unit). Ground truth, where present, is world_from_imu in the frame
-// named by ImuLog::gt_frame.
+// The IMU log model: what a riftlab CSV file (docs/log-format.md) or a BROAD recording (.csv.gz) holds, as records
+// (ImuLog) or as columns (ImuLogColumns). Units as in ImuSample (SI; mag in the file's unit). Ground truth, where
+// present, is world_from_imu in the frame named by ImuLog::gt_frame. Text in: log_parser.hpp (pure) and
+// log_reader.hpp (files, gzip); text out: log_writer.hpp.
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
-#include <cstdio>
-#include <functional>
 #include <memory>
 #include <memory_resource>
 #include <optional>
@@ -14,7 +14,6 @@
 #include <string_view>
 #include <vector>
 
-#include "tracker/expected.hpp"
 #include "tracker/imu_sample.hpp"
 
 namespace riftlab::tracker::log {
@@ -105,91 +104,20 @@ struct ImuLogColumns {
 // Builds the record form (ImuLog::records) of a column log.
 ImuLog toImuLog(ImuLogColumns&& columns);
 
-// Reads a riftlab CSV or a BROAD file (plain or gzip, detected from the content). Errors name the file, line and
-// column: missing column, non-numeric value, non-finite sensor value, wrong field count, time going backwards,
-// truncated or corrupt gzip, empty file. Never crashes on any input.
-// Texts (plain or inflated) of at least split_parse_min_bytes are parsed in two parts on two threads, with the same
-// results and errors as one part (docs/log-format.md, "Reader"); callers that already read
-// several files at once (one per core) may pass a larger threshold (std::size_t(-1): never), tests a smaller one.
-inline constexpr std::size_t kSplitParseMinBytes = std::size_t{1} << 20;
-Expected<ImuLog> readImuLog(const std::string& path, std::size_t split_parse_min_bytes = kSplitParseMinBytes);
+// The riftlab CSV columns in the order ImuLogWriter writes them (docs/log-format.md).
+inline constexpr std::array<const char*, 21> kRiftlabCsvColumns = {
+    "t_s",   "gyro_x", "gyro_y", "gyro_z",        "accel_x",   "accel_y",  "accel_z",
+    "mag_x", "mag_y",  "mag_z",  "temperature_c", "mag_valid", "host_t_s", "gt_qw",
+    "gt_qx", "gt_qy",  "gt_qz",  "gt_px",         "gt_py",     "gt_pz",    "movement"};
 
-// The same from bytes already in memory (plain text or gzip); `name` is used in error messages and as ImuLog::name.
-Expected<ImuLog> readImuLogFromMemory(std::string_view bytes, const std::string& name,
-                                      std::size_t split_parse_min_bytes = kSplitParseMinBytes);
-
-// The same logs as columns: the same errors, the same values to the last bit (docs/log-format.md, "Reader").
-Expected<ImuLogColumns> readImuLogColumns(const std::string& path,
-                                          std::size_t split_parse_min_bytes = kSplitParseMinBytes);
-Expected<ImuLogColumns> readImuLogColumnsFromMemory(std::string_view bytes, const std::string& name,
-                                                    std::size_t split_parse_min_bytes = kSplitParseMinBytes);
-
-// Inflated text in a hugePageBlock.
-struct InflatedText {
-    std::shared_ptr<std::pmr::memory_resource> memory;
-    char* data = nullptr;
-    std::size_t size = 0;
-    std::string_view view() const { return {data, size}; }
-};
-
-// Inflates gzip bytes (concatenated members too) as the readers do: libdeflate on whole members, zlib where
-// libdeflate refuses the input (then the errors are zlib's). Errors as the readers report them: corrupt or truncated
-// gzip, content over 2 GiB.
-Expected<InflatedText> inflateGzip(std::string_view gzip, const std::string& name);
-
-// A memory block of `bytes` in 2 MiB pages where the system gives them (aligned, advised; one page fault per 2 MiB
-// instead of per 4 KiB, which is most of the cost of filling fresh buffers of many MB on a virtual machine), handing
-// out its memory in order and taking nothing back until it is destroyed; requests beyond it go to the heap. The
-// readers' large buffers (inflated text, columns) live in such blocks.
-std::shared_ptr<std::pmr::memory_resource> hugePageBlock(std::size_t bytes);
-
-// zlib alone, in blocks of 256 KiB handed to `sink` as they come (the readers' path for what libdeflate refuses).
-Expected<void> inflateGzipBlocks(std::string_view gzip, const std::string& name,
-                                 const std::function<void(std::string_view)>& sink);
-
-// Writes the whole log in the riftlab CSV format (through ImuLogWriter).
-Expected<void> writeImuLog(const std::string& path, const ImuLog& log);
-
-// Streaming writer of the riftlab CSV format: every append() writes one complete line and flushes it, so after a
-// kill the file is readable up to the last completed line (the reader drops a truncated last line). Numbers are
-// written in the shortest form that reads back to the same double. Not thread-safe; one writer per file.
-class ImuLogWriter {
-public:
-    ImuLogWriter() = default;
-    ~ImuLogWriter();
-    ImuLogWriter(const ImuLogWriter&) = delete;
-    ImuLogWriter& operator=(const ImuLogWriter&) = delete;
-    ImuLogWriter(ImuLogWriter&& other) noexcept;
-    ImuLogWriter& operator=(ImuLogWriter&& other) noexcept;
-
-    // Creates (truncates) the file and writes the metadata line and the header. Fails with kIo/kNotFound when the
-    // file cannot be created, kInvalidArgument when already open.
-    Expected<void> open(const std::string& path, const std::string& mag_unit = "gauss",
-                        GroundTruthFrame gt_frame = GroundTruthFrame::kWorld);
-    // The same into an open descriptor (the app's StreamOutput, app/atomic_file.hpp): the writer works on its own
-    // dup() of `fd`; `name` is the path its messages give.
-    Expected<void> open(int fd, const std::string& name, const std::string& mag_unit = "gauss",
-                        GroundTruthFrame gt_frame = GroundTruthFrame::kWorld);
-    // Writes one record as one line and flushes. kIo on a write failure, kInvalidArgument when not open.
-    Expected<void> append(const LogRecord& record);
-    // Flushes and closes; safe to call twice. kIo when the final flush fails.
-    Expected<void> close();
-    bool isOpen() const { return file_ != nullptr; }
-    long recordsWritten() const { return records_; }
-
-private:
-    Expected<void> start(std::FILE* file, const std::string& path, const std::string& mag_unit,
-                         GroundTruthFrame gt_frame);
-    std::FILE* file_ = nullptr;
-    std::string path_;
-    std::string line_;  // reused buffer
-    long records_ = 0;
-};
-
-// The riftlab CSV header line (no newline), the column order ImuLogWriter writes.
+// The riftlab CSV header line (no newline): kRiftlabCsvColumns joined by commas.
 std::string riftlabCsvHeader();
 
 // "world", "enu" or "none".
 const char* groundTruthFrameName(GroundTruthFrame frame);
+
+namespace detail {
+std::string quoted(std::string_view s);  // 'text' for messages: control characters as ?, cut after 40
+}  // namespace detail
 
 }  // namespace riftlab::tracker::log

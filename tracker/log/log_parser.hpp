@@ -19,7 +19,6 @@
 namespace riftlab::tracker::log {
 
 namespace detail {
-std::string quoted(std::string_view s);         // 'text' for messages: control characters as ?, cut after 40
 std::string baseName(const std::string& path);  // without folders and the extensions .gz, .csv, .txt
 }  // namespace detail
 

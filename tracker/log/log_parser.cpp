@@ -1,4 +1,4 @@
-#include "tracker/log/imu_log_parser.hpp"
+#include "tracker/log/log_parser.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -44,10 +44,7 @@ constexpr std::array<ColName, 27> kColNames{{
     {"movement", kMovement, false},
 }};
 
-constexpr const char* kCanonicalNames[kColCount] = {
-    "t_s", "gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z", "mag_x", "mag_y", "mag_z",
-    "temperature_c", "mag_valid", "host_t_s", "gt_qw", "gt_qx", "gt_qy", "gt_qz", "gt_px", "gt_py", "gt_pz",
-    "movement"};
+static_assert(kRiftlabCsvColumns.size() == kColCount, "Col lists the riftlab CSV columns in their order");
 // clang-format on
 
 bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
@@ -191,14 +188,6 @@ Expected<void> parseMetadata(std::string_view line, const std::string& where, Im
 
 namespace detail {
 
-std::string quoted(std::string_view s) {
-    constexpr std::size_t kMax = 40;
-    std::string out = "'";
-    for (char c : s.substr(0, kMax)) out += (static_cast<unsigned char>(c) < 32 || c == 127) ? '?' : c;
-    if (s.size() > kMax) out += "...";
-    return out + "'";
-}
-
 std::string baseName(const std::string& path) {
     std::string n = path;
     const auto slash = n.find_last_of('/');
@@ -211,15 +200,6 @@ std::string baseName(const std::string& path) {
 }
 
 }  // namespace detail
-
-std::string riftlabCsvHeader() {
-    std::string h;
-    for (int c = 0; c < kColCount; ++c) {
-        if (c) h += ',';
-        h += kCanonicalNames[c];
-    }
-    return h;
-}
 
 ImuLogParser::ImuLogParser(std::string name, Output output)
     : name_(std::move(name)), output_(output), prev_t_(-std::numeric_limits<double>::infinity()) {
@@ -248,7 +228,7 @@ Expected<void> ImuLogParser::header(const std::vector<std::string_view>& fields)
     for (int c : {kT, kGx, kGy, kGz, kAx, kAy, kAz}) {
         if (col_field_[c] < 0) {
             return makeError(ErrorCode::kParse,
-                             where + ": missing column '" + std::string(kCanonicalNames[c]) +
+                             where + ": missing column '" + std::string(kRiftlabCsvColumns[c]) +
                                  "' in the header (needs t_s, gyro_x..z or gyr_x..z, accel_x..z or acc_x..z; "
                                  "see docs/log-format.md)");
         }
@@ -564,7 +544,7 @@ bool ImuLogParser::fastLine(const char* p, const char* end, const char*& next) {
 Expected<ImuLogParser::Step> ImuLogParser::slowLine(std::string_view raw, bool terminated) {
     std::string_view line = trim(raw);
     auto where = [&] { return name_ + ":" + std::to_string(line_no_); };
-    // A byte-order mark that another program wrote before the first line (issue 27, low items).
+    // A byte-order mark that another program wrote before the first line.
     if (!have_header_ && log_.metadata.empty() && line.substr(0, 3) == "\xEF\xBB\xBF") line = trim(line.substr(3));
     if (line.empty()) return Step::kNext;
     if (!have_header_ && line.rfind("# riftlab-dk1-raw", 0) == 0) {
