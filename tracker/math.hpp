@@ -57,4 +57,37 @@ inline Eigen::Matrix3d hat(const Eigen::Vector3d& a) {
 
 inline bool isFinite(const Eigen::Quaterniond& q) { return q.coeffs().allFinite(); }
 
+// A rotation about a horizontal axis (world up = +Y), given as the quaternion (w, x, 0, z), applied to vectors by its
+// rotation matrix R = I + k (w [u]x + [u]x^2), u = (x, 0, z), k = 2 / (w^2 + x^2 + z^2). Only the entries that are not
+// exact zeros are kept and summed in the order of Eigen's toRotationMatrix() and 3 x 3 product: about half the work
+// of the general product, for the tilt correction that turns the filter's world-frame states.
+struct HorizontalAxisRotation {
+    double r00 = 1.0, r11 = 1.0, r22 = 1.0;  // the diagonal
+    double twx = 0.0, twz = 0.0, txz = 0.0;  // k w x, k w z, k x z: R(2,1), R(1,0), R(0,2) = R(2,0)
+
+    // k = 2 for a unit quaternion; the caller passes 2 / (w^2 + x^2 + z^2) for one of another norm (no square root).
+    static HorizontalAxisRotation fromQuaternion(double w, double x, double z, double k = 2.0) {
+        const double kx = k * x;
+        const double kz = k * z;
+        const double txx = kx * x;
+        const double tzz = kz * z;
+        HorizontalAxisRotation r;
+        r.r00 = 1.0 - tzz;
+        r.r11 = 1.0 - (txx + tzz);
+        r.r22 = 1.0 - txx;
+        r.twx = kx * w;
+        r.twz = kz * w;
+        r.txz = kz * x;
+        return r;
+    }
+
+    Eigen::Vector3d operator*(const Eigen::Vector3d& v) const {
+        const double x = v.x();
+        const double y = v.y();
+        const double z = v.z();
+        return Eigen::Vector3d((r00 * x - twz * y) + txz * z, (twz * x + r11 * y) - twx * z,
+                               txz * x + (twx * y + r22 * z));
+    }
+};
+
 }  // namespace riftlab::tracker

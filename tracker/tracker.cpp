@@ -39,10 +39,9 @@ void Tracker::reset() {
     have_last_ = false;
 }
 
-void Tracker::addSample(const ImuSample& s) {
-    const long before = fusion_.diagnostics().samples;
-    fusion_.update(s);
-    if (fusion_.diagnostics().samples == before) return;  // rejected by the filter
+SampleStatus Tracker::addSample(const ImuSample& s) {
+    const SampleStatus status = fusion_.update(s);
+    if (!sampleUsed(status)) return status;
     const FusionDiagnostics& fd = fusion_.diagnostics();
     display_.update(fd.dt_s, fusion_.angularVelocityImu(), fusion_.worldFromImu(), fd.yaw_north_rad, fd.reacquiring);
     const Eigen::Quaterniond world_from_head = display_.worldFromImu() * kHeadFromImu.conjugate();
@@ -57,6 +56,7 @@ void Tracker::addSample(const ImuSample& s) {
     }
     last_t_s_ = t;
     have_last_ = true;
+    return status;
 }
 
 TrackerPrediction Tracker::predict(double target_t_s) const {

@@ -68,8 +68,9 @@ public:
     const TrackerParams& params() const { return params_; }
     void reset();
 
-    // One IMU sample (imu frame, SI). Non-finite or out-of-order samples are counted and skipped by the filter.
-    void addSample(const ImuSample& sample);
+    // One IMU sample (imu frame, SI). Returns the filter's status (Fusion::update): a skipped sample (non-finite,
+    // out of order, implausible) changes nothing but the filter's counters.
+    SampleStatus addSample(const ImuSample& sample);
 
     // Orientation at an absolute time: past the newest sample it is predicted; inside the history interpolated.
     TrackerPrediction predict(double target_t_s) const;

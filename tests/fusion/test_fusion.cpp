@@ -1,11 +1,15 @@
 // Fusion: gyro integration, tilt and yaw correction, bias estimation, rejection of bad samples.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
 
 #include "tests/fusion/sim_imu.hpp"
 #include "tests/support/matchers.hpp"
 #include "tracker/fusion/fusion.hpp"
+#include "tracker/math.hpp"
 #include "tracker/sim/head_motion.hpp"
 #include "tracker/sim/imu_model.hpp"
 
@@ -682,4 +686,96 @@ TEST_CASE("a head that is never slow from the start still gets its heading from 
     INFO("worst heading error 40-60 s: " << limited << " deg with the limit, " << unlimited << " deg without");
     CHECK(limited < 2.0);
     CHECK(unlimited > 10.0);  // the case the limit is for
+}
+
+TEST_CASE("update returns what it did with each sample", "[fusion]") {
+    ImuSample s;
+    s.accel_imu = Eigen::Vector3d(0, kStandardGravity, 0);
+    const auto at = [&s](double t) {
+        ImuSample o = s;
+        o.t_s = t;
+        return o;
+    };
+    Fusion f;
+    const FusionDiagnostics& d = f.diagnostics();
+    SECTION("first, used, gap reset") {
+        CHECK(f.update(at(0.0)) == SampleStatus::kFirst);
+        CHECK(f.update(at(0.001)) == SampleStatus::kUsed);
+        CHECK(f.update(at(0.001 + 2.0 * f.params().max_dt_s)) == SampleStatus::kGapReset);
+        CHECK(f.diagnostics().time_gaps == 1);
+        CHECK(f.update(at(0.202)) == SampleStatus::kUsed);
+        CHECK(d.samples == 4);
+        CHECK(d.rejected_samples == 0);
+        for (SampleStatus st : {SampleStatus::kUsed, SampleStatus::kFirst, SampleStatus::kGapReset}) {
+            CHECK(sampleUsed(st));
+        }
+    }
+    SECTION("non-finite time, gyro or accel") {
+        CHECK(f.update(at(std::nan(""))) == SampleStatus::kNonFinite);  // before the first sample too
+        CHECK(f.update(at(0.0)) == SampleStatus::kFirst);
+        ImuSample bad = at(0.001);
+        bad.gyro_imu.x() = std::numeric_limits<double>::infinity();
+        CHECK(f.update(bad) == SampleStatus::kNonFinite);
+        bad = at(0.001);
+        bad.accel_imu.z() = std::nan("");
+        CHECK(f.update(bad) == SampleStatus::kNonFinite);
+        CHECK(d.rejected_samples == 3);
+        CHECK(d.implausible_samples == 0);
+        CHECK(d.samples == 1);
+    }
+    SECTION("time going back and duplicate time") {
+        CHECK(f.update(at(0.0)) == SampleStatus::kFirst);
+        CHECK(f.update(at(0.002)) == SampleStatus::kUsed);
+        const Eigen::Quaterniond q = f.worldFromImu();
+        CHECK(f.update(at(0.001)) == SampleStatus::kTimeBackwards);
+        CHECK(f.update(at(0.002)) == SampleStatus::kDuplicateTime);
+        CHECK(f.worldFromImu().coeffs() == q.coeffs());
+        CHECK(f.timeS() == 0.002);
+        CHECK(d.rejected_samples == 2);
+        CHECK(d.samples == 2);
+    }
+    SECTION("finite but beyond the physical limits") {
+        CHECK(f.update(at(0.0)) == SampleStatus::kFirst);
+        ImuSample fast = at(0.001);
+        fast.gyro_imu.y() = 2.0 * kMaxGyroRadS;
+        CHECK(f.update(fast) == SampleStatus::kImplausible);
+        ImuSample hard = at(0.001);
+        hard.accel_imu.x() = 2.0 * kMaxAccelM_S2;
+        CHECK(f.update(hard) == SampleStatus::kImplausible);
+        CHECK(d.implausible_samples == 2);
+        CHECK(d.rejected_samples == 2);
+    }
+    for (SampleStatus st : {SampleStatus::kNonFinite, SampleStatus::kTimeBackwards, SampleStatus::kDuplicateTime,
+                            SampleStatus::kImplausible}) {
+        CHECK_FALSE(sampleUsed(st));
+        CHECK(std::string(describe(st)).rfind("skipped", 0) == 0);
+    }
+}
+
+TEST_CASE("HorizontalAxisRotation turns vectors as Eigen's AngleAxis does, to 1e-12", "[fusion][math]") {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    double worst = 0.0;
+    for (int i = 0; i < 2000; ++i) {
+        const double heading = kPi * u(rng);
+        const Eigen::Vector3d axis(std::cos(heading), 0.0, std::sin(heading));  // horizontal, unit
+        // Small corrections mostly (the tilt step), and any angle up to pi.
+        const double angle = i % 2 == 0 ? 1e-3 * u(rng) : kPi * u(rng);
+        const Eigen::Vector3d v = 10.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+        const Eigen::Vector3d expected = Eigen::AngleAxisd(angle, axis) * v;
+        const Eigen::Quaterniond q(Eigen::AngleAxisd(angle, axis));
+        const Eigen::Vector3d unit = HorizontalAxisRotation::fromQuaternion(q.w(), q.x(), q.z()) * v;
+        // The same rotation from a quaternion of another norm, with k = 2 / |q|^2.
+        const double scale = 0.1 + 10.0 * std::abs(u(rng));
+        const double w = scale * q.w(), x = scale * q.x(), z = scale * q.z();
+        const Eigen::Vector3d scaled =
+            HorizontalAxisRotation::fromQuaternion(w, x, z, 2.0 / (w * w + x * x + z * z)) * v;
+        worst = std::max({worst, (unit - expected).norm() / v.norm(), (scaled - expected).norm() / v.norm()});
+    }
+    INFO("largest relative difference " << worst);
+    CHECK(worst <= 1e-12);
+    // No rotation: the identity, exactly.
+    const Eigen::Vector3d v(0.3, -9.8, 1.2);
+    CHECK((HorizontalAxisRotation::fromQuaternion(1.0, 0.0, 0.0) * v - v).norm() == 0.0);
+    CHECK((HorizontalAxisRotation{} * v - v).norm() == 0.0);
 }

@@ -109,3 +109,23 @@ TEST_CASE("rest jitter: a noisy still track", "[predict][eval]") {
     CHECK(res[3].rest_jitter_deg < 0.05 * res[1].rest_jitter_deg);  // adaptive shortens at rest
     CHECK(res[1].rest_count > 3000);
 }
+
+TEST_CASE("tracker addSample returns the filter's status and skips what it rejects", "[tracker]") {
+    Tracker t;
+    const Eigen::Vector3d w(0, 1.0, 0);
+    CHECK(t.addSample(gyroSample(0, w)) == SampleStatus::kFirst);
+    CHECK(t.addSample(gyroSample(1, w)) == SampleStatus::kUsed);
+    const std::size_t poses = t.history().size();
+    CHECK(t.addSample(gyroSample(1, w)) == SampleStatus::kDuplicateTime);
+    CHECK(t.addSample(gyroSample(0, w)) == SampleStatus::kTimeBackwards);
+    ImuSample bad = gyroSample(2, w);
+    bad.gyro_imu.x() = std::nan("");
+    CHECK(t.addSample(bad) == SampleStatus::kNonFinite);
+    bad = gyroSample(2, w);
+    bad.gyro_imu.z() = 2.0 * kMaxGyroRadS;
+    CHECK(t.addSample(bad) == SampleStatus::kImplausible);
+    CHECK(t.history().size() == poses);  // nothing of a skipped sample reached the history
+    CHECK(t.addSample(gyroSample(500, w)) == SampleStatus::kGapReset);
+    CHECK(t.history().size() == poses + 1);
+    CHECK(t.diagnostics().fusion.rejected_samples == 4);
+}

@@ -14,6 +14,7 @@ namespace {
 using riftlab::test::isFiniteUnit;
 using riftlab::tracker::Fusion;
 using riftlab::tracker::ImuSample;
+using riftlab::tracker::SampleStatus;
 
 ImuSample still(double t) {
     ImuSample s;
@@ -56,10 +57,11 @@ TEST_CASE("filter fault: time jumping back or standing still is skipped and coun
     Fusion f;
     for (int i = 1; i <= 500; ++i) f.update(still(i * 0.001));
     const Eigen::Quaterniond before = f.worldFromImu();
-    for (double t : {0.5, 0.499, 0.2, -5.0, 0.0}) f.update(still(t));  // repeat, then jumps back
+    CHECK(f.update(still(0.5)) == SampleStatus::kDuplicateTime);  // repeat, then jumps back
+    for (double t : {0.499, 0.2, -5.0, 0.0}) CHECK(f.update(still(t)) == SampleStatus::kTimeBackwards);
     CHECK(f.diagnostics().rejected_samples == 5);
     CHECK(riftlab::tracker::angleBetween(f.worldFromImu(), before) == 0.0);
-    f.update(still(0.501));  // the timeline goes on where it was
+    CHECK(f.update(still(0.501)) == SampleStatus::kUsed);  // the timeline goes on where it was
     CHECK(f.diagnostics().samples == 501);
     CHECK(isFiniteUnit(f.worldFromImu()));
 }

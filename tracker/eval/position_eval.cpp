@@ -18,9 +18,7 @@ PositionEvalResult evaluatePosition(const std::string& name, const std::vector<I
     double last_t = 0.0, t0 = 0.0, next_series = 0.0;
     bool started = false;
     for (std::size_t i = 0; i < samples.size(); ++i) {
-        const long before = fusion.diagnostics().samples;
-        fusion.update(samples[i]);
-        if (fusion.diagnostics().samples == before) continue;
+        if (!sampleUsed(fusion.update(samples[i]))) continue;
         const double t = fusion.timeS();
         const Eigen::Quaterniond world_from_head = fusion.worldFromImu() * kHeadFromImu.conjugate();
         const Eigen::Vector3d omega_world = fusion.worldFromImu() * fusion.angularVelocityImu();

@@ -76,9 +76,7 @@ OrientationTrack runFilterOver(const std::string& name, std::size_t count, Sampl
     Fusion f(params);
     DisplayOrientation shown(display);
     for (std::size_t i = 0; i < count; ++i) {
-        const long before = f.diagnostics().samples;
-        f.update(sample(i));
-        if (f.diagnostics().samples == before) continue;
+        if (!sampleUsed(f.update(sample(i)))) continue;
         shown.update(f.diagnostics().dt_s, f.angularVelocityImu(), f.worldFromImu(), f.diagnostics().yaw_north_rad,
                      f.diagnostics().reacquiring);
         OrientationSample o;

@@ -154,9 +154,7 @@ StabilityResult evaluateStability(const std::string& name, const std::vector<Imu
         const ImuSample& s = samples[i];
         const Eigen::Quaterniond before = tracker.display().worldFromImu();
         const bool was_initialized = tracker.display().initialized();
-        const long accepted = tracker.fusion().diagnostics().samples;
-        tracker.addSample(s);
-        if (tracker.fusion().diagnostics().samples == accepted) continue;  // rejected: nothing shown changed
+        if (!sampleUsed(tracker.addSample(s))) continue;  // skipped: nothing shown changed
         ++r.samples;
         if (!have_t0) {
             t0 = tracker.fusion().timeS();

@@ -107,23 +107,11 @@ void turnAccelStates(FusionState& st, const Turn& turn) {
     }
 }
 
-void applyTilt(FusionState& st, const Eigen::Quaterniond& corr, double twx, double twz, double txx, double txz,
-               double tzz) {
+// The world frame turns by the tilt correction corr = (w, x, 0, z), whose rotation matrix is `r`: q and the accel
+// average.
+void applyTilt(FusionState& st, const Eigen::Quaterniond& corr, const HorizontalAxisRotation& r) {
     st.world_from_imu = tiltTimes(corr, st.world_from_imu);  // normalised in the next update()
-    // The rotation matrix of corr = (w, x, 0, z), R = I + 2 w [u]x + 2 [u]x^2 with twx = 2 x w, txz = 2 x z, ...,
-    // summed in the order of Eigen's 3 x 3 product (rows 0 and 1 left to right, row 2 as a0 + (a1 + a2)).
-    const double r00 = 1.0 - tzz;
-    const double r11 = 1.0 - (txx + tzz);
-    const double r22 = 1.0 - txx;
-    const auto turn = [&](Eigen::Vector3d& v) {
-        const double x = v.x();
-        const double y = v.y();
-        const double z = v.z();
-        v.x() = (r00 * x - twz * y) + txz * z;
-        v.y() = (twz * x + r11 * y) - twx * z;
-        v.z() = txz * x + (twx * y + r22 * z);
-    };
-    turnAccelStates(st, turn);
+    turnAccelStates(st, [&r](Eigen::Vector3d& v) { v = r * v; });
 }
 
 // A tilt correction turns the field's horizontal direction too (by about the angle times tan(dip) about the horizontal
@@ -139,10 +127,7 @@ void tiltHeadingShift(FusionState& st, const Eigen::Quaterniond& corr) {
 }
 
 void rotateWorldTilt(FusionState& st, const Eigen::Quaterniond& corr) {
-    // corr = (w, x, 0, z): the terms of Eigen's toRotationMatrix() that are not exact zeros.
-    const double tx = 2.0 * corr.x();
-    const double tz = 2.0 * corr.z();
-    applyTilt(st, corr, tx * corr.w(), tz * corr.w(), tx * corr.x(), tz * corr.x(), tz * corr.z());
+    applyTilt(st, corr, HorizontalAxisRotation::fromQuaternion(corr.w(), corr.x(), corr.z()));
 }
 
 }  // namespace
@@ -220,7 +205,27 @@ void Fusion::initialize(const ImuSample& s) {
     state_.initialized = true;
 }
 
-void Fusion::update(const ImuSample& s) {
+const char* describe(SampleStatus s) {
+    switch (s) {
+        case SampleStatus::kUsed:
+            return "used";
+        case SampleStatus::kFirst:
+            return "first sample";
+        case SampleStatus::kGapReset:
+            return "used after a gap (orientation taken again)";
+        case SampleStatus::kNonFinite:
+            return "skipped: not finite";
+        case SampleStatus::kTimeBackwards:
+            return "skipped: time going back";
+        case SampleStatus::kDuplicateTime:
+            return "skipped: duplicate time";
+        case SampleStatus::kImplausible:
+            return "skipped: beyond the physical limits";
+    }
+    return "unknown";
+}
+
+SampleStatus Fusion::update(const ImuSample& s) {
     // Every axis within the physical limits (false for NaN too) and time moving on: the usual sample. Anything
     // else takes the exact tests below (non-finite or out of order first, then implausible).
     const Eigen::Vector3d& g = s.gyro_imu;
@@ -231,16 +236,17 @@ void Fusion::update(const ImuSample& s) {
                        (!state_.initialized || s.t_s > state_.t_s);
     if (!usual) {
         ++diag_.rejected_samples;
-        if (std::isfinite(s.t_s) && g.allFinite() && a.allFinite() && !(state_.initialized && s.t_s <= state_.t_s)) {
-            ++diag_.implausible_samples;  // finite and in order, so beyond a limit
-        }
-        return;
+        if (!(std::isfinite(s.t_s) && g.allFinite() && a.allFinite())) return SampleStatus::kNonFinite;
+        if (state_.initialized && s.t_s < state_.t_s) return SampleStatus::kTimeBackwards;
+        if (state_.initialized && s.t_s == state_.t_s) return SampleStatus::kDuplicateTime;
+        ++diag_.implausible_samples;  // finite and in order, so beyond a limit
+        return SampleStatus::kImplausible;
     }
     ++diag_.samples;
     if (!state_.initialized) {
         initialize(s);
         omega_imu_ = gyro_cal_.apply(s.gyro_imu, s.temperature_c);
-        return;
+        return SampleStatus::kFirst;
     }
     double dt = s.t_s - state_.t_s;
     diag_.tilt_correction_rad = 0.0;
@@ -255,7 +261,7 @@ void Fusion::update(const ImuSample& s) {
             magStep(s, std::max(params_.correction_interval_s, 1e-3));
         }
         diag_.reference_count = static_cast<int>(state_.mag_references.size());
-        return;
+        return SampleStatus::kGapReset;
     }
     diag_.reacquiring = state_.reacquire_left_s > 0.0;
     if (diag_.reacquiring) state_.reacquire_left_s -= dt;
@@ -316,6 +322,7 @@ void Fusion::update(const ImuSample& s) {
         state_.bias_corr_dt_s += dt;
         if (state_.bias_corr_dt_s >= params_.bias_update_interval_s) biasStep(state_.bias_corr_dt_s);
     }
+    return SampleStatus::kUsed;
 }
 
 void Fusion::reconnect(const ImuSample& s) {
@@ -710,13 +717,10 @@ void Fusion::flushBiasLpTurn() {
     const double cx = -l.z();
     const double cz = l.x();
     const double n2 = cw * cw + h2;
-    const double k = 2.0 / n2;
     const double inv_n = 1.0 / std::sqrt(n2);
-    const double kx = k * cx;
-    const double kz = k * cz;
     const Eigen::Quaterniond corr(cw * inv_n, cx * inv_n, 0.0, cz * inv_n);
     tiltHeadingShift(st, corr);
-    applyTilt(st, corr, kx * cw, kz * cw, kx * cx, kz * cx, kz * cz);
+    applyTilt(st, corr, HorizontalAxisRotation::fromQuaternion(cw, cx, cz, 2.0 / n2));
 }
 
 void Fusion::restartMagField() {
@@ -836,18 +840,37 @@ void Fusion::magStep(const ImuSample& s, double dt) {
     }
     const Eigen::Vector3d m_world = st.world_from_imu * m;
     const double dip = std::asin(std::clamp(-m_world.y() / norm, -1.0, 1.0));  // below horizontal (up = +Y)
+    if (!magFieldUsable(norm, dip, dt, per_sample)) {
+        ++diag_.mag_rejected;
+        return;
+    }
+    const double horizontal = std::sqrt(m_world.x() * m_world.x() + m_world.z() * m_world.z());
+    if (horizontal < p.mag_min_horizontal_rel * norm) {
+        ++diag_.mag_rejected;  // field nearly vertical: no heading information
+        return;
+    }
+    MagReference* ref = magReferenceFor(m_world);
+    if (!ref) {
+        ++diag_.mag_rejected;  // none near and no room for another
+        return;
+    }
+    headingCorrectionStep(*ref, m_world, m_static, dt, per_sample);
+}
 
+bool Fusion::magFieldUsable(double norm, double dip_rad, double dt, bool per_sample) {
+    FusionState& st = state_;
+    const FusionParams& p = params_;
     // Low-passed current norm and dip, compared with the reference field and with the candidate new field.
     if (!(st.mag_norm_lp > 0.0)) {
         st.mag_norm_lp = norm;
-        st.mag_dip_lp_rad = dip;
+        st.mag_dip_lp_rad = dip_rad;
         st.mag_candidate_norm = norm;
-        st.mag_candidate_dip_rad = dip;
+        st.mag_candidate_dip_rad = dip_rad;
         st.mag_candidate_time_s = 0.0;
     } else {
         const double kc = per_sample ? coef_.k_mag_current : coef_.corr_k_mag_current;
         st.mag_norm_lp += kc * (norm - st.mag_norm_lp);
-        st.mag_dip_lp_rad += kc * (dip - st.mag_dip_lp_rad);
+        st.mag_dip_lp_rad += kc * (dip_rad - st.mag_dip_lp_rad);
     }
     const bool have_ref = st.mag_ref_norm > 0.0;
     bool disturbed = !have_ref ||
@@ -898,30 +921,27 @@ void Fusion::magStep(const ImuSample& s, double dt) {
         st.mag_reject_time_s += dt;
         st.mag_clear_time_s = std::max(0.0, st.mag_clear_time_s - dt);
         st.mag_episode_s += dt;
-        ++diag_.mag_rejected;
-        return;
+        return false;
     }
     st.mag_reject_time_s = std::max(0.0, st.mag_reject_time_s - dt);
     // Hysteresis: the field must stay undisturbed for mag_recover_time_s after a disturbance.
     if (st.mag_clear_time_s < p.mag_recover_time_s) {
         st.mag_clear_time_s += dt;
         st.mag_episode_s += dt;
-        ++diag_.mag_rejected;
         if (st.mag_clear_time_s >= p.mag_recover_time_s && st.mag_episode_s >= p.mag_reconverge_after_s) {
             refindHeading();  // after a long disturbance the gyro alone has carried the heading
         }
-        return;
+        return false;
     }
     st.mag_episode_s = 0.0;
     st.mag_ref_norm += kr * (st.mag_norm_lp - st.mag_ref_norm);
     st.mag_ref_dip_rad += kr * (st.mag_dip_lp_rad - st.mag_ref_dip_rad);
+    return true;
+}
 
-    const double horizontal = std::sqrt(m_world.x() * m_world.x() + m_world.z() * m_world.z());
-    if (horizontal < p.mag_min_horizontal_rel * norm) {
-        ++diag_.mag_rejected;  // field nearly vertical: no heading information
-        return;
-    }
-
+MagReference* Fusion::magReferenceFor(const Eigen::Vector3d& m_world) {
+    FusionState& st = state_;
+    const FusionParams& p = params_;
     // Reference point near the current orientation (eq. 11); a new one where none is near.
     MagReference* ref = nullptr;
     if (p.yaw_reference_radius_rad >= kPi) {
@@ -937,10 +957,7 @@ void Fusion::magStep(const ImuSample& s, double dt) {
         }
     }
     if (!ref) {
-        if (static_cast<int>(st.mag_references.size()) >= std::max(1, p.yaw_max_references)) {
-            ++diag_.mag_rejected;
-            return;
-        }
+        if (static_cast<int>(st.mag_references.size()) >= std::max(1, p.yaw_max_references)) return nullptr;
         MagReference r;
         r.world_from_imu = st.world_from_imu;
         // The first reference of the first field is magnetic north (shifted by recenterYaw); later ones keep
@@ -963,9 +980,16 @@ void Fusion::magStep(const ImuSample& s, double dt) {
         st.mag_references.push_back(r);
         ref = &st.mag_references.back();
     }
+    return ref;
+}
+
+void Fusion::headingCorrectionStep(MagReference& ref, const Eigen::Vector3d& m_world, const Eigen::Vector3d& m_static,
+                                   double dt, bool per_sample) {
+    FusionState& st = state_;
+    const FusionParams& p = params_;
     // err = heading - ref heading, as the angle between the horizontal field and the reference direction.
-    const double hx = m_world.x() * ref->heading_cos - (-m_world.z()) * ref->heading_sin;  // sin(err) * |h|
-    const double hy = (-m_world.z()) * ref->heading_cos + m_world.x() * ref->heading_sin;  // cos(err) * |h|
+    const double hx = m_world.x() * ref.heading_cos - (-m_world.z()) * ref.heading_sin;  // sin(err) * |h|
+    const double hy = (-m_world.z()) * ref.heading_cos + m_world.x() * ref.heading_sin;  // cos(err) * |h|
     const double err = smallAtan2(hx, hy);
     diag_.yaw_error_rad = err;
     // The start-up heading is taken from readings while the head is slow (< mag_new_min_gyro_rad_s), unless the
@@ -973,13 +997,13 @@ void Fusion::magStep(const ImuSample& s, double dt) {
     // and the large 1/n gains would follow it around while the head turns.
     // (For its first mag_startup_slow_readings readings, and at most mag_startup_slow_max_s after north is taken, so
     // a head that is never slow is not left without a heading; then the 1/n mean goes on with every reading.)
-    if (st.mag_init_k > 0.0 && ref->score < p.mag_startup_slow_readings && !st.mag_online_applied &&
+    if (st.mag_init_k > 0.0 && ref.score < p.mag_startup_slow_readings && !st.mag_online_applied &&
         !st.mag_startup_done && omega_imu_.norm() >= p.mag_new_min_gyro_rad_s &&
         st.run_time_s - st.mag_north_taken_s < p.mag_startup_slow_max_s) {
         ++diag_.mag_rejected;
         return;
     }
-    ++ref->score;
+    ++ref.score;
     ++diag_.mag_used;
     // Eq. (12): alpha_2 = dt / mag_tau_s, faster (1/n) while the initial heading is being found.
     double k = per_sample ? coef_.k_mag : (p.mag_tau_s > 0.0 ? std::min(1.0, dt / p.mag_tau_s) : 1.0);

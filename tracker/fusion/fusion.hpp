@@ -310,6 +310,23 @@ inline constexpr double kMaxGyroRadS = 200.0;
 inline constexpr double kMaxAccelM_S2 = 2000.0;
 inline constexpr double kMaxMagNorm = 1e5;
 
+// What Fusion::update (and Tracker::addSample) did with a sample: used, or why it was skipped. A skipped sample
+// changes nothing but the counters (FusionDiagnostics::rejected_samples, implausible_samples).
+enum class SampleStatus {
+    kUsed,           // integrated, with the corrections that were due
+    kFirst,          // the first sample: starts the timeline and the orientation (nothing integrated yet)
+    kGapReset,       // used after a gap over FusionParams::max_dt_s: the orientation was taken again (a reconnect)
+    kNonFinite,      // skipped: time, gyro or accel not finite
+    kTimeBackwards,  // skipped: earlier than the last used sample
+    kDuplicateTime,  // skipped: the same time as the last used sample
+    kImplausible,    // skipped: finite and in order, but beyond kMaxGyroRadS or kMaxAccelM_S2
+};
+// True for kUsed, kFirst and kGapReset: the filter's orientation and time are this sample's.
+constexpr bool sampleUsed(SampleStatus s) {
+    return s == SampleStatus::kUsed || s == SampleStatus::kFirst || s == SampleStatus::kGapReset;
+}
+const char* describe(SampleStatus s);
+
 class Fusion {
 public:
     explicit Fusion(const FusionParams& params = {});
@@ -319,9 +336,9 @@ public:
     const FusionParams& params() const { return params_; }
     void reset();
 
-    // Processes one sample. Non-finite or out-of-order samples are skipped and counted, never integrated; a
-    // non-finite or invalid magnetometer reading only skips the yaw step.
-    void update(const ImuSample& sample);
+    // Processes one sample. Non-finite, out-of-order or implausible samples are skipped and counted, never
+    // integrated; a non-finite or invalid magnetometer reading only skips the yaw step. Returns what was done.
+    SampleStatus update(const ImuSample& sample);
 
     // Sets the current heading to zero (keeps tilt); later yaw corrections keep the new heading.
     void recenterYaw();
@@ -340,9 +357,22 @@ private:
     void initialize(const ImuSample& s);
     void tiltStep(const Eigen::Vector3d& accel_imu, double dt);
     void restStep(const Eigen::Vector3d& gyro_cal_imu, const ImuSample& s, double dt);
-    void magStep(const ImuSample& s, double dt);  // uses this sample's bias-corrected rate omega_imu_
-    void restartMagField();                       // learn the field's norm and dip again, fresh references
-    void refindHeading();                         // the 1/n gains again, from n = mag_reconverge_samples
+    // The yaw step of one magnetometer reading (uses this sample's bias-corrected rate omega_imu_): calibration,
+    // then the three parts below; a reading that any part refuses is counted in FusionDiagnostics::mag_rejected.
+    void magStep(const ImuSample& s, double dt);
+    // Disturbance rejection: the low-passed norm and dip (mag unit, rad) against the reference field, a new field
+    // accepted once steady, the hysteresis after a disturbance; true when the reading may correct the heading.
+    bool magFieldUsable(double norm, double dip_rad, double dt, bool per_sample);
+    // The reference point near the current orientation (paper sec. 6), a new one stored where none is near (the
+    // first one is magnetic north); null when none is near and the list is full.
+    MagReference* magReferenceFor(const Eigen::Vector3d& m_world);
+    // Heading correction, eqs. (11)-(12): the error against the reference, the 1/n start-up or alpha_2 gain, the
+    // north booking, the yaw residual for the bias, and the turn of the world. m_static: the reading after the static
+    // calibration only (the north sums' frame).
+    void headingCorrectionStep(MagReference& ref, const Eigen::Vector3d& m_world, const Eigen::Vector3d& m_static,
+                               double dt, bool per_sample);
+    void restartMagField();  // learn the field's norm and dip again, fresh references
+    void refindHeading();    // the 1/n gains again, from n = mag_reconverge_samples
     // Feeds the on-line hard-iron fit and returns the reading with its offset removed once applied.
     Eigen::Vector3d onlineHardIronStep(const Eigen::Vector3d& m, double dt);
     void rotateWorld(const Eigen::Quaterniond& corr_world);     // world frame turns: q and the accel average
