@@ -1,2 +1,3 @@
 # DK1 protocol (pure): report encode/decode, timestamp unwrapping, lost-sample accounting, device-to-host clock filter.
-target_sources(riftlab_tracker PRIVATE dk1_protocol.cpp dk1_stream.cpp clock_filter.cpp)
+add_library(riftlab_tracker_dk1 STATIC dk1_protocol.cpp dk1_stream.cpp clock_filter.cpp)
+riftlab_tracker_defaults(riftlab_tracker_dk1)

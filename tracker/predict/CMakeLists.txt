@@ -1,2 +1,3 @@
-# Prediction (paper sec. 7): pose history, Savitzky-Golay filters, predictors; and the Tracker facade.
-target_sources(riftlab_tracker PRIVATE savitzky_golay.cpp pose_history.cpp predictor.cpp ../tracker.cpp)
+# Prediction (paper sec. 7): pose history, Savitzky-Golay filters, predictors.
+add_library(riftlab_tracker_predict STATIC savitzky_golay.cpp pose_history.cpp predictor.cpp)
+riftlab_tracker_defaults(riftlab_tracker_predict)
