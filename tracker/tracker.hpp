@@ -23,8 +23,8 @@ struct TrackerParams {
     DisplayParams display;        // the shown orientation: imperceptible corrections of the filter's estimate
     PredictionParams prediction;  // predictor and horizon schedule
     NeckModelParams neck;         // eye positions from the orientation (eq. 13)
-    TorsoParams torso;            // seated two-link model (eqs. 14-16); off by default
-    int history_capacity = 4096;  // poses kept for "orientation at t" queries (about 4 s at 1 kHz). Default 4096
+    TorsoParams torso;            // seated two-link model (eqs. 14-16), when enabled
+    int history_capacity = 4096;  // poses kept for "orientation at t" queries (about 4 s at 1 kHz)
 };
 
 struct TrackerPrediction {

@@ -9,11 +9,10 @@ namespace riftlab::tracker {
 
 struct NeckModelParams {
     bool enabled = true;                   // false: the centre eye stays at the origin (orientation only)
-    double neck_to_eye_vertical_m = 0.15;  // m, pivot to centre eye, up (SDK 0.2.x headBaseToEyeHeight). Default 0.15
-    double neck_to_eye_forward_m =
-        0.09;                           // m, pivot to centre eye, forward (-Z) (headBaseToEyeProtrusion). Default 0.09
-    double ipd_m = 0.064;               // m, interpupillary distance (SDK profile default). Default 0.064
-    double eye_forward_offset_m = 0.0;  // m, each eye ahead (-Z) of the centre eye, head frame. Default 0
+    double neck_to_eye_vertical_m = 0.15;  // m, pivot to centre eye, up (SDK 0.2.x headBaseToEyeHeight)
+    double neck_to_eye_forward_m = 0.09;   // m, pivot to centre eye, forward (-Z) (headBaseToEyeProtrusion)
+    double ipd_m = 0.064;                  // m, interpupillary distance (SDK profile default)
+    double eye_forward_offset_m = 0.0;     // m, each eye ahead (-Z) of the centre eye, head frame
 };
 
 enum class Eye { kLeft, kRight };

@@ -23,11 +23,11 @@ TorsoRateSolution solveTorsoRate(const Eigen::Vector3d& r1_world, const Eigen::V
 
 struct TorsoParams {
     bool enabled = false;               // Tracker: use the torso model (true) or the neck model only for position
-    double torso_length_m = 0.55;       // m, seat to neck pivot (l_t of eq. 14). Default 0.55
-    double gravity_m_s2 = 9.80665;      // m/s^2, subtracted from the world-frame accelerometer. Default 9.80665
-    double upright_gain_1_s = 0.05;     // 1/s, pulls the torso estimate back to upright (0 = paper). Default 0.05
-    double velocity_damping_1_s = 0.5;  // 1/s, leak of the integrated head velocity (0 = paper). Default 0.5
-    double max_lean_rad = 1.0;          // rad, torso tilt from vertical is clamped to this. Default 1.0 (57 deg)
+    double torso_length_m = 0.55;       // m, seat to neck pivot (l_t of eq. 14)
+    double gravity_m_s2 = 9.80665;      // m/s^2, subtracted from the world-frame accelerometer
+    double upright_gain_1_s = 0.05;     // 1/s, pulls the torso estimate back to upright (0 = paper)
+    double velocity_damping_1_s = 0.5;  // 1/s, leak of the integrated head velocity (0 = paper)
+    double max_lean_rad = 1.0;          // rad, torso tilt from vertical is clamped to this
 };
 
 struct TorsoState {

@@ -13,10 +13,10 @@ struct GyroBiasAtTemperature {
 };
 
 struct GyroCalibrationParams {
-    Eigen::Matrix3d scale = Eigen::Matrix3d::Identity();  // K of eq. (4): scale and cross-axis terms (default I)
+    Eigen::Matrix3d scale = Eigen::Matrix3d::Identity();  // K of eq. (4): scale and cross-axis terms
     Eigen::Vector3d bias_imu = Eigen::Vector3d::Zero();   // rad/s, b of eq. (4) when the table is empty or T unknown
     // Optional temperature-dependent bias table, any order (sorted by setParams). Between entries the bias is
-    // interpolated linearly; outside it is held at the nearest entry (no extrapolation). Default empty.
+    // interpolated linearly; outside it is held at the nearest entry (no extrapolation).
     std::vector<GyroBiasAtTemperature> bias_table;
 };
 

@@ -14,8 +14,8 @@
 namespace riftlab::tracker::calibration {
 
 struct MagCalibration {
-    Eigen::Vector3d hard_iron = Eigen::Vector3d::Zero();      // mag unit, offset subtracted first (default 0)
-    Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();  // unitless, applied after the offset (default I)
+    Eigen::Vector3d hard_iron = Eigen::Vector3d::Zero();      // mag unit, offset subtracted first
+    Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();  // unitless, applied after the offset
     Eigen::Vector3d apply(const Eigen::Vector3d& raw_imu) const { return soft_iron * (raw_imu - hard_iron); }
 };
 
@@ -36,7 +36,7 @@ std::optional<Eigen::Vector3d> sphereCenterFrom4(const std::array<Eigen::Vector3
 struct FourPointParams {
     double min_angle_rad = 0.5;  // rad, each point's orientation differs from all earlier ones (SDK 0.5)
     // Each point's mag differs from all earlier ones by this fraction of the field norm (SDK: 0.2 gauss for a
-    // ~0.5 gauss field, so 0.4), and the 4th lies this far off the plane of the first three. Default 0.4.
+    // ~0.5 gauss field, so 0.4), and the 4th lies this far off the plane of the first three.
     double min_separation_rel = 0.4;
     double max_radius_change_rel = 0.5;  // a fit whose radius differs from the mean raw norm by more is refused
 };

@@ -14,14 +14,14 @@
 namespace riftlab::tracker::calibration {
 
 struct OnlineHardIronParams {
-    double tau_s = 60.0;       // s, forgetting time of the sums (the window), default 60
-    double min_time_s = 10.0;  // s of readings before an estimate is offered, default 10
-    double min_spread = 0.3;   // rotation spread: 2nd eigenvalue of the offset's information / weight, default 0.3
+    double tau_s = 60.0;       // s, forgetting time of the sums (the window)
+    double min_time_s = 10.0;  // s of readings before an estimate is offered
+    double min_spread = 0.3;   // rotation spread: 2nd eigenvalue of the offset's information / weight
     // A smaller spread is enough when the applied offset plainly does not explain the readings (its residual above
     // max_residual_rel and over twice the fit's: an uncalibrated sensor) and the fit does: turns of about +-15 deg
-    // about one axis observe the offset across that axis, the part that moves the heading. Default 0.02.
+    // about one axis observe the offset across that axis, the part that moves the heading.
     double min_spread_misfit = 0.02;
-    double max_residual_rel = 0.04;  // RMS model residual / |m_world| above which no estimate is offered, default 0.04
+    double max_residual_rel = 0.04;  // RMS model residual / |m_world| above which no estimate is offered
     double ridge = 1e-3;             // pull towards the prior in unobservable directions (fraction of the weight)
 };
 

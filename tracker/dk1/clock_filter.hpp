@@ -8,9 +8,9 @@
 namespace riftlab::tracker::dk1 {
 
 struct ClockFilterParams {
-    double window_s = 0.5;    // s; each window keeps its minimum host-minus-device offset (jitter only adds delay); 0.5
-    int windows = 20;         // minima in the drift line fit (10 s at the defaults); 20
-    double max_drift = 1e-3;  // s/s, clamp of the fitted drift (crystals are ~1e-5..1e-4); 1e-3
+    double window_s = 0.5;    // s; each window keeps its minimum host-minus-device offset (jitter only adds delay)
+    int windows = 20;         // minima in the drift line fit (10 s at the defaults)
+    double max_drift = 1e-3;  // s/s, clamp of the fitted drift (crystals are ~1e-5..1e-4)
 };
 
 struct ClockFilterState {

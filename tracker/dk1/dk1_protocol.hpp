@@ -111,7 +111,7 @@ struct ConfigReport {  // report 2
     std::uint16_t command_id = 0;
     std::uint8_t flags = config_flags::kUseCalibration | config_flags::kAutoCalibration |
                          config_flags::kCommandKeepAlive;  // firmware boot default
-    std::uint8_t packet_interval = 1;                      // ticks; rate = 1000 / (interval + 1) Hz; default 1 (500 Hz)
+    std::uint8_t packet_interval = 1;                      // ticks; rate = 1000 / (interval + 1) Hz
     std::uint16_t sample_rate_hz = 1000;                   // read-only, fixed by the firmware
     double reportRateHz() const { return 1000.0 / (packet_interval + 1.0); }
 };

@@ -31,16 +31,16 @@ struct ConvertedSample {
 
 struct FirmwareParams {
     std::string serial = "RLEMU0000001";            // 12 characters, report 10
-    std::uint16_t boot_tick = 0;                    // tick counter at power-on; near 65535 puts the first wrap early; 0
-    double default_temperature_c = 31.5;            // deg C when a sample has none; 31.5
-    double mag_rate_hz = 220.0;                     // HMC5983 output rate, Hz; readings repeat between updates; 220
+    std::uint16_t boot_tick = 0;                    // tick counter at power-on; near 65535 puts the first wrap early
+    double default_temperature_c = 31.5;            // deg C when a sample has none
+    double mag_rate_hz = 220.0;                     // HMC5983 output rate, Hz; readings repeat between updates
     dk1::RangeReport boot_range{0, 4, 1000, 1300};  // g, deg/s, mgauss at power-on (SDK raises mag to 2500)
     dk1::DisplayInfoReport display{};               // firmware defaults (type 1, 1280x800, 149760 x 93600 um, ...)
     // Factory calibration answered by report 3 (applied by the firmware before packing, so only reported): small
     // plausible offsets (counts of 1e-4 SI) and identity matrices, at 25 C.
     dk1::CalibrationReport calibration{0, {150, -80, 40}, {12, -7, 3}, {}, {}, 2500};
     // Optional test hook: called on every tick while powered (from the thread that calls tick()) with the converted
-    // sample; empty = off (the default). It observes only; packing and counters are the same with or without it.
+    // sample; empty = off. It observes only; packing and counters are the same with or without it.
     // A copy of the firmware (e.g. EmulatedBus::firmwareSnapshot()) copies the hook too.
     std::function<void(const ConvertedSample&)> on_converted_sample;
 };

@@ -52,9 +52,9 @@ struct OrientationRun {
 // (std::optional<Eigen::Quaterniond>) and .movement (bool), e.g. riftlab_log's LogRecord) and scores it.
 // enu_from_gt: identity for ENU ground truth (BROAD), enuFromWorld() for ground truth in riftlab's world frame.
 // align_fit_s: the heading offset of the aligned total is fitted on the samples with ground truth (movement or not)
-// of the first align_fit_s seconds after the first sample. Default 10 s. skip_start_s: movement samples of the first
+// of the first align_fit_s seconds after the first sample. skip_start_s: movement samples of the first
 // skip_start_s seconds after the log's first sample are not scored (the filter's start-up, e.g. its search for
-// north; the filter still runs over them). Default 0.
+// north; the filter still runs over them).
 template <typename Records>
 OrientationRun runOrientationEval(const Records& records, const FusionParams& params,
                                   const Eigen::Quaterniond& enu_from_gt = Eigen::Quaterniond::Identity(),

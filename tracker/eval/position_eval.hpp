@@ -18,7 +18,7 @@ struct PositionEvalParams {
     FusionParams fusion;            // the orientation filter run over the samples
     TorsoParams torso;              // kinematic model (enabled is ignored: always run)
     NeckModelParams neck;           // neck geometry used by the kinematic model
-    double series_period_s = 0.05;  // s, spacing of the error series (plots). Default 50 ms
+    double series_period_s = 0.05;  // s, spacing of the error series (plots)
 };
 
 struct PositionEvalResult {

@@ -98,11 +98,11 @@ struct PredictorConfig {
 std::vector<PredictorConfig> defaultPredictorSet();
 
 struct PredictionEvalParams {
-    std::vector<double> horizons_s = {0.02, 0.04, 0.06, 0.1};  // s. Default 20, 40, 60, 100 ms
-    double rest_speed_rad_s = 0.05;  // rad/s, "still" when |omega| stays below this ... Default 0.05 (2.9 deg/s)
-    double rest_window_s = 0.2;      // s, ... within +-window/2 of the sample. Default 0.2
-    bool movement_only = false;      // errors only over samples with movement == true (BROAD protocol). Default off
-    double skip_start_s = 0.5;       // s, samples before this (filter start-up) are not scored. Default 0.5
+    std::vector<double> horizons_s = {0.02, 0.04, 0.06, 0.1};  // s
+    double rest_speed_rad_s = 0.05;                            // rad/s, "still" when |omega| stays below this ...
+    double rest_window_s = 0.2;                                // s, ... within +-window/2 of the sample
+    bool movement_only = false;  // errors only over samples with movement == true (BROAD protocol)
+    double skip_start_s = 0.5;   // s, samples before this (filter start-up) are not scored
 };
 
 struct PredictionResult {

@@ -28,16 +28,16 @@
 namespace riftlab::tracker::eval {
 
 struct StabilityParams {
-    double window_s = 0.1;        // s, sliding window of the limiter self-check. Default 100 ms
-    double skip_start_s = 0.5;    // s, windows (both checks) ending before this are not scored. Default 0.5
+    double window_s = 0.1;        // s, sliding window of the limiter self-check
+    double skip_start_s = 0.5;    // s, windows (both checks) ending before this are not scored
     double align_at_s = 0.5;      // s, the view's heading is aligned to the truth at the first truth sample from here
     double world_window_s = 0.1;  // s, window of the apparent world motion (the app picks 1 s for optical truth)
-    double after_s = 30.0;        // s, mean error of the samples after this too. Default 30
-    double within_deg = 1.0;      // deg, the error time_to_within_s waits for. Default 1
-    double margin_deg_s = 0.5;    // deg/s, tolerance of windows_over_margin (the acceptance of issue 26). 0.5
-    double speed_span_s = 0.02;   // s, span the true head speed is measured over. Default 20 ms
+    double after_s = 30.0;        // s, mean error of the samples after this too
+    double within_deg = 1.0;      // deg, the error time_to_within_s waits for
+    double margin_deg_s = 0.5;    // deg/s, tolerance of windows_over_margin
+    double speed_span_s = 0.02;   // s, span the true head speed is measured over
     // The bound the apparent world motion is judged by: the display limiter's bound function with these parameters
-    // (default: the limiter's defaults, the perception thresholds of docs/orientation.md), fed the true head speed.
+    // (DisplayParams{}: the perception thresholds of docs/orientation.md), fed the true head speed.
     // Not the tracker's own params.display: a loosened limiter must not loosen its judge.
     DisplayParams judge;
 };

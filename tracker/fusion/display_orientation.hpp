@@ -17,8 +17,8 @@ namespace riftlab::tracker {
 
 struct DisplayParams {
     // Bound on the rotation applied to the display beyond the gyro integration, deg/s: the base while the head is
-    // still, plus a fraction of the head's angular speed while it turns, capped. Defaults 0.5 deg/s, 0.05, 3 deg/s
-    // (scene-motion thresholds during head yaw: docs/orientation.md).
+    // still, plus a fraction of the head's angular speed while it turns, capped (scene-motion thresholds during head
+    // yaw: docs/orientation.md).
     double correction_still_deg_s = 0.5;
     double correction_speed_fraction = 0.05;
     double correction_max_deg_s = 3.0;

@@ -9,8 +9,9 @@
 //     Butterworth low-pass in that almost-inertial frame; samples far from g or far from the average are rejected;
 //     q <- q(t, -alpha phi) * q about the horizontal tilt axis t towards the averaged vector;
 //  4. yaw, eqs. (11)-(12): the calibrated magnetometer rotated to the world frame is compared in the horizontal
-//     plane with the heading stored in the nearest reference point (references scattered over SO(3); one global
-//     reference by default), with a vertical consistency (dip) check and norm/dip disturbance rejection;
+//     plane with the heading stored in the nearest reference point (references scattered over SO(3), or one global
+//     reference: FusionParams::yaw_reference_radius_rad), with a vertical consistency (dip) check and norm/dip
+//     disturbance rejection;
 //  5. gyro bias: at rest (low-passed gyro/accel deviations under thresholds for a minimum time) the bias follows
 //     the low-passed gyro; never from the corrections.
 #pragma once
@@ -30,128 +31,123 @@ namespace riftlab::tracker {
 
 struct FusionParams {
     // --- which corrections run (for the paper's Fig. 7: none / tilt / tilt + yaw) ---
-    bool mag_enabled = true;   // use the magnetometer for yaw correction (default on)
-    bool tilt_enabled = true;  // gravity tilt correction (default on)
-    // Learn the gyro bias while at rest (default on). The bias comes from the gyro alone, never from the tilt or yaw
+    bool mag_enabled = true;   // use the magnetometer for yaw correction
+    bool tilt_enabled = true;  // gravity tilt correction
+    // Learn the gyro bias while at rest. The bias comes from the gyro alone, never from the tilt or yaw
     // corrections: a correction read as bias would turn every later view.
     bool rest_bias_enabled = true;
 
     // --- calibration ---
-    calibration::GyroCalibrationParams gyro_calibration;  // K, b, temperature table (default identity, 0)
-    calibration::MagCalibration mag_calibration;          // hard/soft iron (default none)
-    bool mag_auto_calibration = false;            // collect the SDK's 4-point hard-iron fit while in use (default off)
-    calibration::FourPointParams mag_four_point;  // its separation rules
+    calibration::GyroCalibrationParams gyro_calibration;  // K, b, temperature table
+    calibration::MagCalibration mag_calibration;          // hard/soft iron
+    bool mag_auto_calibration = false;                    // collect the SDK's 4-point hard-iron fit while in use
+    calibration::FourPointParams mag_four_point;          // its separation rules
     // On-line hard-iron estimate from the tracked orientation (calibration/online_hard_iron.hpp), applied on top of
     // mag_calibration once the head has turned about two axes and the readings fit it: an uncalibrated or badly
     // calibrated DK1 magnetometer (offsets of the order of the earth field) then gives consistent headings.
-    // Default on.
     bool mag_online_hard_iron = true;
     calibration::OnlineHardIronParams mag_online;  // its window and acceptance tests
-    double mag_online_solve_interval_s = 1.0;      // s between solves, default 1
-    // The on-line offset is applied only when it exceeds this fraction of the field, default 0.1: on a calibrated
-    // sensor the fit's own error is a few percent (BROAD, fitted with the optical ground truth: 3-4 %), so smaller
-    // offsets would only add that error.
+    double mag_online_solve_interval_s = 1.0;      // s between solves
+    // The on-line offset is applied only when it exceeds this fraction of the field: on a calibrated sensor the
+    // fit's own error is a few percent (docs/orientation.md), so smaller offsets would only add that error.
     double mag_online_min_offset_rel = 0.1;
     // A change of the applied offset larger than this fraction of the field restarts the yaw references: north is
-    // taken again from the newly calibrated field, with the 1/n gains from n = mag_reconverge_samples, default 0.05
+    // taken again from the newly calibrated field, with the 1/n gains from n = mag_reconverge_samples.
     double mag_online_reset_rel = 0.05;
     // The start-up heading's first readings are taken only while the head turns slower than
     // mag_new_min_gyro_rad_s (an uncalibrated offset makes the heading a reading gives change with orientation),
-    // this many of them, default 300 (3 s at 100 Hz); 0 = off.
+    // this many of them; 0 = off.
     int mag_startup_slow_readings = 300;
     // s after north is taken for which the start-up heading waits for those slow readings; after it every reading
-    // counts, so a head that is never slow (moved at once) is not left to drift. Default 7 (cross-validated:
+    // counts, so a head that is never slow (moved at once) is not left to drift (cross-validated:
     // docs/orientation.md).
     double mag_startup_slow_max_s = 7.0;
 
     // --- tilt correction ---
-    double accel_lowpass_tau_s = 3.0;  // s, time constant of the eq. (9) average (2nd-order Butterworth), default 3
-    double tilt_tau_s = 0.0;           // s, alpha = dt / tilt_tau_s towards the average; 0 = alpha 1 (default 0)
+    double accel_lowpass_tau_s = 3.0;  // s, time constant of the eq. (9) average (2nd-order Butterworth)
+    double tilt_tau_s = 0.0;           // s, alpha = dt / tilt_tau_s towards the average; 0 = alpha 1
     // Rejection of samples far from g (| |a|/g - 1 | above this) and of samples farther than accel_reject_spike_m_s2
-    // from the average. Both default off (infinite): on BROAD any rejection biases the eq. (9) average (it drops
-    // one side of each acceleration), e.g. 0.5 / 2.0 raise the 6D inclination RMSE from 0.72 to 6.3 / 1.07 deg
-    // (docs/orientation.md); the 3 s average already removes linear acceleration.
+    // from the average; infinite = off. Any rejection biases the eq. (9) average (it drops one side of each
+    // acceleration; docs/orientation.md), and the average already removes linear acceleration.
     double accel_reject_norm_rel = std::numeric_limits<double>::infinity();
     double accel_reject_spike_m_s2 = std::numeric_limits<double>::infinity();
 
     // --- gyro bias ---
-    double bias_clip_rad_s = 2.0 * kDegToRad;            // rad/s, |bias| limit, default 2 deg/s
-    double rest_filter_tau_s = 0.5;                      // s, low-pass of the rest detector, default 0.5
-    double rest_gyro_threshold_rad_s = 2.0 * kDegToRad;  // rad/s, gyro deviation limit at rest, default 2 deg/s
-    double rest_accel_threshold_m_s2 = 0.5;              // m/s^2, accel deviation limit at rest, default 0.5
-    double rest_min_time_s = 1.5;  // s, rest must last this long before the bias is learned, default 1.5
+    double bias_clip_rad_s = 2.0 * kDegToRad;            // rad/s, |bias| limit
+    double rest_filter_tau_s = 0.5;                      // s, low-pass of the rest detector
+    double rest_gyro_threshold_rad_s = 2.0 * kDegToRad;  // rad/s, gyro deviation limit at rest
+    double rest_accel_threshold_m_s2 = 0.5;              // m/s^2, accel deviation limit at rest
+    double rest_min_time_s = 1.5;                        // s, rest must last this long before the bias is learned
     // A slow pan (1-2 deg/s) turns the gyro steadily, which the gyro's deviation from its low-pass cannot tell from
     // a bias. So at rest the low-passed gyro must also be within rest_bias_change_rad_s of the current bias
-    // estimate (rad/s, default 0.5 deg/s; or within 3 sd of it, while it is that uncertain), and the magnetometer (when
-    // it reads) must keep still: the angle between its low-passed reading and the one at the rest's start below
-    // rest_mag_threshold_rad (rad, default 0.5 deg; a yaw turns the field by cos(dip) of the angle, 0.47 at 62 deg;
-    // BROAD's low-passed field wanders up to 0.56 deg in 1.5 s at rest).
+    // estimate (rad/s; or within 3 sd of it, while it is that uncertain), and the magnetometer (when it reads) must
+    // keep still: the angle between its low-passed reading and the one at the rest's start below
+    // rest_mag_threshold_rad (rad; a yaw turns the field by cos(dip) of the angle; docs/orientation.md).
     double rest_bias_change_rad_s = 0.5 * kDegToRad;
     double rest_mag_threshold_rad = 0.5 * kDegToRad;
-    // The bias at rest is read from the low-passed gyro this long ago (s, default 1, at most 1.2), and only while the
+    // The bias at rest is read from the low-passed gyro this long ago (s, at most 1.2), and only while the
     // rest has lasted rest_min_time_s beyond that: a movement that starts slowly ends the rest before its first second
     // reaches the bias.
     double rest_delay_s = 1.0;
     // Bias in motion (VQF, Laidig & Seel 2023, sec. 3.3): the residual of the tilt correction (horizontal axes) and
     // of the magnetometer's drift correction (vertical axis) are read as the low-passed world-frame bias, a Kalman
-    // update on the bias with its own covariance. Default on.
+    // update on the bias with its own covariance.
     bool motion_bias_enabled = true;
-    double bias_sigma_init_rad_s = 0.5 * kDegToRad;    // rad/s, prior sd of the bias, default 0.5 deg/s
-    double bias_forgetting_time_s = 100.0;             // s, the covariance grows by (0.1 deg/s)^2 in this time, 100
-    double bias_sigma_motion_rad_s = 0.1 * kDegToRad;  // rad/s, steady sd in motion (tilt residual), 0.1 deg/s
+    double bias_sigma_init_rad_s = 0.5 * kDegToRad;    // rad/s, prior sd of the bias
+    double bias_forgetting_time_s = 100.0;             // s, the covariance grows by (0.1 deg/s)^2 in this time
+    double bias_sigma_motion_rad_s = 0.1 * kDegToRad;  // rad/s, steady sd in motion (tilt residual)
     // About world up only the magnetometer sees the bias: the heading error with the yaw corrections added back
-    // drifts at the remaining bias (its slope between means over bias_mag_interval_s, s, default 1); sd of one such
-    // slope, rad/s, default 0.5 deg/s.
+    // drifts at the remaining bias (its slope between means over bias_mag_interval_s, s); bias_sigma_mag_rad_s: sd
+    // of one such slope, rad/s.
     double bias_mag_interval_s = 1.0;
-    // s, the bias update runs at most this often, on the summed interval (the residuals are summed in between),
-    // default 0.1 (docs/orientation.md, "Cost").
+    // s, the bias update runs at most this often, on the summed interval (the residuals are summed in between;
+    // docs/orientation.md, "Cost").
     double bias_update_interval_s = 0.1;
     double bias_sigma_mag_rad_s = 0.5 * kDegToRad;
-    double bias_sigma_rest_rad_s = 0.03 * kDegToRad;  // rad/s, steady sd at rest, default 0.03 deg/s
+    double bias_sigma_rest_rad_s = 0.03 * kDegToRad;  // rad/s, steady sd at rest
 
     // --- yaw correction ---
-    double mag_tau_s = 20.0;  // s, alpha_2 = dt / mag_tau_s, default 20 (cross-validated: docs/orientation.md)
-    double mag_norm_threshold_rel = 0.1;              // relative norm change counted as a disturbance, default 0.1
-    double mag_dip_threshold_rad = 10.0 * kDegToRad;  // dip change counted as a disturbance, default 10 deg
-    double mag_current_tau_s = 0.05;                  // s, low-pass of norm and dip before comparing them, default 0.05
-    double mag_ref_tau_s = 20.0;   // s, how fast the undisturbed reference norm/dip follow, default 20
-    double mag_new_time_s = 20.0;  // s, of steady motion before a new field is accepted, default 20
-    // s, the same for the very first field, default 2 (docs/orientation.md, "Cross-validated defaults")
+    double mag_tau_s = 20.0;              // s, alpha_2 = dt / mag_tau_s (cross-validated: docs/orientation.md)
+    double mag_norm_threshold_rel = 0.1;  // relative norm change counted as a disturbance
+    double mag_dip_threshold_rad = 10.0 * kDegToRad;  // dip change counted as a disturbance
+    double mag_current_tau_s = 0.05;                  // s, low-pass of norm and dip before comparing them
+    double mag_ref_tau_s = 20.0;                      // s, how fast the undisturbed reference norm/dip follow
+    double mag_new_time_s = 20.0;                     // s, of steady motion before a new field is accepted
+    // s, the same for the very first field (docs/orientation.md, "Cross-validated defaults")
     double mag_new_first_time_s = 2.0;
-    double mag_new_min_gyro_rad_s = 20.0 * kDegToRad;  // rad/s, motion needed to count that time, default 20 deg/s
+    double mag_new_min_gyro_rad_s = 20.0 * kDegToRad;  // rad/s, motion needed to count that time
     double mag_max_rejection_time_s = 60.0;  // s, after this much rejection a steady new field is taken faster
     double mag_min_horizontal_rel = 0.05;    // horizontal part of the field below this fraction: no heading
     // A field that only passes the norm and dip tests for moments during a disturbance (a magnet attached to the
     // head sweeps through the reference's norm and dip as the head turns) must not correct yaw: after a
-    // disturbance the field has to stay undisturbed this long before it is used again, default 1.5 s
-    // (1 s lets the unit test's simulated attached magnet pull the heading 35 deg; docs/orientation.md).
+    // disturbance the field has to stay undisturbed this long (s) before it is used again (docs/orientation.md).
     double mag_recover_time_s = 1.5;
-    // After a disturbance longer than this (s, default 10) the heading is found again with the start-up gains
-    // 1/n, n starting at mag_reconverge_samples (default 100 corrections = 1 s at 100 Hz; 0 = off).
+    // After a disturbance longer than this (s) the heading is found again with the start-up gains 1/n, n starting
+    // at mag_reconverge_samples (corrections; 0 = off).
     double mag_reconverge_after_s = 10.0;
     double mag_reconverge_samples = 100.0;
-    // Reference points (paper sec. 6): a reference applies within this angle of its orientation. pi (default) =
+    // Reference points (paper sec. 6): a reference applies within this angle of its orientation. pi =
     // one global reference (best with a calibrated magnetometer); 0.5 rad = the paper's scattered references,
     // robust to uncalibrated hard iron.
     double yaw_reference_radius_rad = kPi;
-    int yaw_max_references = 200;  // default 200
+    int yaw_max_references = 200;  // references stored at most (a reading with none near and no room is not used)
 
     // Where the magnetic north is first taken, the first readings' turn of the world is the choice of frame, not a
-    // correction: the yaw corrections of the first mag_north_readings readings (default 50, 0.5 s at 100 Hz) are
+    // correction: the yaw corrections of the first mag_north_readings readings are
     // reported as FusionDiagnostics::yaw_north_rad (the display's heading origin takes them). Every later correction
     // (the 1/n mean going on, alpha_2, re-finding, new references) is a correction of the estimate.
     int mag_north_readings = 50;
 
-    // A gap in the samples longer than max_dt_s (s, default 0.1: an unplug and replug, a stalled reader) is a
+    // A gap in the samples longer than max_dt_s (s; an unplug and replug, a stalled reader) is a
     // reconnect: the head may have turned any amount, so the orientation is taken again (tilt from the accelerometer,
     // its average restarted; the heading re-found from the magnetometer with the 1/n gains from n = 1 once north is
-    // known); the bias, calibration and field are kept. For gap_reacquire_s after it (s, default 0.02: the re-taken
+    // known); the bias, calibration and field are kept. For gap_reacquire_s after it (s; the re-taken
     // tilt and the first reading's heading; the 1/n mean after it is a correction) the corrections are the
     // re-acquisition (FusionDiagnostics::reacquiring), not drift.
     double max_dt_s = 0.1;
     double gap_reacquire_s = 0.02;
     // s, the tilt and yaw corrections run at most this often (on the accumulated dt; the accel average is updated
-    // every sample), default 0.01 (100 Hz); 0 = every sample. Saves most of their cost at 1 kHz.
+    // every sample); 0 = every sample. Saves most of their cost at 1 kHz.
     double correction_interval_s = 0.01;
 };
 

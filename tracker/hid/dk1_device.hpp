@@ -24,15 +24,15 @@
 namespace riftlab::tracker::hid {
 
 struct DeviceParams {
-    int report_rate_hz = 1000;                    // 1000 (packet interval 0) or 500 (interval 1); 1000
-    std::uint16_t keepalive_interval_ms = 10000;  // firmware keep-alive window sent in report 8, ms; 10000
-    double keepalive_period_s = 3.0;              // s between keep-alives (SDK: 3 s); 0 disables them (tests); 3
-    double stall_timeout_s = 0.5;                 // s without a report while connected: send a keep-alive now; 0.5
-    bool reconnect = true;                        // reopen automatically after an unplug; true
-    double reconnect_period_s = 0.25;             // s between reopen attempts; 0.25
-    int read_timeout_ms = 20;                     // hid_read_timeout per loop, ms; bounds stop() latency; 20
-    std::size_t queue_capacity = 8192;            // samples held for the tracker before the oldest is dropped; 8192
-    bool capture_raw = false;                     // also queue each raw report (riftlab record --raw); false
+    int report_rate_hz = 1000;                    // 1000 (packet interval 0) or 500 (interval 1)
+    std::uint16_t keepalive_interval_ms = 10000;  // firmware keep-alive window sent in report 8, ms
+    double keepalive_period_s = 3.0;              // s between keep-alives (SDK: 3 s); 0 disables them (tests)
+    double stall_timeout_s = 0.5;                 // s without a report while connected: send a keep-alive now
+    bool reconnect = true;                        // reopen automatically after an unplug
+    double reconnect_period_s = 0.25;             // s between reopen attempts
+    int read_timeout_ms = 20;                     // hid_read_timeout per loop, ms; bounds stop() latency
+    std::size_t queue_capacity = 8192;            // samples held for the tracker before the oldest is dropped
+    bool capture_raw = false;                     // also queue each raw report (riftlab record --raw)
     double host_epoch_s = std::numeric_limits<double>::quiet_NaN();  // host time that is t = 0; NaN: at open
     dk1::StreamParams stream;                                        // decoder parameters (gap bridging, clock filter)
 };

@@ -26,15 +26,15 @@ namespace riftlab::tracker::hid {
 
 struct EmulatedBusParams {
     emulator::FirmwareParams firmware;
-    bool real_time = false;               // false: driven by advanceTo(); true: follows the steady clock; false
-    double usb_latency_s = 0.0001;        // s from a report's build to its arrival at the host; 0.0001
-    double usb_jitter_s = 0.0;            // s, extra latency uniform in [0, jitter] (order kept); 0
-    double drop_probability = 0.0;        // reports lost on the bus (the firmware thinks they were sent); 0
-    double garbage_probability = 0.0;     // reports replaced by garbage (short, wrong ID, zero count); 0
-    double host_read_delay_s = 0.0;       // slow host: each hid_read first spends this long; 0
-    double feature_latency_s = 0.0005;    // s per control transfer (GET/SET_FEATURE); 0.0005
-    std::size_t host_buffer_reports = 1;  // reports the host side holds; the firmware waits (averages) when full; 1
-    std::uint64_t seed = 1;               // RNG seed for jitter, drops and garbage; 1
+    bool real_time = false;               // false: driven by advanceTo(); true: follows the steady clock
+    double usb_latency_s = 0.0001;        // s from a report's build to its arrival at the host
+    double usb_jitter_s = 0.0;            // s, extra latency uniform in [0, jitter] (order kept)
+    double drop_probability = 0.0;        // reports lost on the bus (the firmware thinks they were sent)
+    double garbage_probability = 0.0;     // reports replaced by garbage (short, wrong ID, zero count)
+    double host_read_delay_s = 0.0;       // slow host: each hid_read first spends this long
+    double feature_latency_s = 0.0005;    // s per control transfer (GET/SET_FEATURE)
+    std::size_t host_buffer_reports = 1;  // reports the host side holds; the firmware waits (averages) when full
+    std::uint64_t seed = 1;               // RNG seed for jitter, drops and garbage
     std::string path = "emulated:dk1";    // device path reported by hid_enumerate
 };
 

@@ -32,7 +32,7 @@ struct PoseQuery {
 
 class PoseHistory {
 public:
-    // capacity: entries kept (default 4096, about 4 s at 1 kHz); at least 2.
+    // capacity: entries kept (4096: about 4 s at 1 kHz); at least 2.
     explicit PoseHistory(std::size_t capacity = 4096);
 
     // Appends a pose. Returns false (and stores nothing) when t_s is not after the newest entry, or when a value

@@ -33,39 +33,39 @@ std::optional<PredictorKind> predictorFromName(std::string_view name);
 // its velocity part (towards no prediction) and its alpha + jerk part by what they recently earned. The window is in
 // seconds, so one set works at 1 kHz (DK1) and 285.7 Hz (BROAD).
 struct AdaptivePredictorParams {
-    double accel_window_s = 0.020;     // s, window of the cubic SG fit for alpha and jerk. Default 20 ms
-    double jerk_gain = 0.6;            // scale on the jerk term jerk s^2 / 2. Default 0.6
-    double jitter_speed_rad_s = 0.35;  // rad/s, below this the horizon shrinks (smoothstep). Default 0.35
+    double accel_window_s = 0.020;     // s, window of the cubic SG fit for alpha and jerk
+    double jerk_gain = 0.6;            // scale on the jerk term jerk s^2 / 2
+    double jitter_speed_rad_s = 0.35;  // rad/s, below this the horizon shrinks (smoothstep)
     // Bounds on the extrapolation: what a head can do (docs/prediction.md cites the sources) ...
     double max_speed_rad_s = 13.6;    // rad/s, the extrapolation never speeds beyond max(|omega|, this). 780 deg/s
-    double max_accel_rad_s2 = 931.0;  // rad/s^2, |alpha|; alpha + jerk part <= this h^2 / 2. Default 931
-    double max_jerk_rad_s3 = 7400.0;  // rad/s^3, |jerk|. Default 7400
+    double max_accel_rad_s2 = 931.0;  // rad/s^2, |alpha|; alpha + jerk part <= this h^2 / 2
+    double max_jerk_rad_s3 = 7400.0;  // rad/s^3, |jerk|
     // ... and what the fit window shows: the alpha + jerk part is no larger than a constant acceleration of
     // secant_factor |omega(now) - omega(now - window)| / window would give.
-    double secant_factor = 3.0;  // Default 3
+    double secant_factor = 3.0;
     // Error feedback (causal): at fixed horizons (10, 20, 40, 80 ms) the velocity part v and the alpha + jerk part x
     // of the extrapolation are stored and, once that time has passed, compared with the rotation the gyro measured
     // (e, the integral of omega). Exponentially weighted least squares fit e = c_v v + c_x x, pulled towards
     // c_v = c_x = 1 by feedback_prior_rad2; c_v in [0, 1] (0: no prediction), c_x in [0, feedback_max_gain].
     // Gains for other horizons are interpolated in log(horizon).
-    double feedback_tau_s = 0.1;        // s, time constant of the weights; 0 = feedback off (gains 1). Default 0.1
-    double feedback_prior_rad2 = 1e-5;  // rad^2, pull towards gains of 1 (weights average to 1). Default 1e-5
-    double feedback_max_gain = 1.2;     // upper clamp of c_x. Default 1.2
+    double feedback_tau_s = 0.1;        // s, time constant of the weights; 0 = feedback off (gains 1)
+    double feedback_prior_rad2 = 1e-5;  // rad^2, pull towards gains of 1 (weights average to 1)
+    double feedback_max_gain = 1.2;     // upper clamp of c_x
 };
 
 struct PredictionParams {
-    PredictorKind kind = PredictorKind::kAdaptive;  // which method predict() uses. Default adaptive (4)
-    double max_horizon_s = 0.2;                     // s, horizons are clamped to [0, max]. Default 200 ms
+    PredictorKind kind = PredictorKind::kAdaptive;  // which method predict() uses
+    double max_horizon_s = 0.2;                     // s, horizons are clamped to [0, max]
     // Methods (2) and (3): Savitzky-Golay smoothing of omega, and for (3) its derivative.
-    int velocity_window = 5;   // samples, SG window for omega; 1 = raw newest gyro. Default 5
-    int velocity_order = 2;    // SG order for omega (< velocity_window). Default 2
-    int accel_window = 5;      // samples, SG window for alpha (>= 2). Default 5
-    int accel_order = 2;       // SG order for alpha (1 .. accel_window-1). Default 2
-    double accel_scale = 1.0;  // method (3): scale on the alpha term (0.5 = "halved"). Default 1
+    int velocity_window = 5;   // samples, SG window for omega; 1 = raw newest gyro
+    int velocity_order = 2;    // SG order for omega (< velocity_window)
+    int accel_window = 5;      // samples, SG window for alpha (>= 2)
+    int accel_order = 2;       // SG order for alpha (1 .. accel_window-1)
+    double accel_scale = 1.0;  // method (3): scale on the alpha term (0.5 = "halved")
     // Horizon shortening for slow rotation (methods 2, 3): horizon * (min + (1-min) * smoothstep(|omega| / full)).
-    bool shorten_horizon = true;            // Default on (the paper shortens for slow rotation)
-    double shorten_full_speed_rad_s = 0.3;  // rad/s, speed from which the full horizon is used. Default 0.3
-    double shorten_min_fraction = 0.0;      // fraction of the horizon kept at rest. Default 0
+    bool shorten_horizon = true;            // the paper shortens for slow rotation
+    double shorten_full_speed_rad_s = 0.3;  // rad/s, speed from which the full horizon is used
+    double shorten_min_fraction = 0.0;      // fraction of the horizon kept at rest
     AdaptivePredictorParams adaptive;       // method (4)
 };
 

@@ -25,7 +25,7 @@ class OrientationSpline;  // trajectory.hpp
 // rest to rate r with D = r T / 2, the rate is the smooth step r (3 s^2 - 2 s^3)).
 class MinJerkTrack {
 public:
-    // Keyframes in increasing time; a repeated value is a rest. rate: units/s at the key (default 0).
+    // Keyframes in increasing time; a repeated value is a rest. rate: units/s at the key.
     void add(double t_s, double value, double rate = 0.0);
     double value(double t_s) const;
     double lastTimeS() const { return keys_.empty() ? 0.0 : keys_.back().t; }
@@ -49,9 +49,9 @@ struct HeadTruth {
 
 // Body geometry of the simulated user (the tracker's NeckModelParams / TorsoParams defaults).
 struct BodyGeometry {
-    double torso_length_m = 0.55;          // m, seat to neck pivot. Default 0.55
-    double neck_to_eye_vertical_m = 0.15;  // m. Default 0.15
-    double neck_to_eye_forward_m = 0.09;   // m. Default 0.09
+    double torso_length_m = 0.55;          // m, seat to neck pivot
+    double neck_to_eye_vertical_m = 0.15;  // m
+    double neck_to_eye_forward_m = 0.09;   // m
 };
 
 class HeadMotion {

@@ -30,9 +30,9 @@ struct TrajectorySample {
 };
 
 struct TrajectoryLimits {
-    double norm_tolerance = 1e-3;  // |‖q‖ - 1| allowed before the sample is refused. Default 1e-3
-    double max_gap_s = 0.5;        // s, the longest step between two samples. Default 0.5
-    double min_rate_hz = 30.0;     // Hz, the lowest median sample rate. Default 30
+    double norm_tolerance = 1e-3;  // |‖q‖ - 1| allowed before the sample is refused
+    double max_gap_s = 0.5;        // s, the longest step between two samples
+    double min_rate_hz = 30.0;     // Hz, the lowest median sample rate
 };
 
 // Parses and checks the CSV text (`name` prefixes the messages). The header must name t_s, qw, qx, qy and qz (in
