@@ -23,8 +23,8 @@ struct TrackerParams {
     DisplayParams display;        // the shown orientation: imperceptible corrections of the filter's estimate
     PredictionParams prediction;  // predictor and horizon schedule
     NeckModelParams neck;         // eye positions from the orientation (eq. 13)
-    TorsoParams torso;            // seated two-link model (eqs. 14-16); off by default
-    int history_capacity = 4096;  // poses kept for "orientation at t" queries (about 4 s at 1 kHz). Default 4096
+    TorsoParams torso;            // seated two-link model (eqs. 14-16), when enabled
+    int history_capacity = 4096;  // poses kept for "orientation at t" queries (about 4 s at 1 kHz)
 };
 
 struct TrackerPrediction {
@@ -68,8 +68,9 @@ public:
     const TrackerParams& params() const { return params_; }
     void reset();
 
-    // One IMU sample (imu frame, SI). Non-finite or out-of-order samples are counted and skipped by the filter.
-    void addSample(const ImuSample& sample);
+    // One IMU sample (imu frame, SI). Returns the filter's status (Fusion::update): a skipped sample (non-finite,
+    // out of order, implausible) changes nothing but the filter's counters.
+    SampleStatus addSample(const ImuSample& sample);
 
     // Orientation at an absolute time: past the newest sample it is predicted; inside the history interpolated.
     TrackerPrediction predict(double target_t_s) const;
