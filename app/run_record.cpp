@@ -22,18 +22,37 @@ namespace riftlab::app {
 
 namespace {
 
+// Where part `index` (from 1) of a take split into parts is written: the number before the file's extension
+// (take.csv -> take.001.csv, take.csv.gz -> take.001.csv.gz, take.csv.raw -> take.001.csv.raw, NAME -> NAME.001),
+// at least three digits and as many as the last part needs.
+std::string partPath(const std::string& path, long index, long parts) {
+    const std::filesystem::path p(path);
+    const std::string name = p.filename().string();
+    std::string ext = p.extension().string();
+    for (const char* e : {".csv.gz", ".csv.raw", ".raw.gz"}) {
+        const std::string known = e;
+        if (name.size() > known.size() && name.ends_with(known)) ext = known;
+    }
+    if (ext.size() >= name.size()) ext.clear();  // ".csv" alone is a name, not an extension
+    const std::size_t width = std::max<std::size_t>(3, std::to_string(parts).size());
+    std::string number = std::to_string(index);
+    number.insert(0, width - std::min(width, number.size()), '0');
+    return (p.parent_path() / (name.substr(0, name.size() - ext.size()) + "." + number + ext)).string();
+}
+
 // The recorded CSV: streamed into OUT.partial (StreamOutput, app/atomic_file.hpp: a leftover OUT.partial is kept and
 // OUT.partial.N written instead; a second recorder to the same OUT is refused. ImuLogWriter flushes every line, so a
 // killed recorder leaves a readable partial) and renamed over OUT only when the recording ends or is interrupted; an
 // existing OUT is untouched until then. Samples whose time is not after the previous one are dropped and counted: the
-// reader rejects a log whose time goes backwards.
+// reader rejects a log whose time goes backwards. A take longer than one part is written as parts (partPath), each
+// renamed when the next one starts, so every file written is a log the reader takes.
 class Recording {
 public:
-    Expected<void> open(const std::string& out) {
-        Expected<StreamOutput> stream = StreamOutput::open(out);
-        if (!stream) return stream.error();
-        stream_ = std::move(*stream);
-        return writer_.open(stream_.fd(), stream_.path(), "gauss", tracker::log::GroundTruthFrame::kNone);
+    // `parts` > 1: OUT is split, part k at partPath(out, k, parts).
+    Expected<void> open(const std::string& out, long parts) {
+        out_ = out;
+        parts_ = parts;
+        return openPart();
     }
     Expected<void> append(const tracker::ImuSample& s) {
         if (written_ > 0 && !(s.t_s > last_t_s_)) {
@@ -47,21 +66,53 @@ public:
         ++written_;
         return {};
     }
+    // Ends the part being written and starts the next one.
+    Expected<void> nextPart() {
+        if (auto ok = finish(); !ok) return ok;
+        return openPart();
+    }
     Expected<void> finish() {
         if (auto ok = writer_.close(); !ok) return ok;
-        return stream_.commit();
+        if (auto ok = stream_.commit(); !ok) return ok;
+        written_files_.push_back(stream_.target());
+        return {};
     }
     long written() const { return written_; }
     long droppedTime() const { return dropped_time_; }
     int fd() const { return stream_.fd(); }
+    long part() const { return part_; }
+    // What was written: "OUT", or "OUT.001.csv to OUT.004.csv (4 parts)".
+    std::string filesText() const {
+        if (parts_ <= 1 || written_files_.empty()) return out_;
+        if (written_files_.size() == 1) return written_files_.front() + " (1 part)";
+        return written_files_.front() + " to " + written_files_.back() + " (" + std::to_string(written_files_.size()) +
+               " parts)";
+    }
 
 private:
+    Expected<void> openPart() {
+        ++part_;
+        const std::string path = parts_ > 1 ? partPath(out_, part_, parts_) : out_;
+        Expected<StreamOutput> stream = StreamOutput::open(path);
+        if (!stream) return stream.error();
+        stream_ = std::move(*stream);
+        return writer_.open(stream_.fd(), stream_.path(), "gauss", tracker::log::GroundTruthFrame::kNone);
+    }
+
+    std::string out_;
+    long parts_ = 1, part_ = 0;
+    std::vector<std::string> written_files_;
     StreamOutput stream_;
     tracker::log::ImuLogWriter writer_;
     double last_t_s_ = 0.0;
     long written_ = 0;
     long dropped_time_ = 0;
 };
+
+// How many parts a take of `seconds` needs at `part_seconds` a part.
+long partCount(double seconds, double part_seconds) {
+    return std::max(1L, static_cast<long>(std::ceil(seconds / part_seconds - 1e-9)));
+}
 
 // Bytes in the file behind fd so far (0 when it cannot be told).
 std::uintmax_t fileBytes(int fd) {
@@ -180,14 +231,23 @@ int recordFromRaw(const RecordOptions& o) {
                   << "): the raw file's device timestamps do not advance; nothing written\n";
         return kExitFailure;
     }
+    // A part ends --part-seconds after its first sample (so no gap inside a part is longer either).
+    long parts = 1;
+    for (double part_t0 = kept.front().t_s; const auto& s : kept) {
+        if (s.t_s - part_t0 >= o.part_seconds) ++parts, part_t0 = s.t_s;
+    }
     Recording rec;
-    if (auto ok = rec.open(o.out); !ok) return fail(ok.error());
-    for (const auto& s : kept) {
+    if (auto ok = rec.open(o.out, parts); !ok) return fail(ok.error());
+    for (double part_t0 = kept.front().t_s; const auto& s : kept) {
+        if (s.t_s - part_t0 >= o.part_seconds) {
+            if (auto ok = rec.nextPart(); !ok) return fail(ok.error());
+            part_t0 = s.t_s;
+        }
         if (auto ok = rec.append(s); !ok) return fail(ok.error());
     }
     if (auto ok = rec.finish(); !ok) return fail(ok.error());
     std::cout << "recorded " << rec.written() << " samples from " << (*src)->description() << " ("
-              << (*src)->stats().packets << " reports) to " << o.out << " ("
+              << (*src)->stats().packets << " reports) to " << rec.filesText() << " ("
               << lossText(c, dropped_time, (*src)->duplicateReports()) << ")\n";
     return kExitOk;
 }
@@ -208,21 +268,40 @@ int recordLive(const RecordOptions& o) {
     }
     if (!src) return fail(src.error());
     DeviceSource& dev = **src;
+    const long parts = partCount(o.seconds, o.part_seconds);
     Recording rec;
-    if (auto ok = rec.open(o.out); !ok) return fail(ok.error());
+    if (auto ok = rec.open(o.out, parts); !ok) return fail(ok.error());
+    // The raw reports in parts beside the log's: part k of both ends at the same report.
     std::unique_ptr<tracker::hid::RawReportWriter> raw;
     StreamOutput raw_stream;
-    if (o.raw) {
-        Expected<StreamOutput> rs = StreamOutput::open(raw_out);
-        if (!rs) return fail(rs.error());
+    std::string raw_first;
+    const auto openRaw = [&]() -> Expected<void> {
+        const std::string path = parts > 1 ? partPath(raw_out, rec.part(), parts) : raw_out;
+        Expected<StreamOutput> rs = StreamOutput::open(path);
+        if (!rs) return rs.error();
         raw_stream = std::move(*rs);
         auto w = tracker::hid::RawReportWriter::open(raw_stream.fd(), raw_stream.path());
-        if (!w) return fail(w.error());
+        if (!w) return w.error();
         raw = std::move(*w);
+        if (raw_first.empty()) raw_first = path;
+        return {};
+    };
+    const auto closeRaw = [&]() -> Expected<void> {
+        if (auto ok = raw->close(); !ok) return ok;
+        return raw_stream.commit();
+    };
+    if (o.raw) {
+        if (auto ok = openRaw(); !ok) return fail(ok.error());
     }
     installInterruptHandlers();
-    std::cerr << "riftlab record: " << dev.description() << ", " << o.seconds << " s to " << o.out << " ("
-              << kRecordStopHint << ")\n";
+    std::cerr << "riftlab record: " << dev.description() << ", " << o.seconds << " s to ";
+    if (parts > 1) {
+        std::cerr << partPath(o.out, 1, parts) << " ... " << partPath(o.out, parts, parts) << " (" << parts
+                  << " parts of " << o.part_seconds << " s)";
+    } else {
+        std::cerr << o.out;
+    }
+    std::cerr << " (" << kRecordStopHint << ")\n";
     // Progress on stderr (issue 28 item 6): in place on a terminal, a plain line every 10 s of recording otherwise.
     RecordProgress progress(std::cerr, stderrIsTerminal());
     const auto failLive = [&](const Error& e) {  // the error on a line of its own
@@ -234,7 +313,7 @@ int recordLive(const RecordOptions& o) {
     std::vector<tracker::dk1::Dk1Sample> batch;
     std::vector<tracker::hid::RawReport> raws;
     const double start = dev.nowS();
-    double step_t = start;
+    double step_t = start, part_start = start;
     // One step: the samples and the raw reports that arrived by now, both written.
     const auto step = [&](double now) -> Expected<void> {
         batch.clear();
@@ -270,6 +349,16 @@ int recordLive(const RecordOptions& o) {
     while (!interruptSignal()) {
         const double now = dev.live() ? dev.nowS() : (step_t += 0.05);
         if (now - start >= o.seconds) break;
+        if (now - part_start >= o.part_seconds) {  // the next part
+            part_start = now;
+            if (raw) {
+                if (auto ok = closeRaw(); !ok) return failLive(ok.error());
+            }
+            if (auto ok = rec.nextPart(); !ok) return failLive(ok.error());
+            if (raw) {
+                if (auto ok = openRaw(); !ok) return failLive(ok.error());
+            }
+        }
         if (dev.live()) dev.device().waitForSamples(0.05);
         if (auto ok = step(now); !ok) return failLive(ok.error());
         report(now - start);
@@ -283,20 +372,21 @@ int recordLive(const RecordOptions& o) {
     progress.finish();
     const auto c = dev.device().counters();
     if (raw) {
-        if (auto ok = raw->close(); !ok) return failLive(ok.error());
-        if (auto ok = raw_stream.commit(); !ok) return failLive(ok.error());
+        if (auto ok = closeRaw(); !ok) return failLive(ok.error());
     }
     if (auto ok = rec.finish(); !ok) return failLive(ok.error());
+    const std::string raw_text =
+        parts > 1 && raw_first != raw_stream.target() ? raw_first + " to " + raw_stream.target() : raw_stream.target();
     std::cout << "recorded " << rec.written() << " samples (" << c.packets << " reports, lost " << c.lost_samples
               << ", reconnects " << c.reconnects << ", queue overruns " << c.queue_overruns
               << (rec.droppedTime() > 0
                       ? ", samples not after the previous one dropped " + std::to_string(rec.droppedTime())
                       : std::string())
-              << ") to " << o.out << (raw ? " and raw reports to " + raw_out : std::string()) << "\n";
+              << ") to " << rec.filesText() << (raw ? " and raw reports to " + raw_text : std::string()) << "\n";
     if (interruptSignal()) {
         std::cerr << "riftlab record: interrupted by " << interruptSignalName() << ": kept " << rec.written()
-                  << " samples in " << o.out << (raw ? " and the raw reports up to the same sample in " + raw_out : "")
-                  << "\n";
+                  << " samples in " << rec.filesText()
+                  << (raw ? " and the raw reports up to the same sample in " + raw_text : "") << "\n";
         return interruptExitCode();
     }
     return kExitOk;

@@ -8,6 +8,9 @@ namespace riftlab::app {
 
 struct RecordOptions {
     double seconds = 10.0;
+    // A take longer than this is written as parts of at most this long (OUT.001.csv, ...), each a log the reader
+    // takes; at most 3600 s (a log of the longest lines stays under the reader's 2 GiB).
+    double part_seconds = 3600.0;
     std::string out;
     bool raw = false;
     std::string raw_out;

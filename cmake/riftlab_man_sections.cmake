@@ -101,6 +101,7 @@ set(riftlab_man_examples_riftlab-record [=[
 riftlab record \-\-seconds 60 \-\-out take.csv          # progress on stderr; Ctrl\-C stops and keeps the data
 riftlab record \-\-seconds 60 \-\-out take.csv \-\-raw    # also take.csv.raw, the raw reports
 riftlab record \-\-source emulator \-\-seconds 30 \-\-out emu.csv
+riftlab record \-\-seconds 7200 \-\-out long.csv     # two parts: long.001.csv, long.002.csv (\-\-part\-seconds 3600)
 riftlab record \-\-source raw:take.csv.raw \-\-seconds 60 \-\-out again.csv
 .fi
 ]=])

@@ -74,8 +74,9 @@ struct DisplayOpticsChoice {
 DisplayOpticsChoice displayOpticsFromReport(const tracker::hid::DeviceInfo& info);
 DisplayOpticsChoice displayOpticsFor(const SampleSource& source);
 
-// Raw report files larger than this are refused (read whole into memory; an hour of DK1 reports is about 200 MB).
-inline constexpr std::uintmax_t kMaxRawFileBytes = std::uintmax_t(512) << 20;
+// Raw report files larger than this are refused (read whole into memory). An hour at the USB's 1000 reports/s of
+// 62 bytes is at most about 540 MB, so every part `record --raw` writes (at most 3600 s) reads back.
+inline constexpr std::uintmax_t kMaxRawFileBytes = std::uintmax_t(1) << 30;
 
 // Raw reports from `riftlab record --raw` through Dk1StreamDecoder; samples whose report arrived by now_s (the
 // recording's host clock). The session column restarts the timestamp unwrapping (reconnects).

@@ -288,12 +288,12 @@ TEST_CASE("bad inputs: numeric options refuse NaN, infinity and overflow with ex
     cases.push_back({"record --seconds over the cap",
                      {"record", "--source", "emulator", "--out", "r.csv", "--seconds", "1e7"},
                      2,
-                     "3600"});
-    // Issue 27 item 8: a take over an hour would give a log over the reader's 2 GiB limit.
-    cases.push_back({"record --seconds over an hour",
-                     {"record", "--source", "emulator", "--out", "r.csv", "--seconds", "3601"},
+                     "1e6"});
+    // Issue 27 item 8: a part over an hour would give a log over the reader's 2 GiB limit.
+    cases.push_back({"record --part-seconds over an hour",
+                     {"record", "--source", "emulator", "--out", "r.csv", "--seconds", "10", "--part-seconds", "3601"},
                      2,
-                     "record several takes"});
+                     "in [1, 3600] s"});
     cases.push_back({"sim --seconds 1e300", {"sim", "--out", "s.csv", "--seconds", "1e300"}, 2, "3600"});
     // Issue 27 item 8 for sim too: over an hour its log would pass the reader's 2 GiB.
     cases.push_back({"sim --seconds over an hour", {"sim", "--out", "s.csv", "--seconds", "3601"}, 2, "3600"});
@@ -719,7 +719,7 @@ TEST_CASE("bad inputs: raw report files and record (items 3, 4, 5, 8, 13)", "[re
         {"raw file over the size limit", rec, 1, "over the limit",
          [](const fs::path& d) {
              spit(d / "in.raw", "# riftlab-dk1-raw 1\n");
-             ::truncate((d / "in.raw").c_str(), (off_t(512) << 20) + 1);  // sparse: no disk used
+             ::truncate((d / "in.raw").c_str(), (off_t(1) << 30) + 1);  // sparse: no disk used
          }},
         {"item 5: --out and --raw-out the same file",
          {"record", "--source", "emulator", "--seconds", "1", "--out", "same.csv", "--raw", "--raw-out", "same.csv"},

@@ -594,6 +594,22 @@ TEST_CASE("outputs: inputs within limits, writers within the reader's (items 7, 
             spit(d / "scene.txt", slurp(fs::path(RIFTLAB_SOURCE_DIR) / "assets" / "scene.txt") + extra);
         };
     };
+    // A raw file of 1 s of emulator reports whose host time jumps by 10 h after its first 300 reports.
+    const auto gap_raw = [](const fs::path& d) {
+        Run r = runApp({"record", "--source", "emulator", "--seconds", "1", "--raw", "--out", "b.csv"}, d);
+        std::string text = slurp(d / "b.csv.raw"), out;
+        std::size_t line = 0, pos = 0;
+        for (std::size_t nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1, ++line) {
+            std::string l = text.substr(pos, nl - pos);
+            if (line > 2 + 300 && l[0] != '#') {
+                const std::size_t comma = l.find(',');
+                l = std::to_string(std::stod(l.substr(0, comma)) + 36000.0) + l.substr(comma);
+            }
+            out += l + "\n";
+        }
+        spit(d / "gap.raw", out);
+        (void)r;
+    };
     const std::vector<Row> rows = {
         {"item 9: render --scene DIR",
          {"render", "--headless", "--scene", "sd", "--out", "x.png"},
@@ -639,30 +655,56 @@ TEST_CASE("outputs: inputs within limits, writers within the reader's (items 7, 
              spit(d / "rd" / "frame_0000.png", "mine");
          },
          [](const fs::path& d) { return slurp(d / "rd" / "frame_0000.png") == "mine" ? "" : "frame overwritten"; }},
-        // --seconds is at most 3600 (the reader's 2 GiB), so the log ends before a 10 h gap, within what it reads.
+        // --seconds 3600: the log ends before the 10 h gap, within what the reader takes.
         {"item 8: a raw file with a 10 h gap",
          {"record", "--seconds", "3600", "--source", "raw:gap.raw", "--out", "g.csv"},
          0,
          "recorded 302 samples",
-         [](const fs::path& d) {
-             Run r = runApp({"record", "--source", "emulator", "--seconds", "1", "--raw", "--out", "b.csv"}, d);
-             std::string text = slurp(d / "b.csv.raw"), out;
-             std::size_t line = 0, pos = 0;
-             for (std::size_t nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1, ++line) {
-                 std::string l = text.substr(pos, nl - pos);
-                 if (line > 2 + 300 && l[0] != '#') {
-                     const std::size_t comma = l.find(',');
-                     l = std::to_string(std::stod(l.substr(0, comma)) + 36000.0) + l.substr(comma);
-                 }
-                 out += l + "\n";
-             }
-             spit(d / "gap.raw", out);
-             (void)r;
-         },
+         gap_raw,
          [](const fs::path& d) -> std::string {
              auto log = riftlab::tracker::log::readImuLog((d / "g.csv").string());
              if (!log) return "g.csv does not read: " + log.error().message;
              return log->records.back().sample.t_s - log->records.front().sample.t_s < 3600 ? "" : "over the gap";
+         }},
+        // Writer limits = reader limits for takes over an hour: parts, each a log of its own, none with a gap the
+        // reader refuses; the raw reports in parts beside them, part k of both ending at the same report.
+        {"item 8: a take over --part-seconds is written as parts",
+         {"record", "--source", "emulator", "--seconds", "5", "--part-seconds", "2", "--raw", "--out", "take.csv"},
+         0,
+         "take.001.csv to take.003.csv (3 parts) and raw reports to take.001.csv.raw to take.003.csv.raw",
+         {},
+         [](const fs::path& d) -> std::string {
+             if (fs::exists(d / "take.csv") || fs::exists(d / "take.004.csv")) return "not 3 parts";
+             double last_t = -1.0;
+             for (const char* part : {"take.001.csv", "take.002.csv", "take.003.csv"}) {
+                 auto log = riftlab::tracker::log::readImuLog((d / part).string());
+                 if (!log) return std::string(part) + " does not read: " + log.error().message;
+                 const double t0 = log->records.front().sample.t_s, t1 = log->records.back().sample.t_s;
+                 // A part ends at the first read step (50 ms) after it has lasted --part-seconds.
+                 if (t1 - t0 > 2.0 + 0.06) return std::string(part) + " is longer than a part";
+                 if (last_t >= 0.0 && !(t0 - last_t > 0.0 && t0 - last_t < 0.01)) {
+                     return std::string(part) + " does not continue the part before it";
+                 }
+                 last_t = t1;
+                 // The raw part replays to the same samples.
+                 const std::string raw = std::string(part) + ".raw";
+                 Run again = runApp({"record", "--seconds", "3600", "--source", "raw:" + raw, "--out", "x.csv"}, d);
+                 auto back = riftlab::tracker::log::readImuLog((d / "x.csv").string());
+                 if (again.rc != 0 || !back) return raw + " does not replay: " + again.out;
+                 if (back->records.size() != log->records.size()) return raw + " and " + part + " differ";
+             }
+             return last_t >= 4.9 ? "" : "the parts do not hold the whole take";
+         }},
+        {"item 8: a raw file with a 10 h gap, whole: two parts",
+         {"record", "--seconds", "100000", "--source", "raw:gap.raw", "--out", "g.csv"},
+         0,
+         "g.001.csv to g.002.csv (2 parts)",
+         gap_raw,
+         [](const fs::path& d) -> std::string {
+             auto a = riftlab::tracker::log::readImuLog((d / "g.001.csv").string());
+             auto b = riftlab::tracker::log::readImuLog((d / "g.002.csv").string());
+             if (!a || !b) return "a part does not read";
+             return a->records.size() == 302 && b->records.size() > 600 ? "" : "the samples are not all there";
          }},
         {"item 7: eval stability --seconds 86400 (would hold ~11 GB)",
          {"eval", "stability", "sim:rest", "--seconds", "86400"},
