@@ -31,10 +31,10 @@ void addEvalPredictionCommand(CLI::App& evalcmd, CommandContext& ctx) {
         ->capture_default_str()
         ->check(finitePositive());
     sub->add_option("--set", o->sets,
-                    "Parameter, KEY=VALUE (the predict.* and fusion.* keys of `riftlab demo --print-config`; "
+                    "Parameter, KEY=VALUE (the prediction.* and fusion.* keys of `riftlab demo --print-config`; "
                     "repeatable; other keys are errors)");
     sub->add_option("--config", o->config_path,
-                    "Config file (the one the UI saves): its predict.* and fusion.* parameters, before --set")
+                    "Config file (the one the UI saves): its prediction.* and fusion.* parameters, before --set")
         ->type_name("FILE");
     sub->add_flag("--force", o->force, "Replace the files of an existing, non-empty --out folder");
     sub->callback([o, &ctx] {

@@ -1,6 +1,7 @@
 // The application's configuration: one AppConfig aggregate of the tracker, predictor, neck/torso, renderer and app
-// parameters, a single descriptor table (key, type, unit, default, range, one-line description) that the config
-// file, the tuning UI and `riftlab demo --print-config` all read, and JSON load/save with validation. The parts:
+// parameters, a single descriptor table (key = the field's path, type, unit, default, range, one-line description,
+// the UI panel, advanced or not) that the config file, --set, the tuning UI (its panels and "Defaults"),
+// `riftlab demo --print-config` and docs/app.md's table all follow, and JSON load/save with validation. The parts:
 // app/config_table.cpp (the table), config_validate.cpp (ranges, checks across fields, suggestions),
 // config_codec.cpp (JSON, --set text, the file) and config_printer.cpp (the table as text or Markdown).
 // Units: as in each params struct (SI; other units in the key names, e.g. `_ms`, `_deg`).
@@ -50,6 +51,11 @@ struct HorizonSettings {
 };
 
 // Magnetometer calibration saved by `riftlab calibrate`: corrected = matrix * (raw - offset). Identity when unset.
+// Settings of the tracker facade itself (tracker::TrackerParams besides its parts' params).
+struct TrackerSettings {
+    int history_capacity = tracker::TrackerParams{}.history_capacity;  // poses kept for "orientation at t" queries
+};
+
 struct MagCalibrationConfig {
     bool valid = false;                                        // true once a fit has been accepted
     std::vector<double> offset = {0.0, 0.0, 0.0};              // hard-iron offset, in the magnetometer's unit
@@ -63,6 +69,7 @@ struct AppConfig {
     tracker::FusionParams fusion;
     tracker::DisplayParams display;  // corrections of the shown orientation (tracker/fusion/display_orientation)
     tracker::PredictionParams prediction;
+    TrackerSettings tracker;  // the rest of tracker::TrackerParams (trackerParams() assembles them)
     tracker::NeckModelParams neck;
     tracker::TorsoParams torso;
     render::StereoParams stereo;  // the IPD is neck.ipd_m (one setting for the eyes and the renderer)
@@ -82,8 +89,20 @@ enum class ParamType {
     kDoubleArray,  // `size` numbers, each within [min, max]
 };
 
+// The tuning UI's panels, in the order it draws them; every row of the table is in one (ParamDescriptor::group).
+struct ParamGroup {
+    std::string title;             // the panel's header, e.g. "Filter"
+    bool open_by_default = false;  // the header starts open
+    bool wizard = false;  // drawn by the magnetometer calibration wizard (fitted values, not widgets; not reset by
+                          // the UI's "Defaults")
+};
+const std::vector<ParamGroup>& paramGroups();
+
 struct ParamDescriptor {
-    std::string key;  // "section.name", e.g. "fusion.mag_enabled"; the file nests sections
+    // The AppConfig member get and set use, as written in C++ ("prediction.kind",
+    // "fusion.mag_four_point.min_angle_rad"): the key of the file ("section": {"rest": ...}, the section being the text
+    // before the first '.'), of --set, the UI and the table.
+    std::string key;
     ParamType type = ParamType::kDouble;
     std::string unit;  // "" when unitless; shown with the value
     double min = 0.0;  // inclusive range for kInt, kDouble and each kDoubleArray element
@@ -93,8 +112,8 @@ struct ParamDescriptor {
     std::string description;           // one line for the table, the docs and the UI tooltip
     std::function<ParamValue(const AppConfig&)> get;
     std::function<void(AppConfig&, const ParamValue&)> set;  // the value has been validated already
-    std::string field;      // the AppConfig member get and set use, e.g. "prediction.kind" (test_config_fields)
-    bool advanced = false;  // hidden from --print-config's short form and the UI's main panels
+    std::size_t group = 0;                                   // index in paramGroups(): the UI panel that shows it
+    bool advanced = false;  // one a first-time user should leave alone: folded under the panel's "Advanced" node
 };
 
 // The table: every parameter exactly once. The default of a parameter is get(AppConfig{}).
@@ -105,10 +124,24 @@ tracker::TrackerParams trackerParams(const AppConfig& config);
 const std::vector<ParamDescriptor>& paramDescriptors();
 const ParamDescriptor* findParam(std::string_view key);
 
+// Keys renamed when the keys became the field paths: old key -> key. The config file and --set still take an old key
+// (with a note on stderr naming the new one); --save-config writes the new ones.
+struct RenamedKey {
+    std::string old_key;
+    std::string key;
+};
+const std::vector<RenamedKey>& renamedKeys();
+// The key for `key`: the new key for a renamed one, else `key` itself.
+std::string currentKey(std::string_view key);
+// Where the deprecation notes go (default: a line on stderr); a test may catch them. Returns the previous one.
+using ConfigNoteSink = std::function<void(const std::string&)>;
+ConfigNoteSink setConfigNoteSink(ConfigNoteSink sink);
+
 // The AppConfig fields deliberately without a row, each with the reason (values the device or another row sets).
-// Every other field of the params structs has a row: tests/app/test_config_fields.cpp checks it field by field.
+// Every other field of the params structs (and of tracker::TrackerParams, which trackerParams() assembles) has a row:
+// tests/app/test_config_fields.cpp checks it field by field.
 struct ConfigFieldExclusion {
-    std::string_view field;  // as ParamDescriptor::field, e.g. "stereo.optics"
+    std::string_view field;  // the member's path, as a ParamDescriptor::key, e.g. "stereo.optics"
     std::string_view reason;
 };
 const std::vector<ConfigFieldExclusion>& configFieldExclusions();
@@ -117,7 +150,8 @@ const std::vector<ConfigFieldExclusion>& configFieldExclusions();
 // double). Errors name the key, the bad value and the allowed range or choices.
 Expected<ParamValue> validateValue(const ParamDescriptor& d, const ParamValue& v);
 
-// Sets one parameter from text (`--set key=value`): numbers, true/false, names or comma-separated arrays.
+// Sets one parameter from text (`--set key=value`): numbers, true/false, names or comma-separated arrays. Checks the
+// value's range only: a caller runs validateConfig after the last one (applySettings does both).
 Expected<void> setFromText(AppConfig& config, std::string_view assignment);
 
 std::string formatValue(const ParamValue& v);
@@ -133,8 +167,8 @@ std::string defaultConfigPath();
 Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view origin = "config");
 std::string serializeConfig(const AppConfig& config);  // pretty JSON with every key, stable order
 
-// The checks a config must pass wherever it comes from (file, --set, the UI, before --save-config): every value in
-// its range, then the checks across fields (an SG order below its window). kInvalidArgument naming the key.
+// The checks a config must pass wherever it comes from (file, --set, the UI, before --save-config, calibrate): every
+// value in its range, then the checks across fields (an SG order below its window). kInvalidArgument naming the key.
 Expected<void> validateConfig(const AppConfig& config);
 // Applies `--set KEY=VALUE` assignments, then validateConfig; on an error the config is left unchanged.
 Expected<void> applySettings(AppConfig& config, const std::vector<std::string>& assignments);
@@ -149,6 +183,6 @@ Expected<AppConfig> loadConfig(const std::string& path, bool missing_ok);
 Expected<void> saveConfig(const std::string& path, const AppConfig& config);
 
 // The parameter table as text (aligned columns) or as a Markdown table (docs/app.md), with current values.
-std::string formatConfigTable(const AppConfig& config, bool markdown, bool include_advanced = true);
+std::string formatConfigTable(const AppConfig& config, bool markdown);
 
 }  // namespace riftlab::app

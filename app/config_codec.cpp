@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -144,7 +146,34 @@ std::string printable(std::string_view s) {
     return out;
 }
 
+std::mutex& noteMutex() {
+    static std::mutex m;
+    return m;
+}
+ConfigNoteSink& noteSink() {
+    static ConfigNoteSink sink;
+    return sink;
+}
+
+// A key of an older riftlab: the note naming the new key. `where` is the file or "--set".
+void noteRenamed(const std::string& where, const std::string& old_key, const std::string& key) {
+    const std::string note = "riftlab: note: " + where + ": '" + old_key + "' is an old key, read as '" + key +
+                             "' (use the new key; --save-config writes it)";
+    const std::lock_guard<std::mutex> lock(noteMutex());
+    if (noteSink()) {
+        noteSink()(note);
+    } else {
+        std::cerr << note << "\n";
+    }
+}
+
 }  // namespace
+
+ConfigNoteSink setConfigNoteSink(ConfigNoteSink sink) {
+    const std::lock_guard<std::mutex> lock(noteMutex());
+    std::swap(noteSink(), sink);
+    return sink;
+}
 
 Expected<void> setFromText(AppConfig& config, std::string_view assignment) {
     const std::size_t eq = assignment.find('=');
@@ -154,9 +183,11 @@ Expected<void> setFromText(AppConfig& config, std::string_view assignment) {
         message.append(printable(assignment)).append("' is not KEY=VALUE (e.g. app.frame_rate_hz=30)");
         return makeError(ErrorCode::kInvalidArgument, std::move(message));
     }
-    const std::string key(assignment.substr(0, eq));
+    const std::string given(assignment.substr(0, eq));
+    const std::string key = currentKey(given);
     const std::string text(assignment.substr(eq + 1));
     const ParamDescriptor* d = findParam(key);
+    if (d && key != given) noteRenamed("--set", given, key);
     if (!d) return makeError(ErrorCode::kInvalidArgument, "unknown key '" + printable(key) + "'" + suggestion(key));
     json j;
     if (d->type == ParamType::kString || d->type == ParamType::kChoice) {
@@ -228,6 +259,8 @@ Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view ori
     std::vector<std::string> problems;
     std::map<std::string, bool> sections;
     for (const ParamDescriptor& d : paramDescriptors()) sections[sectionOf(d.key)] = true;
+    for (const RenamedKey& r : renamedKeys()) sections[sectionOf(r.old_key)] = true;
+    std::map<std::string, std::string> given_as;  // key -> the key the file gave it under (an old one, or itself)
     for (auto it = doc.begin(); it != doc.end(); ++it) {
         const std::string& section = it.key();
         if (section == "version") {
@@ -246,7 +279,8 @@ Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view ori
             continue;
         }
         for (auto f = it.value().begin(); f != it.value().end(); ++f) {
-            const std::string key = section + "." + f.key();
+            const std::string given = section + "." + f.key();
+            const std::string key = currentKey(given);
             const ParamDescriptor* d = findParam(key);
             // Keys of parameters riftlab no longer has, which configs saved by older versions still hold: read and
             // dropped (docs/app.md, "Retired keys").
@@ -255,6 +289,12 @@ Expected<AppConfig> parseConfig(std::string_view json_text, std::string_view ori
                 problems.push_back("unknown key '" + printable(key) + "'" + suggestion(key));
                 continue;
             }
+            if (const auto [it_given, first] = given_as.emplace(key, given); !first) {
+                problems.push_back("'" + it_given->second + "' and '" + given +
+                                   "' are the same parameter (one an old key): refusing to guess, keep '" + key + "'");
+                continue;
+            }
+            if (key != given) noteRenamed(where, given, key);
             Expected<ParamValue> v = fromJson(*d, f.value());
             if (!v) {
                 problems.push_back(v.error().message);

@@ -10,13 +10,12 @@ namespace riftlab::app {
 
 using config_detail::unitSuffix;
 
-std::string formatConfigTable(const AppConfig& config, bool markdown, bool include_advanced) {
+std::string formatConfigTable(const AppConfig& config, bool markdown) {
     const AppConfig defaults;
     std::ostringstream os;
     if (markdown) {
         os << "| Key | Value | Default | Unit | Allowed | Description |\n|---|---|---|---|---|---|\n";
         for (const ParamDescriptor& d : paramDescriptors()) {
-            if (d.advanced && !include_advanced) continue;
             os << "| `" << d.key << "` | " << formatValue(d.get(config)) << " | " << formatValue(d.get(defaults))
                << " | " << (d.unit.empty() ? "-" : d.unit) << " | " << rangeText(d) << " | " << d.description << " |\n";
         }
@@ -28,7 +27,6 @@ std::string formatConfigTable(const AppConfig& config, bool markdown, bool inclu
         wv = std::max(wv, formatValue(d.get(config)).size() + d.unit.size() + 1);
     }
     for (const ParamDescriptor& d : paramDescriptors()) {
-        if (d.advanced && !include_advanced) continue;
         const ParamValue cur = d.get(config);
         const bool changed = formatValue(cur) != formatValue(d.get(defaults));
         os << std::left << std::setw(static_cast<int>(wk) + 2) << d.key << std::setw(static_cast<int>(wv) + 2)

@@ -192,12 +192,12 @@ Expected<void> validateConfig(const AppConfig& config) {
     }
     if (!(config.stereo.z_near_m < config.stereo.z_far_m)) {
         return makeError(ErrorCode::kInvalidArgument,
-                         "render.z_near_m = " + numberText(config.stereo.z_near_m) +
-                             " m must be below render.z_far_m = " + numberText(config.stereo.z_far_m) + " m");
+                         "stereo.z_near_m = " + numberText(config.stereo.z_near_m) +
+                             " m must be below stereo.z_far_m = " + numberText(config.stereo.z_far_m) + " m");
     }
     tracker::Predictor predictor;
     if (Expected<void> ok = predictor.setParams(config.prediction); !ok) {
-        return makeError(ErrorCode::kInvalidArgument, "predict: " + ok.error().message);
+        return makeError(ErrorCode::kInvalidArgument, "prediction: " + ok.error().message);
     }
     return {};
 }

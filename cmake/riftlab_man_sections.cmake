@@ -85,7 +85,7 @@ set(riftlab_man_examples_riftlab-demo [=[
 .nf
 riftlab demo                                       # window(s), or headless frames without a display
 riftlab demo \-\-headless \-\-frames 120 \-\-out frames
-riftlab demo \-\-source sim:fast_back_and_forth \-\-set predict.method=acceleration
+riftlab demo \-\-source sim:fast_back_and_forth \-\-set prediction.kind=acceleration
 riftlab demo \-\-replay run.csv                      # space pauses, F1 hides the UI
 riftlab demo \-\-print\-config \-\-print\-format markdown
 .fi

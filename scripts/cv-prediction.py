@@ -2,7 +2,7 @@
 """Cross-validation of the adaptive predictor's tuned defaults over the shared BROAD recordings (issue 17, point 6).
 
 Calls the real binary: `riftlab eval prediction FILE --predictors none,adaptive --horizon-ms 20,40,60 --json
---no-files --set predict.adaptive.KEY=VALUE ...` once per grid point and recording (the results are cached in the
+--no-files --set prediction.adaptive.KEY=VALUE ...` once per grid point and recording (the results are cached in the
 --cache folder, default $TMPDIR/riftlab-cv-prediction, so a second run only prints).
 
 Folds: the recordings of each group (slow 01/03/05, fast 07/09/21, translation 11/15) split by position, first
@@ -43,7 +43,7 @@ def run_eval(riftlab, files, params, predictors, cache):
     args = [riftlab, "eval", "prediction", *files, "--predictors", predictors, "--horizon-ms", HORIZONS, "--json",
             "--no-files"]
     for k, v in sorted(params.items()):
-        args += ["--set", f"predict.adaptive.{k}={v}"]
+        args += ["--set", f"prediction.adaptive.{k}={v}"]
     key = hashlib.sha1(" ".join([os.path.basename(f) for f in files] + args[len(files) + 3:]).encode()).hexdigest()
     path = os.path.join(cache, key + ".json")
     if os.path.exists(path):

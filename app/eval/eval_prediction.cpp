@@ -57,7 +57,7 @@ std::size_t busiestWindow(const eval::PredictionSeries& s, std::size_t none_inde
 
 // The parameters eval prediction uses: the predictors' and the filter's (whose later estimate is the truth), with
 // the stored magnetometer fit.
-const std::vector<std::string> kUsedPrefixes = {"predict.", "fusion.", "mag_calibration."};
+const std::vector<std::string> kUsedPrefixes = {"prediction.", "fusion.", "mag_calibration."};
 
 struct Setup {
     std::vector<eval::PredictorConfig> configs;
@@ -95,10 +95,10 @@ int setUp(const EvalPredictionOptions& o, Setup& s) {
         }
         // The predictor clamps to its limit: a longer horizon would be scored as a shorter one under its name.
         if (h * 1e-3 > config.prediction.max_horizon_s * (1.0 + 1e-12)) {
-            std::cerr << "riftlab eval prediction: --horizon-ms " << h << " is over predict.max_horizon_s ("
+            std::cerr << "riftlab eval prediction: --horizon-ms " << h << " is over prediction.max_horizon_s ("
                       << config.prediction.max_horizon_s * 1e3
                       << " ms), to which the predictor clamps it: shorten the horizon or raise the limit (--set "
-                         "predict.max_horizon_s=S, at most 1 s)\n";
+                         "prediction.max_horizon_s=S, at most 1 s)\n";
             return kExitUsage;
         }
         s.ep.horizons_s.push_back(h * 1e-3);

@@ -308,11 +308,9 @@ int runEvalStability(const EvalStabilityOptions& o) {
         }
         config = *loaded;
     }
-    for (const std::string& s : o.sets) {
-        if (auto ok = setFromText(config, s); !ok) {
-            std::cerr << who << ok.error().message << "\n";
-            return kExitUsage;
-        }
+    if (auto ok = applySettings(config, o.sets); !ok) {  // per key, then the checks across keys (validateConfig)
+        std::cerr << who << ok.error().message << "\n";
+        return kExitUsage;
     }
     const tracker::TrackerParams params = trackerParams(config);
     if (!o.out.empty()) {

@@ -63,7 +63,7 @@ std::string parametersText(const AppConfig& config, const std::vector<std::strin
 Expected<void> checkSetKeys(const std::vector<std::string>& sets, const std::vector<std::string>& prefixes,
                             const std::string& command) {
     for (const std::string& s : sets) {
-        const std::string key = s.substr(0, s.find('='));
+        const std::string key = currentKey(s.substr(0, s.find('=')));  // an old key as its new one
         if (!hasPrefix(key, prefixes)) {
             return makeError(ErrorCode::kInvalidArgument, "--set " + s + ": " + command + " does not use '" + key +
                                                               "' (it uses the " + joined(prefixes) + " parameters)");

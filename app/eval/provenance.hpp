@@ -13,7 +13,7 @@
 
 namespace riftlab::app {
 
-// The parameters of `config` whose keys start with one of `prefixes` ("predict.", "fusion."), in table order.
+// The parameters of `config` whose keys start with one of `prefixes` ("prediction.", "fusion."), in table order.
 nlohmann::json parametersJson(const AppConfig& config, const std::vector<std::string>& prefixes);
 // The same as text: a heading with their number, the config file (or the defaults) and how many differ from the
 // defaults, then one "  key = value unit" line for each of those (all of them are in the JSON provenance).

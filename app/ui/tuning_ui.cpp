@@ -28,8 +28,6 @@ enum SeriesIndex {
     kSeriesCount,
 };
 
-bool startsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
-
 // Short label: the key without its section.
 std::string shortName(const ParamDescriptor& d) {
     const std::size_t dot = d.key.rfind('.');
@@ -119,6 +117,29 @@ bool drawParamWidget(const ParamDescriptor& d, AppConfig& config, std::string* e
     return true;
 }
 
+const std::vector<UiSection>& uiSections() {
+    static const std::vector<UiSection> sections = [] {
+        std::vector<UiSection> out(paramGroups().size());
+        for (std::size_t i = 0; i < out.size(); ++i) out[i].group = &paramGroups()[i];
+        for (const ParamDescriptor& d : paramDescriptors()) {
+            if (d.group >= out.size()) continue;  // a row without a panel: test_config_fields fails on it
+            (d.advanced ? out[d.group].advanced : out[d.group].rows).push_back(&d);
+        }
+        return out;
+    }();
+    return sections;
+}
+
+void resetToDefaults(AppConfig& config) {
+    static const AppConfig defaults;
+    for (const UiSection& s : uiSections()) {
+        if (s.group->wizard) continue;
+        for (const auto* rows : {&s.rows, &s.advanced}) {
+            for (const ParamDescriptor* d : *rows) d->set(config, d->get(defaults));
+        }
+    }
+}
+
 TuningUi::TuningUi(const AppConfig& config, std::string config_path)
     : config_(config), config_path_(std::move(config_path)) {
     const double w = config_.app.plot_window_s;
@@ -162,24 +183,31 @@ void TuningUi::addLive(const LiveSample& s) {
     }
 }
 
-bool TuningUi::drawSection(const char* title, const std::vector<std::string>& prefixes, bool open_by_default) {
+bool TuningUi::drawSection(const UiSection& section) {
+    const char* title = section.group->title.c_str();
     bool changed = false;
-    if (!ImGui::CollapsingHeader(title, open_by_default ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return false;
+    if (!ImGui::CollapsingHeader(title, section.group->open_by_default ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
+        return false;
+    }
     ImGui::PushID(title);
-    for (const ParamDescriptor& d : paramDescriptors()) {
-        bool match = false;
-        for (const std::string& p : prefixes) match = match || startsWith(d.key, p);
-        if (!match) continue;
-        std::string error;
-        changed = drawParamWidget(d, config_, &error) || changed;
-        if (!error.empty()) notifyError("not applied: " + error);
+    const auto widgets = [&](const std::vector<const ParamDescriptor*>& rows) {
+        for (const ParamDescriptor* d : rows) {
+            std::string error;
+            changed = drawParamWidget(*d, config_, &error) || changed;
+            if (!error.empty()) notifyError("not applied: " + error);
+        }
+    };
+    widgets(section.rows);
+    if (!section.advanced.empty() && ImGui::TreeNode("Advanced")) {
+        widgets(section.advanced);
+        ImGui::TreePop();
     }
     ImGui::PopID();
     return changed;
 }
 
-void TuningUi::drawWizard(UiActions& actions) {
-    if (!ImGui::CollapsingHeader("Magnetometer calibration")) return;
+void TuningUi::drawWizard(const UiSection& section, UiActions& actions) {
+    if (!ImGui::CollapsingHeader(section.group->title.c_str())) return;
     const auto& cal = config_.mag_calibration;
     ImGui::Text("stored: %s, residual %.4f gauss", cal.valid ? "yes" : "none", cal.residual);
     switch (wizard_.phase()) {
@@ -207,9 +235,15 @@ void TuningUi::drawWizard(UiActions& actions) {
             ImGui::Text("field %.3f gauss, residual %.4f gauss (%.1f%%)", r.field_norm, r.residual,
                         100.0 * r.relative_residual);
             if (ImGui::Button("Accept")) {
-                wizard_.accept(config_);
-                actions.config_changed = true;
-                notify("calibration accepted (Save to keep it)");
+                AppConfig updated = config_;
+                wizard_.accept(updated);
+                if (Expected<void> ok = validateConfig(updated); ok) {  // as every other edit (drawParamWidget)
+                    config_ = std::move(updated);
+                    actions.config_changed = true;
+                    notify("calibration accepted (Save to keep it)");
+                } else {
+                    notifyError("calibration not applied: " + ok.error().message);
+                }
             }
             ImGui::SameLine();
             if (ImGui::Button("Discard")) wizard_.discard();
@@ -288,28 +322,18 @@ UiActions TuningUi::draw(float display_w_px, float display_h_px) {
         if (ImGui::Button("Save config")) actions.save_config = true;
         ImGui::SameLine();
         if (ImGui::Button("Defaults")) {
-            const AppConfig d;
-            config_.horizon = d.horizon;
-            config_.prediction = d.prediction;
-            config_.fusion = d.fusion;
-            config_.neck = d.neck;
-            config_.torso = d.torso;
+            resetToDefaults(config_);
             actions.config_changed = true;
         }
         bool changed = false;
-        changed = drawSection("Predictor",
-                              {"horizon.", "predict.method", "predict.max", "predict.velocity", "predict.accel",
-                               "predict.shorten"},
-                              true) ||
-                  changed;
-        changed = drawSection("Predictor (4) adaptive", {"predict.adaptive."}, false) || changed;
-        changed = drawSection("Filter", {"fusion."}, true) || changed;
-        changed = drawSection("Shown orientation (correction bound)", {"display."}, false) || changed;
-        changed = drawSection("Neck and torso, IPD", {"neck.", "torso."}, false) || changed;
-        changed = drawSection("Display", {"render.", "optics.", "timing."}, true) || changed;
-        changed = drawSection("Application", {"app."}, false) || changed;
+        for (const UiSection& section : uiSections()) {
+            if (section.group->wizard) {
+                drawWizard(section, actions);
+            } else {
+                changed = drawSection(section) || changed;
+            }
+        }
         actions.config_changed = actions.config_changed || changed;
-        drawWizard(actions);
         if (!status_.message.empty()) ImGui::TextWrapped("last: %s", status_.message.c_str());
         ImGui::PopItemWidth();
     }

@@ -1,7 +1,8 @@
-// The tuning overlay (Dear ImGui): panels generated from the config's descriptor table (predictor, filter, neck and
-// torso, display, app), recenter, the magnetometer calibration wizard, live scrolling plots and the replay mode.
-// It edits a copy of the config and reports changes; the demo hands them to the tracker and renderer through their
-// setParams(). Knows nothing of windows or GL: call draw() between ImGui::NewFrame() and ImGui::Render().
+// The tuning overlay (Dear ImGui): panels generated from the config's descriptor table (its paramGroups(): predictor,
+// filter, neck and torso, display, app; the advanced rows folded under "Advanced"), "Defaults" from it, recenter, the
+// magnetometer calibration wizard, live scrolling plots and the replay mode. It edits a copy of the config and reports
+// changes; the demo hands them to the tracker and renderer through their setParams(). Knows nothing of windows or GL:
+// call draw() between ImGui::NewFrame() and ImGui::Render().
 #pragma once
 
 #include <Eigen/Core>
@@ -20,6 +21,7 @@ namespace riftlab::app::ui {
 
 class ReplayPanel;
 class LiveComparison;
+struct UiSection;
 
 // One frame's telemetry, fed by the demo loop. NaN where a value is not known (it is then not plotted).
 struct LiveSample {
@@ -99,9 +101,9 @@ public:
     const std::vector<PlotSeries>& series() const { return series_; }
 
 private:
-    bool drawSection(const char* title, const std::vector<std::string>& prefixes, bool open_by_default);
+    bool drawSection(const UiSection& section);
     void drawPlots(float x, float y, float w, float h);
-    void drawWizard(UiActions& actions);
+    void drawWizard(const UiSection& section, UiActions& actions);
 
     AppConfig config_;
     std::string config_path_;
@@ -115,6 +117,19 @@ private:
     bool hud_visible_ = true;
     bool hud_keys_visible_ = false;
 };
+
+// The settings window's panels, from the parameter table: paramGroups() in their order, each with its rows in the
+// table's order, the advanced ones apart (folded under the panel's "Advanced" node). Every row is in exactly one.
+struct UiSection {
+    const ParamGroup* group = nullptr;
+    std::vector<const ParamDescriptor*> rows;      // drawn open (a wizard's: shown by the wizard)
+    std::vector<const ParamDescriptor*> advanced;  // under "Advanced"
+};
+const std::vector<UiSection>& uiSections();
+
+// The "Defaults" button: every parameter of a panel with widgets back to its default (the stored magnetometer fit,
+// the wizard's panel, is kept).
+void resetToDefaults(AppConfig& config);
 
 // One widget for one parameter, from its descriptor (checkbox, slider with the range and unit, combo for names,
 // input for text and arrays). Returns true when the value changed; the new config has passed validateValue and

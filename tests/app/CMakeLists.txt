@@ -7,8 +7,9 @@ riftlab_add_tests(riftlab_app_tests LABELS "unit"
         test_keys.cpp test_plot_axes.cpp
     LIBS riftlab_app_lib)
 riftlab_add_tests(riftlab_sha256_tests LABELS "unit" SOURCES test_sha256.cpp LIBS riftlab_app_config)
-# Every field of the params structs in AppConfig has a row in the config table or a listed exclusion (issue 21).
-riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES test_config_fields.cpp LIBS riftlab_app_config)
+# Every field of the params structs in AppConfig has a row in the config table or a listed exclusion (issue 21), and
+# every row a config key, a docs/app.md row and a UI panel (issue 30).
+riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES test_config_fields.cpp LIBS riftlab_app_config riftlab_ui)
 # Installed layout (issue 19): the data-dir lookup and the demo's output folder (unit); `riftlab --version` and the
 # error naming the folder tried when RIFTLAB_DATA_DIR points nowhere (gl: the error comes after the OSMesa context).
 riftlab_add_tests(riftlab_install_tests LABELS "unit" SOURCES test_install_layout.cpp LIBS riftlab_app_lib)

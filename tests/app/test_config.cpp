@@ -247,9 +247,9 @@ TEST_CASE("limits off by default read 0 and take 0 for off; the clipping planes 
     REQUIRE(setFromText(c, "fusion.accel_reject_norm_rel=0").ok());
     CHECK(std::isinf(c.fusion.accel_reject_norm_rel));
 
-    auto bad = applySettings(c, {"render.z_near_m=5", "render.z_far_m=2"});
+    auto bad = applySettings(c, {"stereo.z_near_m=5", "stereo.z_far_m=2"});
     REQUIRE_FALSE(bad.ok());
-    CHECK_THAT(bad.error().message, Contains("render.z_near_m = 5 m must be below render.z_far_m = 2 m"));
+    CHECK_THAT(bad.error().message, Contains("stereo.z_near_m = 5 m must be below stereo.z_far_m = 2 m"));
     CHECK(c.stereo.z_near_m == defaults.stereo.z_near_m);  // unchanged on an error
 }
 
@@ -261,4 +261,46 @@ TEST_CASE("the Markdown table has six cells in every row (no '|' inside a descri
         CHECK(std::count(line.begin(), line.end(), '|') == 7);
     }
     CHECK(rows == paramDescriptors().size() + 2);
+}
+
+TEST_CASE("old keys (before the keys were the field paths) are read as the new ones, with a note", "[app][config]") {
+    std::vector<std::string> notes;
+    const ConfigNoteSink previous = setConfigNoteSink([&](const std::string& n) { notes.push_back(n); });
+    CHECK(currentKey("predict.method") == "prediction.kind");
+    CHECK(currentKey("render.z_far_m") == "stereo.z_far_m");
+    CHECK(currentKey("predict.adaptive.jerk_gain") == "prediction.adaptive.jerk_gain");
+    CHECK(currentKey("fusion.mag_tau_s") == "fusion.mag_tau_s");
+    for (const RenamedKey& r : renamedKeys()) {
+        INFO(r.old_key);
+        CHECK(findParam(r.old_key) == nullptr);
+        CHECK(findParam(r.key) != nullptr);
+    }
+    auto file = parseConfig(R"({"predict": {"method": "velocity", "adaptive.jerk_gain": 0.5},
+                                 "render": {"chroma_enabled": false}})",
+                            "old.json");
+    REQUIRE(file.ok());
+    CHECK(file->prediction.kind == tracker::PredictorKind::kConstantVelocity);
+    CHECK(file->prediction.adaptive.jerk_gain == 0.5);
+    CHECK_FALSE(file->stereo.chroma_enabled);
+    REQUIRE(notes.size() == 3);
+    std::string all_notes;
+    for (const std::string& n : notes) all_notes += n + "\n";
+    CHECK_THAT(all_notes, Contains("old.json: 'predict.method' is an old key, read as 'prediction.kind'"));
+    CHECK_THAT(all_notes, Contains("old.json: 'render.chroma_enabled' is an old key, read as 'stereo.chroma_enabled'"));
+    // --save-config writes the new keys only.
+    const std::string saved = serializeConfig(*file);
+    CHECK_THAT(saved, Contains("\"prediction\": {"));
+    CHECK_THAT(saved, Contains("\"kind\": \"velocity\""));
+    CHECK_THAT(saved, !Contains("\"predict\"") && !Contains("\"render\"") && !Contains("\"method\""));
+    notes.clear();
+    AppConfig c;
+    REQUIRE(applySettings(c, {"render.z_near_m=0.5", "predict.method=none"}).ok());
+    CHECK(c.stereo.z_near_m == 0.5);
+    CHECK(c.prediction.kind == tracker::PredictorKind::kNone);
+    REQUIRE(notes.size() == 2);
+    CHECK_THAT(notes[1], Contains("--set: 'predict.method' is an old key, read as 'prediction.kind'"));
+    // The old and the new key of one parameter in one file: refused, not guessed.
+    CHECK_THAT(errorOf(R"({"predict": {"method": "none"}, "prediction": {"kind": "velocity"}})"),
+               Contains("'predict.method' and 'prediction.kind' are the same parameter"));
+    setConfigNoteSink(previous);
 }

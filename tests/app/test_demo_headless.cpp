@@ -104,7 +104,7 @@ TEST_CASE("riftlab demo: config errors name the key and exit with 2; --set and -
     }
     const Run r = run("demo --frames 1", dir / "config");
     CHECK(r.exit_code == 2);
-    CHECK_THAT(r.output, Contains("predict.method = crystal_ball"));
+    CHECK_THAT(r.output, Contains("prediction.kind = crystal_ball"));
     CHECK_THAT(r.output, Contains("one of: none, velocity, acceleration, adaptive"));
     CHECK_THAT(r.output, Contains("neck.ipd_m = 0.5 m is out of range (allowed: 0.04 to 0.09 m)"));
 

@@ -1,4 +1,4 @@
-// Issue 29, points 3-4, through the binary: eval prediction refuses a horizon over predict.max_horizon_s (naming
+// Issue 29, points 3-4, through the binary: eval prediction refuses a horizon over prediction.max_horizon_s (naming
 // it) and honours it when the limit is raised; warns with the rate on a log too sparse for its horizons; takes
 // --config, prints its parameters, writes provenance (version, command line, every parameter, each input's name,
 // size and SHA-256) and per-file figures; two runs give the same bytes; an existing --out folder is not replaced
@@ -52,14 +52,14 @@ const std::string& simLog() {
 
 }  // namespace
 
-TEST_CASE("eval prediction: a horizon over predict.max_horizon_s is an error naming it, or honoured when raised",
+TEST_CASE("eval prediction: a horizon over prediction.max_horizon_s is an error naming it, or honoured when raised",
           "[eval][horizon]") {
     const auto over = rl("eval prediction " + simLog() + " --horizon-ms 1000 --no-files");
     INFO(over.output);
     CHECK(over.exit_code == 2);
-    CHECK(over.output.find("--horizon-ms 1000 is over predict.max_horizon_s (200 ms)") != std::string::npos);
+    CHECK(over.output.find("--horizon-ms 1000 is over prediction.max_horizon_s (200 ms)") != std::string::npos);
     const auto raised = rl("eval prediction " + simLog() +
-                           " --horizon-ms 1000 --set predict.max_horizon_s=1 --no-files --predictors none");
+                           " --horizon-ms 1000 --set prediction.max_horizon_s=1 --no-files --predictors none");
     INFO(raised.output);
     CHECK(raised.exit_code == 0);
     CHECK(raised.output.find("1000") != std::string::npos);
@@ -107,7 +107,7 @@ void flatten(const nlohmann::json& j, const std::string& prefix, std::set<std::s
 TEST_CASE("eval prediction: --config, the parameters printed, provenance, per-file figures, same bytes twice",
           "[eval][provenance]") {
     // The file the UI saves, with one predictor parameter changed.
-    auto saved = rl("demo --config ui.json --set predict.adaptive.jerk_gain=0.3 --save-config");
+    auto saved = rl("demo --config ui.json --set prediction.adaptive.jerk_gain=0.3 --save-config");
     INFO(saved.output);
     REQUIRE(saved.exit_code == 0);
     const std::string log = simLog();
@@ -121,12 +121,12 @@ TEST_CASE("eval prediction: --config, the parameters printed, provenance, per-fi
     CHECK_FALSE(prov.at("riftlab_version").get<std::string>().empty());
     CHECK(prov.at("command_line").size() > 5);
     CHECK(prov.at("config_file") == "ui.json");
-    CHECK(prov.at("parameters").at("predict.adaptive.jerk_gain") == 0.3);
-    // Every predict.*, fusion.* and mag_calibration.* parameter of the saved config, and nothing else.
+    CHECK(prov.at("parameters").at("prediction.adaptive.jerk_gain") == 0.3);
+    // Every prediction.*, fusion.* and mag_calibration.* parameter of the saved config, and nothing else.
     std::set<std::string> keys, used;
     flatten(nlohmann::json::parse(slurp(dir() / "ui.json")), "", keys);
     for (const auto& k : keys) {
-        if (k.rfind("predict.", 0) == 0 || k.rfind("fusion.", 0) == 0 || k.rfind("mag_calibration.", 0) == 0)
+        if (k.rfind("prediction.", 0) == 0 || k.rfind("fusion.", 0) == 0 || k.rfind("mag_calibration.", 0) == 0)
             used.insert(k);
     }
     std::set<std::string> listed;
@@ -159,10 +159,10 @@ TEST_CASE("eval prediction: --config, the parameters printed, provenance, per-fi
     // The table mode prints how many parameters it used and those not at their defaults, naming the config file.
     auto table = rl("eval prediction " + log + " --config ui.json --horizon-ms 20 --no-files");
     const std::string heading = "parameters: " + std::to_string(used.size()) +
-                                " (predict.*, fusion.*, mag_calibration.*; config ui.json, then --set), 1 not at "
+                                " (prediction.*, fusion.*, mag_calibration.*; config ui.json, then --set), 1 not at "
                                 "their defaults (";
     CHECK(table.output.find(heading) != std::string::npos);
-    CHECK(table.output.find("  predict.adaptive.jerk_gain = 0.3\n") != std::string::npos);
+    CHECK(table.output.find("  prediction.adaptive.jerk_gain = 0.3\n") != std::string::npos);
     CHECK(table.output.find("  fusion.mag_enabled") == std::string::npos);
 }
 
@@ -182,7 +182,7 @@ TEST_CASE("eval prediction: an existing --out folder is not replaced without --f
     auto unused = rl("eval prediction " + log + " --no-files --set display.correction_max_deg_s=30");
     INFO(unused.output);
     CHECK(unused.exit_code == 2);
-    CHECK(unused.output.find("eval prediction does not use 'display.correction_max_deg_s' (it uses the predict.*, "
+    CHECK(unused.output.find("eval prediction does not use 'display.correction_max_deg_s' (it uses the prediction.*, "
                              "fusion.*, mag_calibration.* parameters)") != std::string::npos);
     auto unknown = rl("eval prediction " + log + " --no-files --set fusion.x=1");
     CHECK(unknown.exit_code == 2);
@@ -202,9 +202,25 @@ TEST_CASE("eval orientation: prints its parameters, provenance in the JSON, unus
     CHECK(j.at("provenance").at("inputs")[0].at("name") == log);
     CHECK(j.at("provenance").at("inputs")[0].at("sha256").get<std::string>().size() == 64);
     CHECK(j.at("provenance").at("parameters").contains("fusion.mag_enabled"));
+    // An old key (issue 30: predict.method is now prediction.kind) is named by its new key.
     const auto unused = rl("eval orientation " + log + " --set predict.method=none");
     CHECK(unused.exit_code == 2);
-    CHECK(unused.output.find("eval orientation does not use 'predict.method'") != std::string::npos);
+    CHECK(unused.output.find("eval orientation does not use 'prediction.kind'") != std::string::npos);
+}
+
+TEST_CASE("eval stability: --set values pass the checks across keys, as on every other path (issue 30)",
+          "[eval][provenance]") {
+    const auto bad =
+        rl("eval stability sim:rest:1 --seconds 2 --set prediction.velocity_window=3 --set "
+           "prediction.velocity_order=5");
+    INFO(bad.output);
+    CHECK(bad.exit_code == 2);
+    CHECK(bad.output.find("(after the --set values)") != std::string::npos);
+    const auto old_key = rl("eval stability sim:rest:1 --seconds 2 --set predict.velocity_window=9");
+    INFO(old_key.output);
+    CHECK(old_key.exit_code == 0);
+    CHECK(old_key.output.find("'predict.velocity_window' is an old key, read as 'prediction.velocity_window'") !=
+          std::string::npos);
 }
 
 TEST_CASE("eval orientation --skip-start-s: the first seconds of each log are not scored, the filter still runs",
@@ -235,9 +251,9 @@ TEST_CASE("eval position: --config and --set (unused keys are errors), provenanc
     INFO(set.output);
     CHECK(set.exit_code == 0);
     CHECK(set.output.find("  torso.torso_length_m = 0.5 m\n") != std::string::npos);
-    const auto unused = rl("eval position seated4.csv --no-files --set predict.method=none");
+    const auto unused = rl("eval position seated4.csv --no-files --set prediction.kind=none");
     CHECK(unused.exit_code == 2);
-    CHECK(unused.output.find("eval position does not use 'predict.method'") != std::string::npos);
+    CHECK(unused.output.find("eval position does not use 'prediction.kind'") != std::string::npos);
     REQUIRE(rl("eval position seated4.csv --out pos").exit_code == 0);
     CHECK(rl("eval position seated4.csv --out pos").exit_code == 2);
     CHECK(rl("eval position seated4.csv --out pos --force").exit_code == 0);
