@@ -69,6 +69,10 @@ public:
     int finish();
     const std::string& error() const;
 
+    // The session's state (demo_session.cpp): the options and the config, then one part per concern, each changed by
+    // one part of the loop: Timing (the clock, the frame count), Sources (the source, the tracker, the predictors'
+    // comparison, frames.csv's log, the plots' figures), Views (the windows, the renderer, the HUD) and UiState (the
+    // tuning UI, the replay panel, the keys' toggles, the --script).
     struct State;
 
 private:
