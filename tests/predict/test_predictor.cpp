@@ -120,6 +120,42 @@ TEST_CASE("horizon shortening is smooth and monotone", "[predict]") {
     CHECK(slow.horizonUsedS(-0.01) == 0.0);
 }
 
+TEST_CASE("the adaptive predictor's schedule: none up to the still speed, the full horizon from the jitter speed",
+          "[predict]") {
+    const AdaptivePredictorParams d;
+    REQUIRE(d.still_speed_rad_s < d.jitter_speed_rad_s);
+    const auto used = [](double speed, const AdaptivePredictorParams& ap) {
+        PredictionParams p = paramsFor(PredictorKind::kAdaptive);
+        p.adaptive = ap;
+        Predictor pr(p);
+        for (int i = 1; i <= 40; ++i) pr.addSample(i * 1e-3, Eigen::Vector3d(0, speed, 0));
+        return pr.horizonUsedS(0.04);
+    };
+    CHECK(used(0.0, d) == 0.0);
+    CHECK(used(0.5 * d.still_speed_rad_s, d) == 0.0);
+    CHECK(used(d.still_speed_rad_s, d) == 0.0);
+    CHECK(used(0.5 * (d.still_speed_rad_s + d.jitter_speed_rad_s), d) == Approx(0.02));  // half way: smoothstep 0.5
+    CHECK(used(d.jitter_speed_rad_s, d) == Approx(0.04));
+    CHECK(used(2.0, d) == Approx(0.04));
+    double prev = -1.0;
+    for (int i = 0; i <= 50; ++i) {
+        const double h = used(0.004 * i, d);
+        CHECK(h >= prev);
+        prev = h;
+    }
+    AdaptivePredictorParams off = d;
+    off.jitter_speed_rad_s = 0.0;  // no schedule: the full horizon at every speed
+    CHECK(used(0.01, off) == Approx(0.04));
+    // A still speed at or above the full speed is refused (the old parameters stay).
+    PredictionParams bad = paramsFor(PredictorKind::kAdaptive);
+    bad.adaptive.still_speed_rad_s = bad.adaptive.jitter_speed_rad_s;
+    Predictor pr(paramsFor(PredictorKind::kAdaptive));
+    CHECK_FALSE(pr.setParams(bad));
+    CHECK(pr.params().adaptive.still_speed_rad_s == d.still_speed_rad_s);
+    bad.adaptive.still_speed_rad_s = -0.01;
+    CHECK_FALSE(pr.setParams(bad));
+}
+
 namespace {
 
 // A head turn that reverses about one axis: +5 rad/s, then omega = 5 cos(pi (t - t0) / T) over T = 0.1 s, then

@@ -87,9 +87,16 @@ Expected<void> Predictor::setParams(const PredictionParams& p) {
     const auto& ap = p.adaptive;
     if (!(ap.accel_window_s > 0.0) || !(ap.max_speed_rad_s >= 0.0) || !(ap.max_accel_rad_s2 >= 0.0) ||
         !(ap.max_jerk_rad_s3 >= 0.0) || !(ap.secant_factor >= 0.0) || !(ap.feedback_tau_s >= 0.0) ||
-        !(ap.feedback_prior_rad2 > 0.0) || !(ap.feedback_max_gain >= 0.0)) {
+        !(ap.feedback_prior_rad2 > 0.0) || !(ap.feedback_max_gain >= 0.0) || !(ap.still_speed_rad_s >= 0.0) ||
+        !(ap.jitter_speed_rad_s >= 0.0)) {
         return makeError(ErrorCode::kInvalidArgument,
-                         "adaptive predictor: the window must be > 0 s, the limits, gains and tau >= 0, the prior > 0");
+                         "adaptive predictor: the window must be > 0 s, the limits, gains, speeds and tau >= 0, the "
+                         "prior > 0");
+    }
+    if (ap.jitter_speed_rad_s > 0.0 && !(ap.still_speed_rad_s < ap.jitter_speed_rad_s)) {
+        return makeError(ErrorCode::kInvalidArgument,
+                         "adaptive predictor: still_speed_rad_s (no prediction up to it) must be below "
+                         "jitter_speed_rad_s (the full horizon from it), or jitter_speed_rad_s 0 (no schedule)");
     }
     params_ = p;
     vel_ = std::move(*v);
@@ -302,8 +309,12 @@ double Predictor::horizonUsedS(double horizon_s) const {
         case PredictorKind::kConstantAcceleration:
             if (!params_.shorten_horizon) return h;
             return h * horizonFraction(speed, params_.shorten_full_speed_rad_s, params_.shorten_min_fraction);
-        case PredictorKind::kAdaptive:
-            return h * horizonFraction(speed, params_.adaptive.jitter_speed_rad_s, 0.0);
+        case PredictorKind::kAdaptive: {
+            const auto& ap = params_.adaptive;
+            if (!(ap.jitter_speed_rad_s > 0.0)) return h;
+            return h * horizonFraction(std::max(0.0, speed - ap.still_speed_rad_s),
+                                       ap.jitter_speed_rad_s - ap.still_speed_rad_s, 0.0);
+        }
     }
     return h;
 }

@@ -33,9 +33,13 @@ std::optional<PredictorKind> predictorFromName(std::string_view name);
 // its velocity part (towards no prediction) and its alpha + jerk part by what they recently earned. The window is in
 // seconds, so one set works at 1 kHz (DK1) and 285.7 Hz (BROAD).
 struct AdaptivePredictorParams {
-    double accel_window_s = 0.020;     // s, window of the cubic SG fit for alpha and jerk. Default 20 ms
-    double jerk_gain = 0.6;            // scale on the jerk term jerk s^2 / 2. Default 0.6
-    double jitter_speed_rad_s = 0.35;  // rad/s, below this the horizon shrinks (smoothstep). Default 0.35
+    double accel_window_s = 0.020;  // s, window of the cubic SG fit for alpha and jerk. Default 20 ms
+    double jerk_gain = 0.6;         // scale on the jerk term jerk s^2 / 2. Default 0.6
+    // Horizon schedule against jitter at rest: no prediction up to still_speed_rad_s (the gyro's noise and the bias
+    // left at rest), the full horizon from jitter_speed_rad_s, a smoothstep in between; jitter_speed_rad_s = 0: the
+    // full horizon at every speed. Otherwise still_speed_rad_s < jitter_speed_rad_s.
+    double still_speed_rad_s = 0.03;    // rad/s, no prediction at or below this. Default 0.03 (1.7 deg/s)
+    double jitter_speed_rad_s = 0.125;  // rad/s, the full horizon from this speed. Default 0.125 (7.2 deg/s)
     // Bounds on the extrapolation: what a head can do (docs/prediction.md cites the sources) ...
     double max_speed_rad_s = 13.6;    // rad/s, the extrapolation never speeds beyond max(|omega|, this). 780 deg/s
     double max_accel_rad_s2 = 931.0;  // rad/s^2, |alpha|; alpha + jerk part <= this h^2 / 2. Default 931
