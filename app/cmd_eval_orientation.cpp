@@ -37,6 +37,13 @@ void addEvalOrientationCommand(CLI::App& eval, CommandContext& ctx) {
                     "still runs over them)")
         ->capture_default_str()
         ->check(finiteNonNegative());
+    sub->add_option("--out", opts->out,
+                    "Folder for one PNG per file, orientation_error_NAME.png: the absolute error (the filter's "
+                    "estimate) and the displayed error (what the wearer sees, heading aligned) over time, and "
+                    "results.json (figures and provenance); an existing, non-empty folder is an error without --force "
+                    "(default: no files)")
+        ->type_name("DIR");
+    sub->add_flag("--force", opts->force, "Replace the files of an existing, non-empty --out folder");
     sub->callback([opts, &ctx] {
         if (ctx.parse_only) return;
         opts->identity = ctx.identity;

@@ -48,9 +48,12 @@ if(TARGET riftlab)
     add_dependencies(riftlab_sim_trajectory_tests riftlab)
     # Points 3-4: evaluations one can repeat, no silent clamps.
     find_package(nlohmann_json 3 REQUIRED)
+    # (stb_image decodes eval orientation's PNGs; its implementation compiled in the test itself.)
+    pkg_check_modules(RIFTLAB_TEST_STB REQUIRED IMPORTED_TARGET stb)
     riftlab_add_tests(riftlab_eval_repeatable_tests LABELS "unit" SOURCES test_eval_repeatable.cpp
-                      LIBS nlohmann_json::nlohmann_json)
-    target_compile_definitions(riftlab_eval_repeatable_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
+                      LIBS nlohmann_json::nlohmann_json PkgConfig::RIFTLAB_TEST_STB)
+    target_compile_definitions(riftlab_eval_repeatable_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>"
+                               STB_IMAGE_IMPLEMENTATION STBI_ONLY_PNG)
     add_dependencies(riftlab_eval_repeatable_tests riftlab)
     # Point 2: the predictors on the 10 shared head-motion traces through `sim --trajectory` (only with the data).
     if(RIFTLAB_HAVE_HEADMOTION)

@@ -2,9 +2,12 @@
 // it) and honours it when the limit is raised; warns with the rate on a log too sparse for its horizons; takes
 // --config, prints its parameters, writes provenance (version, command line, every parameter, each input's name,
 // size and SHA-256) and per-file figures; two runs give the same bytes; an existing --out folder is not replaced
-// without --force; --set keys the command does not use are errors.
+// without --force; --set keys the command does not use are errors; eval orientation's per-file PNG of the absolute
+// and the displayed error.
+#include <stb_image.h>
 #include <unistd.h>
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +15,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/app/run_command.hpp"
 
@@ -102,36 +106,84 @@ void flatten(const nlohmann::json& j, const std::string& prefix, std::set<std::s
     }
 }
 
+// The keys of a saved config file that start with one of the prefixes.
+std::set<std::string> configKeys(const std::string& file, const std::vector<std::string>& prefixes) {
+    std::set<std::string> keys, used;
+    flatten(nlohmann::json::parse(slurp(dir() / file)), "", keys);
+    for (const auto& k : keys) {
+        for (const auto& p : prefixes) {
+            if (k.rfind(p, 0) == 0) used.insert(k);
+        }
+    }
+    return used;
+}
+
+// A run that must succeed.
+riftlab::test::Run runOk(const std::string& args) {
+    auto r = rl(args);
+    INFO(args << "\n" << r.output);
+    REQUIRE(r.exit_code == 0);
+    return r;
+}
+
+// The file the UI saves (`demo --save-config`), with one parameter changed.
+void saveConfig(const std::string& file, const std::string& set) {
+    const auto saved = rl("demo --config " + file + " --set " + set + " --save-config");
+    INFO(saved.output);
+    REQUIRE(saved.exit_code == 0);
+}
+
+// The provenance names a version, the command line and the config file.
+void checkProvenanceHead(const nlohmann::json& prov, const std::string& config) {
+    CHECK_FALSE(prov.at("riftlab_version").get<std::string>().empty());
+    CHECK(prov.at("command_line").size() > 5);
+    CHECK(prov.at("config_file") == config);
+}
+
+// A --set of a key the command does not use is an error (exit 2) saying so.
+void checkUnusedKey(const std::string& command, const std::string& set, const std::string& message) {
+    const auto unused = rl(command + " --set " + set);
+    INFO(unused.output);
+    CHECK(unused.exit_code == 2);
+    CHECK(unused.output.find(message) != std::string::npos);
+}
+
+std::set<std::string> keysOf(const nlohmann::json& object) {
+    std::set<std::string> keys;
+    for (auto it = object.begin(); it != object.end(); ++it) keys.insert(it.key());
+    return keys;
+}
+
+// `first` writes results.csv into a new --out folder; `changed`, a different run, into the same folder is refused
+// (exit 2 naming it, the file kept) and goes through with --force (the file replaced).
+void checkOutFolderKept(const std::string& first, const std::string& changed, const std::string& out) {
+    REQUIRE(rl(first + " --out " + out).exit_code == 0);
+    const std::string before = slurp(dir() / out / "results.csv");
+    auto again = rl(changed + " --out " + out);
+    INFO(again.output);
+    CHECK(again.exit_code == 2);
+    CHECK(again.output.find("--out " + out + " exists and is not empty") != std::string::npos);
+    CHECK(slurp(dir() / out / "results.csv") == before);
+    CHECK(rl(changed + " --out " + out + " --force").exit_code == 0);
+    CHECK(slurp(dir() / out / "results.csv") != before);
+}
+
 }  // namespace
 
 TEST_CASE("eval prediction: --config, the parameters printed, provenance, per-file figures, same bytes twice",
           "[eval][provenance]") {
-    // The file the UI saves, with one predictor parameter changed.
-    auto saved = rl("demo --config ui.json --set predict.adaptive.jerk_gain=0.3 --save-config");
-    INFO(saved.output);
-    REQUIRE(saved.exit_code == 0);
+    saveConfig("ui.json", "predict.adaptive.jerk_gain=0.3");
     const std::string log = simLog();
     REQUIRE(rl("sim --scenario nod --seconds 3 --seed 4 --out nod3.csv").exit_code == 0);
     const std::string cmd = "eval prediction " + log + " nod3.csv --config ui.json --horizon-ms 20,40 --json --out r";
-    auto first = rl(cmd + " --force");
-    INFO(first.output);
-    REQUIRE(first.exit_code == 0);
+    const auto first = runOk(cmd + " --force");
     const auto j = nlohmann::json::parse(first.output);
     const auto& prov = j.at("provenance");
-    CHECK_FALSE(prov.at("riftlab_version").get<std::string>().empty());
-    CHECK(prov.at("command_line").size() > 5);
-    CHECK(prov.at("config_file") == "ui.json");
+    checkProvenanceHead(prov, "ui.json");
     CHECK(prov.at("parameters").at("predict.adaptive.jerk_gain") == 0.3);
     // Every predict.*, fusion.* and mag_calibration.* parameter of the saved config, and nothing else.
-    std::set<std::string> keys, used;
-    flatten(nlohmann::json::parse(slurp(dir() / "ui.json")), "", keys);
-    for (const auto& k : keys) {
-        if (k.rfind("predict.", 0) == 0 || k.rfind("fusion.", 0) == 0 || k.rfind("mag_calibration.", 0) == 0)
-            used.insert(k);
-    }
-    std::set<std::string> listed;
-    for (auto it = prov.at("parameters").begin(); it != prov.at("parameters").end(); ++it) listed.insert(it.key());
-    CHECK(listed == used);
+    const std::set<std::string> used = configKeys("ui.json", {"predict.", "fusion.", "mag_calibration."});
+    CHECK(keysOf(prov.at("parameters")) == used);
     CHECK(used.size() > 50);
     // Each input's name, size and SHA-256 (checked against sha256sum).
     REQUIRE(prov.at("inputs").size() == 2);
@@ -169,21 +221,12 @@ TEST_CASE("eval prediction: --config, the parameters printed, provenance, per-fi
 TEST_CASE("eval prediction: an existing --out folder is not replaced without --force, unused --set keys are errors",
           "[eval][provenance]") {
     const std::string log = simLog();
-    REQUIRE(rl("eval prediction " + log + " --horizon-ms 20 --out kept").exit_code == 0);
-    const std::string before = slurp(dir() / "kept/results.csv");
-    auto again = rl("eval prediction " + log + " --horizon-ms 40 --out kept");
-    INFO(again.output);
-    CHECK(again.exit_code == 2);
-    CHECK(again.output.find("--out kept exists and is not empty") != std::string::npos);
-    CHECK(slurp(dir() / "kept/results.csv") == before);
-    CHECK(rl("eval prediction " + log + " --horizon-ms 40 --out kept --force").exit_code == 0);
-    CHECK(slurp(dir() / "kept/results.csv") != before);
+    checkOutFolderKept("eval prediction " + log + " --horizon-ms 20", "eval prediction " + log + " --horizon-ms 40",
+                       "kept");
 
-    auto unused = rl("eval prediction " + log + " --no-files --set display.correction_max_deg_s=30");
-    INFO(unused.output);
-    CHECK(unused.exit_code == 2);
-    CHECK(unused.output.find("eval prediction does not use 'display.correction_max_deg_s' (it uses the predict.*, "
-                             "fusion.*, mag_calibration.* parameters)") != std::string::npos);
+    checkUnusedKey("eval prediction " + log + " --no-files", "display.correction_max_deg_s=30",
+                   "eval prediction does not use 'display.correction_max_deg_s' (it uses the predict.*, fusion.*, "
+                   "mag_calibration.* parameters)");
     auto unknown = rl("eval prediction " + log + " --no-files --set fusion.x=1");
     CHECK(unknown.exit_code == 2);
     CHECK(rl("eval prediction " + log + " --no-files --horizon-ms 20 --set fusion.mag_enabled=false").exit_code == 0);
@@ -241,4 +284,69 @@ TEST_CASE("eval position: --config and --set (unused keys are errors), provenanc
     REQUIRE(rl("eval position seated4.csv --out pos").exit_code == 0);
     CHECK(rl("eval position seated4.csv --out pos").exit_code == 2);
     CHECK(rl("eval position seated4.csv --out pos --force").exit_code == 0);
+}
+
+namespace {
+
+// Pixels of exactly this colour in rows [y0, y1) of an RGB image.
+long countColour(const unsigned char* rgb, int w, int y0, int y1, std::array<unsigned char, 3> c) {
+    long n = 0;
+    for (int y = y0; y < y1; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const unsigned char* p = rgb + (static_cast<std::size_t>(y) * w + x) * 3;
+            n += p[0] == c[0] && p[1] == c[1] && p[2] == c[2];
+        }
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("eval orientation --out: per file a PNG of the absolute and the displayed error over time",
+          "[eval][orientation]") {
+    REQUIRE(rl("sim --scenario look_around --seconds 12 --seed 1 --out la12.csv").exit_code == 0);
+    REQUIRE(rl("sim --scenario nod --seconds 6 --seed 4 --ideal --out nod6.csv").exit_code == 0);
+    const auto r = rl("eval orientation la12.csv nod6.csv --out o --json");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(r.output);
+    CHECK(j.at("provenance").at("options").at("out") == "o");
+    CHECK(j.at("provenance").at("parameters").contains("display.correction_max_deg_s"));  // the display's too
+    CHECK(nlohmann::json::parse(slurp(dir() / "o/results.json")) == j);
+    // Two panels of 960 x 540: the absolute error (blue) above, the displayed error (orange) below. A series that is
+    // empty or all off the plot leaves only its legend swatch (30 x 4 px) in its colour.
+    for (const char* name : {"la12", "nod6"}) {
+        const fs::path png = dir() / "o" / (std::string("orientation_error_") + name + ".png");
+        INFO(png);
+        REQUIRE(fs::exists(png));
+        int w = 0, h = 0, n = 0;
+        unsigned char* px = stbi_load(png.c_str(), &w, &h, &n, 3);
+        REQUIRE(px != nullptr);
+        CHECK(w == 960);
+        CHECK(h == 1080);
+        if (w == 960 && h == 1080) {
+            CHECK(countColour(px, w, 0, 540, {31, 119, 180}) > 600);
+            CHECK(countColour(px, w, 540, 1080, {255, 127, 14}) > 600);
+            CHECK(countColour(px, w, 0, 540, {255, 127, 14}) == 0);
+            CHECK(countColour(px, w, 540, 1080, {31, 119, 180}) == 0);
+        }
+        stbi_image_free(px);
+    }
+    // With ideal sensors what the wearer sees stays within a fraction of a degree of the truth.
+    REQUIRE(j.at("files").size() == 2);
+    CHECK(j.at("files")[1].at("name") == "nod6");
+    CHECK(j.at("files")[1].at("plot") == "o/orientation_error_nod6.png");
+    CHECK(j.at("files")[1].at("display_error_rms_deg").get<double>() < 0.5);
+    CHECK(j.at("files")[0].at("display_error_rms_deg").get<double>() > 0.0);
+    // The folder is not replaced without --force; without --out nothing is written (as before).
+    const std::string before = slurp(dir() / "o/orientation_error_la12.png");
+    const auto again = rl("eval orientation nod6.csv --out o");
+    CHECK(again.exit_code == 2);
+    CHECK(again.output.find("--out o exists and is not empty") != std::string::npos);
+    CHECK(slurp(dir() / "o/orientation_error_la12.png") == before);
+    CHECK(rl("eval orientation nod6.csv --out o --force").exit_code == 0);
+    CHECK_FALSE(fs::exists(dir() / "eval-orientation"));
+    // Without --out, display.* is not used (a --set of it is an error); with it, it is.
+    CHECK(rl("eval orientation nod6.csv --set display.correction_max_deg_s=2").exit_code == 2);
+    CHECK(rl("eval orientation nod6.csv --out o2 --set display.correction_max_deg_s=2").exit_code == 0);
 }

@@ -57,6 +57,26 @@ OrientationErrors orientationErrorsFromErrorQuats(const std::vector<Eigen::Quate
     return e;
 }
 
+std::vector<float> headingAlignedAnglesDeg(const std::vector<Eigen::Quaterniond>& q_err,
+                                           const std::vector<Eigen::Quaterniond>& fit_in) {
+    const std::vector<Eigen::Quaterniond>& fit = fit_in.empty() ? q_err : fit_in;
+    double ss = 0, sc = 0;
+    for (const Eigen::Quaterniond& q : fit) {
+        const double h = 2.0 * std::atan2(q.z(), q.w());
+        ss += std::sin(h);
+        sc += std::cos(h);
+    }
+    const double offset = std::atan2(ss, sc);
+    const Eigen::Quaterniond unrot(std::cos(-0.5 * offset), 0.0, 0.0, std::sin(-0.5 * offset));
+    std::vector<float> out;
+    out.reserve(q_err.size());
+    for (const Eigen::Quaterniond& q : q_err) {
+        const double w = (unrot * q).w();
+        out.push_back(static_cast<float>(2.0 * std::acos(std::min(1.0, std::abs(w))) * kRadToDeg));
+    }
+    return out;
+}
+
 OrientationErrors meanErrors(const std::vector<OrientationErrors>& per_file) {
     OrientationErrors m;
     if (per_file.empty()) return m;

@@ -8,12 +8,16 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "tracker/frames.hpp"
+#include "tracker/fusion/display_orientation.hpp"
 #include "tracker/fusion/fusion.hpp"
+#include "tracker/units.hpp"
 
 namespace riftlab::tracker::eval {
 
@@ -43,9 +47,25 @@ inline Eigen::Quaterniond errorQuatEnu(const Eigen::Quaterniond& world_from_imu,
     return (enuFromWorld() * world_from_imu) * (enu_from_gt * gt_from_imu).conjugate();
 }
 
+// The total error angle of each error quaternion after removing one heading offset, the circular mean of the heading
+// error of `fit` (of q_err itself when fit is empty), deg: the alignment of OrientationErrors::total_heading_aligned.
+std::vector<float> headingAlignedAnglesDeg(const std::vector<Eigen::Quaterniond>& q_err_enu,
+                                           const std::vector<Eigen::Quaterniond>& fit_enu);
+
+// Per scored sample, over time (for plots): the absolute error (the filter's estimate against the truth, the
+// total angle as total_deg scores it) and the displayed error (what the wearer sees: the display orientation,
+// DisplayOrientation driven by the filter as the tracker drives it, against the truth, heading aligned as
+// total_heading_aligned_deg is: one offset, the circular mean of its heading error over the first align_fit_s).
+struct OrientationSeries {
+    std::vector<double> t_s;              // s since the log's first sample
+    std::vector<float> absolute_err_deg;  // deg
+    std::vector<float> display_err_deg;   // deg, heading aligned
+};
+
 struct OrientationRun {
     OrientationErrors errors;
     FusionDiagnostics diagnostics;
+    OrientationSeries series;  // filled only when asked for (runOrientationEval's series argument)
 };
 
 // Runs a fresh Fusion(params) over `records` (each with .sample (ImuSample), .gt_orientation
@@ -55,26 +75,57 @@ struct OrientationRun {
 // of the first align_fit_s seconds after the first sample. Default 10 s. skip_start_s: movement samples of the first
 // skip_start_s seconds after the log's first sample are not scored (the filter's start-up, e.g. its search for
 // north; the filter still runs over them). Default 0.
+// series: also record the OrientationSeries (the display runs with `display`).
 template <typename Records>
 OrientationRun runOrientationEval(const Records& records, const FusionParams& params,
                                   const Eigen::Quaterniond& enu_from_gt = Eigen::Quaterniond::Identity(),
-                                  double align_fit_s = 10.0, double skip_start_s = 0.0) {
+                                  double align_fit_s = 10.0, double skip_start_s = 0.0, bool series = false,
+                                  const DisplayParams& display = {}) {
     Fusion fusion(params);
-    std::vector<Eigen::Quaterniond> q_err, fit;
+    DisplayOrientation shown(display);
+    std::vector<Eigen::Quaterniond> q_err, fit, d_err, d_fit;
+    OrientationSeries ser;
     q_err.reserve(records.size());
     double t0 = 0.0, t_first = 0.0;
     bool first = true;
     for (const auto& r : records) {
         if (first) t_first = r.sample.t_s;
         first = false;
+        const long before = fusion.diagnostics().samples;
         fusion.update(r.sample);
+        if (series && fusion.diagnostics().samples != before) {
+            const FusionDiagnostics& d = fusion.diagnostics();
+            shown.update(d.dt_s, fusion.angularVelocityImu(), fusion.worldFromImu(), d.yaw_north_rad, d.reacquiring);
+        }
         if (!fusion.initialized() || !r.gt_orientation) continue;
         if (fit.empty() && q_err.empty()) t0 = fusion.timeS();
         const Eigen::Quaterniond e = errorQuatEnu(fusion.worldFromImu(), *r.gt_orientation, enu_from_gt);
-        if (fusion.timeS() - t0 < align_fit_s && e.coeffs().allFinite()) fit.push_back(e);
-        if (r.movement && r.sample.t_s - t_first >= skip_start_s) q_err.push_back(e);
+        const bool fitting = fusion.timeS() - t0 < align_fit_s;
+        if (fitting && e.coeffs().allFinite()) fit.push_back(e);
+        Eigen::Quaterniond de = Eigen::Quaterniond::Identity();
+        if (series) {
+            de = errorQuatEnu(shown.worldFromImu(), *r.gt_orientation, enu_from_gt);
+            if (fitting && de.coeffs().allFinite()) d_fit.push_back(de);
+        }
+        if (r.movement && r.sample.t_s - t_first >= skip_start_s) {
+            q_err.push_back(e);
+            if (series) {
+                ser.t_s.push_back(r.sample.t_s - t_first);
+                d_err.push_back(de);
+            }
+        }
     }
-    return OrientationRun{orientationErrorsFromErrorQuats(q_err, &fit), fusion.diagnostics()};
+    OrientationRun run{orientationErrorsFromErrorQuats(q_err, &fit), fusion.diagnostics(), {}};
+    if (series) {
+        ser.absolute_err_deg.reserve(q_err.size());
+        for (const Eigen::Quaterniond& q : q_err) {
+            ser.absolute_err_deg.push_back(
+                static_cast<float>(2.0 * std::acos(std::min(1.0, std::abs(q.w()))) * kRadToDeg));
+        }
+        ser.display_err_deg = headingAlignedAnglesDeg(d_err, d_fit);
+        run.series = std::move(ser);
+    }
+    return run;
 }
 
 // Mean of per-file errors (the BROAD benchmark figure); samples are summed.
