@@ -21,8 +21,13 @@ void addEvalStabilityCommand(CLI::App& evalcmd, CommandContext& ctx) {
                     "Logs with ground truth (riftlab sim CSV, BROAD .csv.gz; without it only the limiter_ figures) or "
                     "simulated heads sim:SCENARIO[:SEED] (see `riftlab sim --list`)")
         ->required();
-    sub->add_option("--config", o->config_path, "Config file to run the tracker with (default: built-in defaults)");
-    sub->add_option("--set", o->sets, "KEY=VALUE on top of the config (repeatable)");
+    sub->add_option("--config", o->config_path,
+                    "Config file (the one the UI saves): its fusion.*, display.* and mag_calibration.* parameters, "
+                    "before --set (default: built-in defaults)")
+        ->type_name("FILE");
+    sub->add_option("--set", o->sets,
+                    "Parameter, KEY=VALUE on top of the config (the fusion.*, display.* and mag_calibration.* keys "
+                    "of `riftlab demo --print-config`; repeatable; other keys are errors)");
     sub->add_option("--seconds", o->seconds, "Length of simulated inputs, s")
         ->capture_default_str()
         ->check(finiteNumber(0.0, 3600.0, true, "in (0, 3600] s (the samples are held in memory)"));
@@ -42,14 +47,17 @@ void addEvalStabilityCommand(CLI::App& evalcmd, CommandContext& ctx) {
         ->check(finiteNonNegative());
     sub->add_flag("--json", o->json, "Print one JSON object {files:[...], pooled:{...}}");
     sub->add_option("--out", o->out,
-                    "Folder for one PNG per input: the display error and the world motion with the bound over time "
-                    "(without ground truth: the limiter's correction with its bound)");
+                    "Folder for results.csv and results.json (the figures and their provenance) and one PNG per input: "
+                    "the display error and the world motion with the bound over time (without ground truth: the "
+                    "limiter's correction with its bound); an existing, non-empty folder is an error without --force");
+    sub->add_flag("--force", o->force, "Replace the files of an existing, non-empty --out folder");
     sub->add_flag("--csv", o->csv,
                   "With --out: also stability_NAME.csv, per accepted sample the time, the display orientation "
                   "(world_from_head as frames.csv writes it) and its error");
     sub->add_flag("--quiet", o->quiet, "No progress lines on stderr");
     sub->callback([o, &ctx] {
         if (ctx.parse_only) return;
+        o->identity = ctx.identity;
         ctx.exit_code = runEvalStability(*o);
     });
 }

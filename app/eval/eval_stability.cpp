@@ -13,6 +13,7 @@
 #include "app/atomic_file.hpp"
 #include "app/commands.hpp"
 #include "app/config.hpp"
+#include "app/eval/provenance.hpp"
 #include "app/plot/png_plot.hpp"
 #include "app/progress.hpp"
 #include "app/sources/replay_source.hpp"
@@ -28,6 +29,9 @@ namespace riftlab::app {
 namespace {
 
 namespace eval = tracker::eval;
+
+// The parameters eval stability uses: the filter's (with the stored magnetometer fit) and the display's.
+const std::vector<std::string> kUsedPrefixes = {"fusion.", "display.", "mag_calibration."};
 
 struct Input {
     std::string name;
@@ -284,6 +288,76 @@ void printTables(const std::vector<eval::StabilityResult>& results, const eval::
     row(pooled);
 }
 
+// Provenance of the inputs: a file's name, size and SHA-256; a simulated head (sim:SCENARIO[:SEED], made in memory
+// from the seed and the options) its name, with null size and digest.
+Expected<nlohmann::json> inputsProvenance(const std::vector<std::string>& specs) {
+    nlohmann::json all = nlohmann::json::array();
+    for (const std::string& spec : specs) {
+        if (spec.rfind("sim:", 0) == 0) {
+            all.push_back({{"name", spec}, {"size_bytes", nullptr}, {"sha256", nullptr}, {"simulated", true}});
+            continue;
+        }
+        auto one = inputsJson({spec});
+        if (!one) return one.error();
+        all.push_back(one->at(0));
+    }
+    return all;
+}
+
+// What --json prints and results.json holds: each input's figures, the pooled ones, the judge, the provenance.
+nlohmann::json reportJson(const std::vector<eval::StabilityResult>& results, const eval::StabilityResult& pooled,
+                          const EvalStabilityOptions& o, const nlohmann::json& provenance) {
+    nlohmann::json j;
+    j["files"] = nlohmann::json::array();
+    for (const auto& r : results) j["files"].push_back(toJson(r, false));
+    nlohmann::json p = toJson(pooled, true);
+    p.erase("name");
+    j["pooled"] = p;
+    j["limiter_window_ms"] = o.window_ms;
+    j["skip_start_s"] = o.skip_start_s;
+    j["align_at_s"] = 0.5;
+    j["margin_deg_s"] = 0.5;
+    const tracker::DisplayParams judge;  // the bound world motion is judged by: the limiter's defaults
+    j["judge_bound"] = {{"correction_still_deg_s", judge.correction_still_deg_s},
+                        {"correction_speed_fraction", judge.correction_speed_fraction},
+                        {"correction_max_deg_s", judge.correction_max_deg_s}};
+    j["provenance"] = provenance;
+    return j;
+}
+
+// results.csv: the provenance on the first line (one JSON object after "# provenance "), then one row per input and
+// the pooled row, a column per key of the JSON's figures (empty where the JSON has null or no such key).
+std::string resultsCsv(const nlohmann::json& report) {
+    std::vector<std::string> keys;
+    for (const auto& f : report.at("files")) {
+        for (auto it = f.begin(); it != f.end(); ++it) {
+            if (it.key() != "name" && std::find(keys.begin(), keys.end(), it.key()) == keys.end())
+                keys.push_back(it.key());
+        }
+    }
+    std::sort(keys.begin(), keys.end());
+    std::string csv = "# provenance " + report.at("provenance").dump() + "\ninput";
+    for (const std::string& k : keys) csv += "," + k;
+    csv += "\n";
+    const auto row = [&](const std::string& name, const nlohmann::json& f) {
+        std::string quoted = name;
+        if (quoted.find_first_of(",\"\n") != std::string::npos) {
+            std::string q = "\"";
+            for (char c : name) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+            quoted = q + "\"";
+        }
+        csv += quoted;
+        for (const std::string& k : keys) {
+            csv += ",";
+            if (f.contains(k) && !f.at(k).is_null()) csv += f.at(k).dump();
+        }
+        csv += "\n";
+    };
+    for (const auto& f : report.at("files")) row(f.at("name").get<std::string>(), f);
+    row("pooled", report.at("pooled"));
+    return csv;
+}
+
 }  // namespace
 
 int runEvalStability(const EvalStabilityOptions& o) {
@@ -299,23 +373,19 @@ int runEvalStability(const EvalStabilityOptions& o) {
         std::cerr << who << "--csv writes into the --out folder: give --out DIR too\n";
         return kExitUsage;
     }
-    AppConfig config;
-    if (!o.config_path.empty()) {
-        auto loaded = loadConfig(o.config_path, false);
-        if (!loaded) {
-            std::cerr << who << loaded.error().message << "\n";
-            return kExitUsage;
-        }
-        config = *loaded;
+    auto loaded = evalConfig(o.config_path, o.sets, kUsedPrefixes, "eval stability");
+    if (!loaded) {
+        std::cerr << who << loaded.error().message << "\n";
+        return kExitUsage;
     }
-    for (const std::string& s : o.sets) {
-        if (auto ok = setFromText(config, s); !ok) {
-            std::cerr << who << ok.error().message << "\n";
-            return kExitUsage;
-        }
-    }
+    const AppConfig& config = *loaded;
     const tracker::TrackerParams params = trackerParams(config);
     if (!o.out.empty()) {
+        // Before anything is written: an earlier run's folder is not replaced without --force.
+        if (auto free = checkOutFolder(o.out, o.force); !free) {
+            std::cerr << who << free.error().message << "\n";
+            return kExitUsage;
+        }
         std::error_code ec;
         std::filesystem::create_directories(o.out, ec);
         if (ec) {
@@ -323,6 +393,7 @@ int runEvalStability(const EvalStabilityOptions& o) {
             return kExitFailure;
         }
     }
+    if (!o.json) std::cout << parametersText(config, kUsedPrefixes, o.config_path) << std::flush;
 
     std::vector<eval::StabilityResult> results;
     Progress progress("eval stability", static_cast<std::int64_t>(o.inputs.size()),
@@ -379,28 +450,41 @@ int runEvalStability(const EvalStabilityOptions& o) {
     progress.finish();
     const eval::StabilityResult pooled = eval::poolStability(results);
 
+    nlohmann::json inputs;
+    if (auto hashed = inputsProvenance(o.inputs); !hashed) {
+        std::cerr << who << hashed.error().message << "\n";
+        return kExitFailure;
+    } else {
+        inputs = std::move(*hashed);
+    }
+    const nlohmann::json options = {
+        {"seconds", o.seconds},
+        {"start_heading_deg", o.start_heading_deg ? nlohmann::json(*o.start_heading_deg) : nlohmann::json(nullptr)},
+        {"ideal", o.ideal},
+        {"window_ms", o.window_ms},
+        // Not "world_window_ms": that key is each input's window (null here: 1000 ms for ENU truth, else 100).
+        {"world_window_option_ms", o.world_window_ms ? nlohmann::json(*o.world_window_ms) : nlohmann::json(nullptr)},
+        {"skip_start_s", o.skip_start_s},
+        {"csv", o.csv}};
+    const nlohmann::json j =
+        reportJson(results, pooled, o,
+                   provenanceJson(o.identity, o.config_path, parametersJson(config, kUsedPrefixes), options, inputs));
     if (o.json) {
-        nlohmann::json j;
-        j["files"] = nlohmann::json::array();
-        for (const auto& r : results) j["files"].push_back(toJson(r, false));
-        nlohmann::json p = toJson(pooled, true);
-        p.erase("name");
-        j["pooled"] = p;
-        j["limiter_window_ms"] = o.window_ms;
-        j["skip_start_s"] = o.skip_start_s;
-        j["align_at_s"] = 0.5;
-        j["margin_deg_s"] = 0.5;
-        const tracker::DisplayParams judge;  // the bound world motion is judged by: the limiter's defaults
-        j["judge_bound"] = {{"correction_still_deg_s", judge.correction_still_deg_s},
-                            {"correction_speed_fraction", judge.correction_speed_fraction},
-                            {"correction_max_deg_s", judge.correction_max_deg_s}};
         std::cout << j.dump(2) << "\n";
     } else {
         printTables(results, pooled, o);
     }
-    if (!o.out.empty() && !o.quiet) {
-        std::cerr << who << "wrote " << results.size() << (o.csv ? " plots and CSVs to " : " plots to ") << o.out
-                  << "\n";
+    if (!o.out.empty()) {
+        Expected<void> wrote = writeFileAtomic(o.out + "/results.csv", resultsCsv(j));
+        if (wrote) wrote = writeFileAtomic(o.out + "/results.json", j.dump(2) + "\n");
+        if (!wrote) {
+            std::cerr << who << wrote.error().message << "\n";
+            return kExitFailure;
+        }
+        if (!o.quiet) {
+            std::cerr << who << "wrote results.csv, results.json and " << results.size()
+                      << (o.csv ? " plots and CSVs to " : " plots to ") << o.out << "\n";
+        }
     }
     return kExitOk;
 }

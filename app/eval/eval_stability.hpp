@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "app/run_identity.hpp"
+
 namespace riftlab::app {
 
 struct EvalStabilityOptions {
@@ -22,10 +24,15 @@ struct EvalStabilityOptions {
     bool json = false;
     bool quiet = false;
     std::string out;
-    bool csv = false;  // with out: also the display per sample (stability_NAME.csv)
+    bool csv = false;      // with out: also the display per sample (stability_NAME.csv)
+    bool force = false;    // --force: replace the files of an existing, non-empty --out folder
+    RunIdentity identity;  // for the provenance
 };
 
-// Prints the table (or JSON) on stdout and writes the plots, errors on stderr; returns the exit code.
+// Prints the parameters and the table (or one JSON object: per input, pooled, provenance) on stdout and, with out,
+// writes results.json (the same object), results.csv (the provenance, then a row per input and the pooled one) and
+// the plots; errors on stderr; returns the exit code. The --set keys must be fusion.*, display.* or
+// mag_calibration.* (the parameters the tracker's display uses); an existing, non-empty out is an error unless force.
 int runEvalStability(const EvalStabilityOptions& o);
 
 }  // namespace riftlab::app

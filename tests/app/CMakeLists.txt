@@ -70,7 +70,7 @@ endfunction()
 # Every key per input and pooled (the limiter's under limiter_, and the limiter holds its own bound); --out writes
 # one PNG per input; a bad input is an error.
 riftlab_add_stability_test(riftlab_eval_stability_sim_keys unit 120
-    [=[out="$("$0" eval stability sim:look_around:2 sim:magnet_pass:3 sim:rest:1 --seconds 20 --json --out "$1/stab")" &&
+    [=[out="$("$0" eval stability sim:look_around:2 sim:magnet_pass:3 sim:rest:1 --seconds 20 --json --out "$1/stab" --force)" &&
         printf '%s\n' "$out" &&
         for k in samples truth_samples display_mean_err_deg display_p99_err_deg display_max_err_deg \
             display_mean_err_after_30s_deg time_to_within_1deg_s world_window_ms world_motion_max_deg_s \

@@ -2,8 +2,8 @@
 // it) and honours it when the limit is raised; warns with the rate on a log too sparse for its horizons; takes
 // --config, prints its parameters, writes provenance (version, command line, every parameter, each input's name,
 // size and SHA-256) and per-file figures; two runs give the same bytes; an existing --out folder is not replaced
-// without --force; --set keys the command does not use are errors; eval orientation's per-file PNG of the absolute
-// and the displayed error.
+// without --force; --set keys the command does not use are errors. The same rules for eval stability (its JSON,
+// results.json and results.csv), and eval orientation's per-file PNG of the absolute and the displayed error.
 #include <stb_image.h>
 #include <unistd.h>
 
@@ -349,4 +349,68 @@ TEST_CASE("eval orientation --out: per file a PNG of the absolute and the displa
     // Without --out, display.* is not used (a --set of it is an error); with it, it is.
     CHECK(rl("eval orientation nod6.csv --set display.correction_max_deg_s=2").exit_code == 2);
     CHECK(rl("eval orientation nod6.csv --out o2 --set display.correction_max_deg_s=2").exit_code == 0);
+}
+
+TEST_CASE("eval stability: --config, parameters printed, provenance in the JSON and the files, same bytes twice",
+          "[eval][provenance][stability]") {
+    const std::string log = simLog();
+    const std::string cmd =
+        "eval stability " + log + " sim:rest:1 --seconds 3 --config ui_stab.json --json --quiet --out s";
+    saveConfig("ui_stab.json", "display.correction_max_deg_s=2.5");
+    const auto first = runOk(cmd + " --force");
+    const auto j = nlohmann::json::parse(first.output);
+    const auto& prov = j.at("provenance");
+    checkProvenanceHead(prov, "ui_stab.json");
+    CHECK(prov.at("options").at("seconds") == 3.0);
+    CHECK(prov.at("parameters").at("display.correction_max_deg_s") == 2.5);
+    // Every fusion.*, display.* and mag_calibration.* parameter of the saved config, and nothing else.
+    const std::set<std::string> used = configKeys("ui_stab.json", {"fusion.", "display.", "mag_calibration."});
+    CHECK(keysOf(prov.at("parameters")) == used);
+    CHECK(used.size() > 50);
+    // Each input: a file's name, size and SHA-256 (against sha256sum); a simulated head's name.
+    REQUIRE(prov.at("inputs").size() == 2);
+    const auto& in = prov.at("inputs")[0];
+    CHECK(in.at("name") == log);
+    CHECK(in.at("size_bytes") == fs::file_size(dir() / log));
+    const auto sum = riftlab::test::runShell("cd '" + dir().string() + "' && sha256sum " + log);
+    CHECK(sum.output.substr(0, 64) == in.at("sha256").get<std::string>());
+    CHECK(prov.at("inputs")[1].at("name") == "sim:rest:1");
+    CHECK(prov.at("inputs")[1].at("sha256").is_null());
+    // The files carry the same: results.json is what --json printed, results.csv its provenance and figures.
+    const std::string csv = slurp(dir() / "s/results.csv"), json = slurp(dir() / "s/results.json");
+    CHECK(nlohmann::json::parse(json) == j);
+    CHECK(csv.rfind("# provenance {", 0) == 0);
+    CHECK(nlohmann::json::parse(csv.substr(13, csv.find('\n') - 13)) == prov);
+    CHECK(csv.find("\nsim4,") != std::string::npos);  // the log's name, as in the table
+    CHECK(csv.find("\nsim:rest:1,") != std::string::npos);
+    CHECK(csv.find("\npooled,") != std::string::npos);
+    const std::string png = slurp(dir() / "s/stability_sim4.png");
+    CHECK(png.size() > 1000);
+    // A second identical run: the same bytes (there is no time stamp in the results).
+    auto second = rl(cmd + " --force");
+    REQUIRE(second.exit_code == 0);
+    CHECK(second.output == first.output);
+    CHECK(slurp(dir() / "s/results.csv") == csv);
+    CHECK(slurp(dir() / "s/results.json") == json);
+    CHECK(slurp(dir() / "s/stability_sim4.png") == png);
+    // The table mode prints how many parameters it used and those not at their defaults, naming the config file.
+    auto table = rl("eval stability " + log + " --config ui_stab.json --quiet");
+    INFO(table.output);
+    CHECK(table.exit_code == 0);
+    CHECK(table.output.find("parameters: " + std::to_string(used.size()) +
+                            " (fusion.*, display.*, mag_calibration.*; config ui_stab.json, then --set), 1 not at "
+                            "their defaults (") != std::string::npos);
+    CHECK(table.output.find("  display.correction_max_deg_s = 2.5 deg/s\n") != std::string::npos);
+}
+
+TEST_CASE("eval stability: an existing --out folder is not replaced without --force, unused --set keys are errors",
+          "[eval][provenance][stability]") {
+    const std::string log = simLog();
+    checkOutFolderKept("eval stability " + log + " --quiet", "eval stability " + log + " --window-ms 50 --quiet",
+                       "kept");
+    checkUnusedKey("eval stability " + log, "predict.method=none",
+                   "eval stability does not use 'predict.method' (it uses the fusion.*, display.*, mag_calibration.* "
+                   "parameters)");
+    CHECK(rl("eval stability " + log + " --set fusion.x=1").exit_code == 2);
+    CHECK(rl("eval stability " + log + " --set display.correction_max_deg_s=2 --quiet").exit_code == 0);
 }
