@@ -176,8 +176,12 @@ void predictRows(Table& t) {
               RIFTLAB_DOUBLE(prediction.adaptive.accel_window_s, "s", 0.002, 0.1,
                              "(4): window of the cubic SG fit for the angular acceleration and jerk"),
               RIFTLAB_DOUBLE(prediction.adaptive.jerk_gain, "", 0, 2, "(4): scale on the jerk term"),
-              advanced(RIFTLAB_DOUBLE(prediction.adaptive.jitter_speed_rad_s, "rad/s", 0, 5,
-                                      "(4): below this speed the horizon shrinks (against jitter at rest)")),
+              advanced(RIFTLAB_DOUBLE(
+                  prediction.adaptive.still_speed_rad_s, "rad/s", 0, 1,
+                  "(4): no prediction up to this speed (against jitter at rest; below jitter_speed_rad_s)")),
+              advanced(RIFTLAB_DOUBLE(
+                  prediction.adaptive.jitter_speed_rad_s, "rad/s", 0, 5,
+                  "(4): the full horizon from this speed, a smooth ramp from still_speed_rad_s (0: always)")),
               advanced(RIFTLAB_DOUBLE(prediction.adaptive.max_speed_rad_s, "rad/s", 0, 100,
                                       "(4): head limit: the extrapolation never speeds up beyond this")),
               advanced(RIFTLAB_DOUBLE(prediction.adaptive.max_accel_rad_s2, "rad/s^2", 0, 1e4,
