@@ -3,9 +3,9 @@
 #include <string>
 #include <vector>
 
-#include "app/atomic_file.hpp"
-#include "app/cli.hpp"
-#include "app/version.hpp"
+#include "app/cli/cli.hpp"
+#include "app/common/atomic_file.hpp"
+#include "app/common/version.hpp"
 #include "render/data_dir.hpp"
 
 int main(int argc, char** argv) {

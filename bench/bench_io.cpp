@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "app/atomic_file.hpp"
+#include "app/common/atomic_file.hpp"
 #include "bench/bench.hpp"
 #include "tracker/log/imu_log.hpp"
 

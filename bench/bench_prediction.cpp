@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app/parallel_eval.hpp"
+#include "app/eval/parallel_eval.hpp"
 #include "bench/bench.hpp"
 #include "tracker/eval/prediction_eval.hpp"
 #include "tracker/sim/imu_model.hpp"

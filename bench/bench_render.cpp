@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "app/atomic_file.hpp"
+#include "app/common/atomic_file.hpp"
 #include "app/platform/gl_context.hpp"
 #include "bench/bench.hpp"
 #include "render/image.hpp"

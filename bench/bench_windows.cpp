@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "app/config.hpp"
+#include "app/config/config.hpp"
 #include "app/demo/demo_display.hpp"
 #include "app/demo/demo_session.hpp"
 #include "app/ui/tuning_ui.hpp"

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "app/atomic_file.hpp"
+#include "app/common/atomic_file.hpp"
 #include "bench/bench.hpp"
 
 namespace riftlab::bench {

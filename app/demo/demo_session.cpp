@@ -13,16 +13,16 @@
 #include <optional>
 #include <thread>
 
-#include "app/commands.hpp"
-#include "app/config.hpp"
+#include "app/cli/commands.hpp"
+#include "app/common/interrupt.hpp"
+#include "app/common/pose_bridge.hpp"
+#include "app/common/progress.hpp"
+#include "app/config/config.hpp"
 #include "app/demo/demo_display.hpp"
+#include "app/demo/demo_output.hpp"
 #include "app/demo/frame_log.hpp"
 #include "app/demo/replay_setup.hpp"
-#include "app/demo_output.hpp"
-#include "app/interrupt.hpp"
 #include "app/plot/png_plot.hpp"
-#include "app/pose_bridge.hpp"
-#include "app/progress.hpp"
 #include "app/sources/device_source.hpp"
 #include "app/sources/source_factory.hpp"
 #include "app/ui/hud.hpp"

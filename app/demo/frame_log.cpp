@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "app/atomic_file.hpp"
+#include "app/common/atomic_file.hpp"
 #include "tracker/math.hpp"
 #include "tracker/tracker.hpp"
 #include "tracker/units.hpp"

@@ -4,8 +4,8 @@
 #include <iostream>
 #include <sstream>
 
-#include "app/commands.hpp"
-#include "app/sha256.hpp"
+#include "app/cli/commands.hpp"
+#include "app/common/sha256.hpp"
 
 namespace riftlab::app {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "app/config.hpp"
-#include "app/run_identity.hpp"
+#include "app/common/run_identity.hpp"
+#include "app/config/config.hpp"
 #include "tracker/expected.hpp"
 
 namespace riftlab::app {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "app/parallel_eval.hpp"
+#include "app/eval/parallel_eval.hpp"
 #include "app/sources/replay_source.hpp"
 #include "tracker/expected.hpp"
 #include "tracker/log/imu_log.hpp"

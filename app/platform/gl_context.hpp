@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "app/keys.hpp"
+#include "app/common/keys.hpp"
 #include "render/gl_loader.hpp"
 #include "tracker/expected.hpp"
 

@@ -3,7 +3,7 @@
 // a GLFW key through keyForGlfw().
 #include <GLFW/glfw3.h>
 
-#include "app/keys.hpp"
+#include "app/common/keys.hpp"
 
 namespace riftlab::app {
 

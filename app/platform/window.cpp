@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "app/keys.hpp"
+#include "app/common/keys.hpp"
 #include "app/platform/imgui_gl_backend.hpp"
 
 #ifdef RIFTLAB_HAVE_GLFW

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "app/atomic_file.hpp"
+#include "app/common/atomic_file.hpp"
 
 #define STB_IMAGE_WRITE_STATIC  // private copy: no clash with other users of stb_image_write
 #define STB_IMAGE_WRITE_IMPLEMENTATION

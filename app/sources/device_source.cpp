@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "app/atomic_file.hpp"
-#include "app/dk1_access.hpp"
+#include "app/common/atomic_file.hpp"
+#include "app/sources/dk1_access.hpp"
 #include "tracker/hid/hid_api_real.hpp"
 #include "tracker/hid/raw_log.hpp"
 #include "tracker/sim/head_motion.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "app/atomic_file.hpp"
+#include "app/common/atomic_file.hpp"
 
 namespace riftlab::app {
 

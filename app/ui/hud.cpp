@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "app/keys.hpp"
+#include "app/common/keys.hpp"
 #include "tracker/units.hpp"
 
 namespace riftlab::app::ui {

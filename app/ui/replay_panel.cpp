@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <future>
 
-#include "app/parallel_eval.hpp"
+#include "app/eval/parallel_eval.hpp"
 #include "app/ui/toasts.hpp"
 #include "tracker/units.hpp"
 

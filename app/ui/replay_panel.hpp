@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "app/config.hpp"
+#include "app/config/config.hpp"
 #include "app/sources/sample_source.hpp"
 #include "tracker/eval/prediction_eval.hpp"
 #include "tracker/expected.hpp"

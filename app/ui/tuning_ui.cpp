@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "app/keys.hpp"
+#include "app/common/keys.hpp"
 #include "app/ui/live_comparison.hpp"
 #include "app/ui/plot_widget.hpp"
 #include "app/ui/replay_panel.hpp"

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "app/config.hpp"
+#include "app/config/config.hpp"
 #include "app/ui/mag_wizard.hpp"
 #include "app/ui/plot_series.hpp"
 #include "app/ui/toasts.hpp"

@@ -5,16 +5,16 @@ riftlab_add_tests(riftlab_app_tests LABELS "unit"
     SOURCES test_config.cpp test_progress.cpp test_ui_model.cpp test_source.cpp test_parallel_eval.cpp
         test_toasts.cpp test_live_comparison.cpp test_replay_transport.cpp test_hud.cpp test_dk1_access.cpp
         test_keys.cpp test_plot_axes.cpp
-    LIBS riftlab_app_lib)
-riftlab_add_tests(riftlab_sha256_tests LABELS "unit" SOURCES test_sha256.cpp LIBS riftlab_app_config)
+    LIBS riftlab_app_cli)
+riftlab_add_tests(riftlab_sha256_tests LABELS "unit" SOURCES test_sha256.cpp LIBS riftlab_app_common)
 # Every field of the params structs in AppConfig has a row in the config table or a listed exclusion (issue 21).
 riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES test_config_fields.cpp LIBS riftlab_app_config)
 # Installed layout (issue 19): the data-dir lookup and the demo's output folder (unit); `riftlab --version` and the
 # error naming the folder tried when RIFTLAB_DATA_DIR points nowhere (gl: the error comes after the OSMesa context).
-riftlab_add_tests(riftlab_install_tests LABELS "unit" SOURCES test_install_layout.cpp LIBS riftlab_app_lib)
+riftlab_add_tests(riftlab_install_tests LABELS "unit" SOURCES test_install_layout.cpp LIBS riftlab_app_cli)
 # The Rift's monitor from the monitor list and --hmd-monitor (issue 21; pure, no display).
-riftlab_add_tests(riftlab_hmd_monitor_tests LABELS "unit" SOURCES test_hmd_monitor.cpp LIBS riftlab_app_lib)
-riftlab_add_tests(riftlab_demo_script_tests LABELS "unit" SOURCES test_demo_script.cpp LIBS riftlab_app_lib)
+riftlab_add_tests(riftlab_hmd_monitor_tests LABELS "unit" SOURCES test_hmd_monitor.cpp LIBS riftlab_app_cli)
+riftlab_add_tests(riftlab_demo_script_tests LABELS "unit" SOURCES test_demo_script.cpp LIBS riftlab_app_cli)
 add_test(NAME riftlab_version_names_revision_and_data_dir
     COMMAND sh -c [=[out="$("$0" --version)" && printf '%s\n' "$out" &&
         printf '%s\n' "$out" | grep -Eq '^riftlab [0-9]+[.][0-9]+[.][0-9]+ [(]git [0-9a-z.-]+[)]$' &&
@@ -53,7 +53,7 @@ add_test(NAME riftlab_record_progress_lines_when_not_a_terminal
         grep -q '^recorded ' "$d/out" && test -s "$d/take.csv"]=] $<TARGET_FILE:riftlab> ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(riftlab_record_progress_lines_when_not_a_terminal PROPERTIES LABELS "unit" TIMEOUT 120)
 # Issue 28 item 4: every generated man page has FILES, ENVIRONMENT (RIFTLAB_DATA_DIR), EXAMPLES, SEE ALSO and the
-# udev step; riftlab-demo's lists the keys (from `demo --help`, i.e. app/keys.hpp's table).
+# udev step; riftlab-demo's lists the keys (from `demo --help`, i.e. app/common/keys.hpp's table).
 if(TARGET riftlab_man)
     add_test(NAME riftlab_man_pages_have_the_sections
         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_man_pages.sh ${RIFTLAB_MAN_DIR} ${RIFTLAB_UDEV_RULE})
@@ -155,7 +155,7 @@ endif()
 # x_server: the tests that start an X server (xvfb-run here, scripts/x-two-monitors.sh below) take turns.
 riftlab_add_tests(riftlab_app_gl_tests LABELS "gl" RESOURCE_LOCK x_server
     SOURCES ${app_gl_sources}
-    LIBS riftlab_app_lib)
+    LIBS riftlab_app_cli)
 add_dependencies(riftlab_app_gl_tests riftlab)
 target_compile_definitions(riftlab_app_gl_tests PRIVATE
     RIFTLAB_BIN="$<TARGET_FILE:riftlab>"
@@ -166,7 +166,7 @@ target_compile_definitions(riftlab_app_gl_tests PRIVATE
 
 # The desktop window's drawing thread on two OSMesa contexts (no display needed); small, so that the TSan stage
 # (scripts/ci/tsan.sh) builds it alone.
-riftlab_add_tests(riftlab_desktop_thread_tests LABELS "gl" SOURCES test_desktop_thread.cpp LIBS riftlab_platform)
+riftlab_add_tests(riftlab_desktop_thread_tests LABELS "gl" SOURCES test_desktop_thread.cpp LIBS riftlab_app_platform)
 
 # Two monitors (issue 21): scripts/x-two-monitors.sh starts Xorg with the dummy driver (which needs root here) and
 # stops it after; xdotool taps keys through it. The HMD and desktop windows' screenshots, and key taps that all act.
@@ -175,7 +175,7 @@ find_program(RIFTLAB_XDOTOOL xdotool)
 execute_process(COMMAND id -u OUTPUT_VARIABLE riftlab_uid OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(RIFTLAB_XORG AND RIFTLAB_XDOTOOL AND riftlab_uid STREQUAL "0")
     riftlab_add_tests(riftlab_app_two_windows_tests LABELS "gl" RESOURCE_LOCK x_server
-        SOURCES test_demo_two_windows.cpp screenshot_checks.cpp LIBS riftlab_app_lib)
+        SOURCES test_demo_two_windows.cpp screenshot_checks.cpp LIBS riftlab_app_cli)
     add_dependencies(riftlab_app_two_windows_tests riftlab)
     target_compile_definitions(riftlab_app_two_windows_tests PRIVATE
         RIFTLAB_BIN="$<TARGET_FILE:riftlab>"

@@ -11,7 +11,7 @@
 #include <set>
 #include <sstream>
 
-#include "app/config.hpp"
+#include "app/config/config.hpp"
 
 using namespace riftlab;
 using namespace riftlab::app;

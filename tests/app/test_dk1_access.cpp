@@ -4,7 +4,7 @@
 #include <cerrno>
 #include <memory>
 
-#include "app/dk1_access.hpp"
+#include "app/sources/dk1_access.hpp"
 #include "tracker/hid/dk1_device.hpp"
 #include "tracker/hid/emulated_hid.hpp"
 

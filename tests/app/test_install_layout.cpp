@@ -6,7 +6,7 @@
 #include <fstream>
 #include <string>
 
-#include "app/demo_output.hpp"
+#include "app/demo/demo_output.hpp"
 #include "render/data_dir.hpp"
 
 namespace fs = std::filesystem;

@@ -4,8 +4,8 @@
 #include <catch2/catch.hpp>
 #include <sstream>
 
-#include "app/cli.hpp"
-#include "app/keys.hpp"
+#include "app/cli/cli.hpp"
+#include "app/common/keys.hpp"
 #include "app/ui/hud.hpp"
 
 using namespace riftlab::app;

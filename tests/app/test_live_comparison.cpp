@@ -8,7 +8,7 @@
 #include <deque>
 #include <vector>
 
-#include "app/config.hpp"
+#include "app/config/config.hpp"
 #include "app/sources/sim_source.hpp"
 #include "app/ui/live_comparison.hpp"
 #include "tracker/math.hpp"

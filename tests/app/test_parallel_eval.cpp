@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "app/parallel_eval.hpp"
+#include "app/eval/parallel_eval.hpp"
 #include "tracker/math.hpp"
 
 using namespace riftlab;

@@ -4,7 +4,7 @@
 #include <limits>
 #include <sstream>
 
-#include "app/progress.hpp"
+#include "app/common/progress.hpp"
 
 using namespace riftlab::app;
 using Catch::Matchers::Contains;

@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "app/sha256.hpp"
+#include "app/common/sha256.hpp"
 
 using riftlab::app::Sha256;
 using riftlab::app::sha256Hex;

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "app/config.hpp"
+#include "app/config/config.hpp"
 #include "app/platform/gl_context.hpp"
 #include "app/platform/imgui_gl_backend.hpp"
 #include "app/sources/sim_source.hpp"

@@ -29,17 +29,17 @@ endif()
 
 riftlab_add_fuzzer(fuzz_imu_log ENTRY fuzzImuLog SOURCES fuzz_imu_log.cpp LIBS riftlab_log ZLIB::ZLIB)
 
-# The config reader: its own small library (app/CMakeLists.txt), so the fuzz build does not compile the whole
+# The config reader: its own small library (app/config/CMakeLists.txt), so the fuzz build does not compile the whole
 # application for it.
 riftlab_add_fuzzer(fuzz_config ENTRY fuzzConfig SOURCES fuzz_config.cpp LIBS riftlab_app_config)
 
 # The targets above instrument only the parsers' libraries; riftlab_fuzz_light builds them (the short CI stage).
 set(RIFTLAB_FUZZ_LIGHT_TARGETS ${RIFTLAB_FUZZ_TARGETS})
 
-# The option parser: the whole application's command definitions (app/cli.cpp and every cmd_*.cpp), commands not
+# The option parser: the whole application's command definitions (app/cli/: cli.cpp and every cmd_*.cpp), commands not
 # run. It instruments the whole application (about three times the CPU of the other targets' build), so the short
 # CI stage leaves it out; its corpus is replayed by the unit suite (also under ASan), the long run fuzzes it.
-riftlab_add_fuzzer(fuzz_cli ENTRY fuzzCli SOURCES fuzz_cli.cpp LIBS riftlab_app_lib)
+riftlab_add_fuzzer(fuzz_cli ENTRY fuzzCli SOURCES fuzz_cli.cpp LIBS riftlab_app_cli)
 
 add_custom_target(riftlab_fuzz_all DEPENDS ${RIFTLAB_FUZZ_TARGETS})
 add_custom_target(riftlab_fuzz_light DEPENDS ${RIFTLAB_FUZZ_LIGHT_TARGETS})

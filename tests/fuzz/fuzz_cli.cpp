@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "app/cli.hpp"
-#include "app/config.hpp"
+#include "app/cli/cli.hpp"
+#include "app/config/config.hpp"
 #include "tests/fuzz/fuzz_targets.hpp"
 
 namespace riftlab::fuzz {

@@ -2,7 +2,7 @@
 #include <string>
 #include <string_view>
 
-#include "app/config.hpp"
+#include "app/config/config.hpp"
 #include "tests/fuzz/fuzz_targets.hpp"
 
 namespace riftlab::fuzz {

@@ -14,9 +14,9 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/tracker/dk1/CMakeLists.txt)
     list(APPEND _rel_defs RIFTLAB_HAVE_DK1=1)
 endif()
 
-if(TARGET riftlab_app_lib)
+if(TARGET riftlab_app_cli)
     list(APPEND _rel_sources ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_cli.cpp)
-    list(APPEND _rel_libs riftlab_app_lib)
+    list(APPEND _rel_libs riftlab_app_cli)
     list(APPEND _rel_defs RIFTLAB_HAVE_CLI=1)
 endif()
 
@@ -34,7 +34,7 @@ if(TARGET riftlab)
     add_dependencies(riftlab_bad_input_tests riftlab)
     # Outputs no one can hijack, tear or lose (issue 27): the output primitive over generated paths, then the binary.
     riftlab_add_tests(riftlab_output_tests LABELS "unit" SOURCES test_outputs.cpp
-                      LIBS riftlab_app_io riftlab_log ZLIB::ZLIB)
+                      LIBS riftlab_app_common riftlab_log ZLIB::ZLIB)
     target_compile_definitions(riftlab_output_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>"
                                RIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(riftlab_output_tests riftlab)

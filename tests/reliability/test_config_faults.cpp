@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "app/config.hpp"
+#include "app/config/config.hpp"
 #include "tests/reliability/reliability_support.hpp"
 
 namespace {

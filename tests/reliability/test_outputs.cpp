@@ -23,7 +23,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/atomic_file.hpp"
+#include "app/common/atomic_file.hpp"
 #include "tests/reliability/reliability_support.hpp"
 #include "tracker/log/imu_log.hpp"
 

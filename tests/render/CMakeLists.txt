@@ -9,4 +9,4 @@ riftlab_add_tests(render_math_tests
 riftlab_add_tests(render_display_tests
     LABELS "unit"
     SOURCES test_display_report.cpp
-    LIBS riftlab_app_lib)
+    LIBS riftlab_app_cli)

@@ -8,7 +8,7 @@ endif()
 riftlab_add_tests(render_gl_tests
     LABELS "gl"
     SOURCES test_golden_scene.cpp image_compare.cpp
-    LIBS riftlab_platform riftlab_render)
+    LIBS riftlab_app_platform riftlab_render)
 target_compile_definitions(render_gl_tests PRIVATE
     RIFTLAB_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     RIFTLAB_GOLDEN_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden_out")
