@@ -7,13 +7,10 @@
 #include <cstdint>
 #include <string>
 
+#include "app/common/exit_codes.hpp"
 #include "app/common/run_identity.hpp"
 
 namespace riftlab::app {
-
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitUsage = 2;
 
 // Numeric option checks that refuse NaN and infinity too (CLI11's PositiveNumber lets "nan" through): exit 2.
 // Ranges are inclusive; `what` names the allowed set in the message.

@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/cli/commands.hpp"
+#include "app/common/exit_codes.hpp"
 #include "app/common/progress.hpp"
 #include "app/config/config.hpp"
 #include "app/sources/replay_source.hpp"

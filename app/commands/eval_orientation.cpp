@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/commands.hpp"
+#include "app/common/exit_codes.hpp"
 #include "app/common/progress.hpp"
 #include "app/config/config.hpp"
 #include "app/eval/provenance.hpp"

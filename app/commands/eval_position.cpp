@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/commands.hpp"
 #include "app/common/atomic_file.hpp"
+#include "app/common/exit_codes.hpp"
 #include "app/config/config.hpp"
 #include "app/eval/provenance.hpp"
 #include "app/eval/read_logs.hpp"

@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "app/cli/commands.hpp"
 #include "app/common/atomic_file.hpp"
+#include "app/common/exit_codes.hpp"
 #include "app/common/progress.hpp"
 #include "app/config/config.hpp"
 #include "app/eval/parallel_eval.hpp"

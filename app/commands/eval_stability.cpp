@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/commands.hpp"
 #include "app/common/atomic_file.hpp"
+#include "app/common/exit_codes.hpp"
 #include "app/common/progress.hpp"
 #include "app/config/config.hpp"
 #include "app/plot/png_plot.hpp"

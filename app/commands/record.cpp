@@ -9,8 +9,8 @@
 #include <iostream>
 #include <limits>
 
-#include "app/cli/commands.hpp"
 #include "app/common/atomic_file.hpp"
+#include "app/common/exit_codes.hpp"
 #include "app/common/interrupt.hpp"
 #include "app/common/progress.hpp"
 #include "app/sources/device_source.hpp"

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/commands.hpp"
+#include "app/common/exit_codes.hpp"
 #include "app/common/interrupt.hpp"
 #include "app/common/pose_bridge.hpp"
 #include "app/demo/demo_output.hpp"

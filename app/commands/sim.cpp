@@ -1,5 +1,6 @@
 #include "app/commands/sim.hpp"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -10,8 +11,8 @@
 #include <sstream>
 #include <string>
 
-#include "app/cli/commands.hpp"
 #include "app/common/atomic_file.hpp"
+#include "app/common/exit_codes.hpp"
 #include "app/common/progress.hpp"
 #include "tracker/frames.hpp"
 #include "tracker/log/imu_log.hpp"

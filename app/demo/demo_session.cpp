@@ -13,7 +13,7 @@
 #include <optional>
 #include <thread>
 
-#include "app/cli/commands.hpp"
+#include "app/common/exit_codes.hpp"
 #include "app/common/interrupt.hpp"
 #include "app/common/pose_bridge.hpp"
 #include "app/common/progress.hpp"

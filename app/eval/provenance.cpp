@@ -4,7 +4,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "app/cli/commands.hpp"
+#include "app/common/exit_codes.hpp"
 #include "app/common/sha256.hpp"
 
 namespace riftlab::app {
