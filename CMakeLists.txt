@@ -36,6 +36,7 @@ if(NOT EXISTS ${PROJECT_SOURCE_DIR}/assets/udev/${RIFTLAB_UDEV_RULE})
     message(FATAL_ERROR "riftlab: assets/udev/${RIFTLAB_UDEV_RULE} is missing")
 endif()
 
+add_subdirectory(base)
 add_subdirectory(tracker)
 add_subdirectory(render)
 add_subdirectory(app)

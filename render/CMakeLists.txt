@@ -32,7 +32,7 @@ add_library(riftlab_render_math STATIC
 )
 target_include_directories(riftlab_render_math PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(riftlab_render_math PUBLIC cxx_std_20)
-target_link_libraries(riftlab_render_math PUBLIC glm::glm PRIVATE riftlab_warnings)
+target_link_libraries(riftlab_render_math PUBLIC riftlab_base glm::glm PRIVATE riftlab_warnings)
 # GLM: radians everywhere, depth -1..1 (OpenGL), no experimental warnings for gtx headers.
 target_compile_definitions(riftlab_render_math PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
 

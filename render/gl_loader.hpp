@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::render {
 

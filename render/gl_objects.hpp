@@ -6,8 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "base/expected.hpp"
 #include "render/gl.hpp"
-#include "tracker/expected.hpp"
 
 namespace riftlab::render {
 

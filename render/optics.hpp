@@ -5,7 +5,7 @@
 
 #include <array>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::render {
 

@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "render/frame_timing.hpp"
 #include "render/gl_objects.hpp"
 #include "render/head_pose.hpp"
 #include "render/lens_area.hpp"
 #include "render/scene.hpp"
 #include "render/stereo_math.hpp"
-#include "tracker/expected.hpp"
 
 namespace riftlab::render {
 

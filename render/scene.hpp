@@ -7,9 +7,9 @@
 #include <memory>
 #include <string>
 
+#include "base/expected.hpp"
 #include "render/gl_objects.hpp"
 #include "render/scene_description.hpp"
-#include "tracker/expected.hpp"
 
 namespace riftlab::render {
 

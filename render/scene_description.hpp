@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::render {
 

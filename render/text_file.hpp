@@ -11,7 +11,7 @@
 #include <fstream>
 #include <string>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::render {
 

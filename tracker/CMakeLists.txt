@@ -3,7 +3,7 @@
 add_library(riftlab_tracker STATIC)
 target_include_directories(riftlab_tracker PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(riftlab_tracker PUBLIC cxx_std_20)
-target_link_libraries(riftlab_tracker PUBLIC Eigen3::Eigen PRIVATE riftlab_warnings)
+target_link_libraries(riftlab_tracker PUBLIC riftlab_base Eigen3::Eigen PRIVATE riftlab_warnings)
 
 foreach(area fusion calibration eval predict body sim dk1 emulator)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

@@ -7,9 +7,9 @@
 
 #include <Eigen/Geometry>
 
+#include "base/expected.hpp"
 #include "tracker/body/neck_model.hpp"
 #include "tracker/body/torso_model.hpp"
-#include "tracker/expected.hpp"
 #include "tracker/fusion/display_orientation.hpp"
 #include "tracker/fusion/fusion.hpp"
 #include "tracker/imu_sample.hpp"

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/sim/head_motion.hpp"
 
 namespace riftlab::app {

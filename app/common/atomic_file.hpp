@@ -36,7 +36,7 @@
 #include <string>
 #include <string_view>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app {
 

@@ -18,7 +18,7 @@
 #include "render/stereo_math.hpp"
 #include "tracker/body/neck_model.hpp"
 #include "tracker/body/torso_model.hpp"
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/fusion/display_orientation.hpp"
 #include "tracker/fusion/fusion.hpp"
 #include "tracker/predict/predictor.hpp"

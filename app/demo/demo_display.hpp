@@ -17,9 +17,9 @@
 #include "app/platform/gl_context.hpp"
 #include "app/platform/imgui_gl_backend.hpp"
 #include "app/platform/window.hpp"
+#include "base/expected.hpp"
 #include "render/gl_objects.hpp"
 #include "render/image.hpp"
-#include "tracker/expected.hpp"
 
 namespace riftlab::app::demo {
 

@@ -7,7 +7,7 @@
 #include <chrono>
 #include <string>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app {
 

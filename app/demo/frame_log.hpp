@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::tracker {
 class Tracker;

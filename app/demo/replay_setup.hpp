@@ -6,7 +6,7 @@
 #include <string>
 
 #include "app/config/config.hpp"
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app::ui {
 class ReplayPanel;

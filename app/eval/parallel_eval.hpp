@@ -16,8 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "tracker/eval/prediction_eval.hpp"
-#include "tracker/expected.hpp"
 #include "tracker/log/imu_log.hpp"
 
 namespace riftlab::app {

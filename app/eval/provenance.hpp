@@ -9,7 +9,7 @@
 
 #include "app/common/run_identity.hpp"
 #include "app/config/config.hpp"
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app {
 

@@ -15,7 +15,7 @@
 
 #include "app/eval/parallel_eval.hpp"
 #include "app/sources/replay_source.hpp"
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/log/imu_log.hpp"
 
 namespace riftlab::app {

@@ -18,9 +18,9 @@
 
 #include "app/platform/gl_context.hpp"
 #include "app/platform/imgui_gl_backend.hpp"
+#include "base/expected.hpp"
 #include "render/gl.hpp"
 #include "render/image.hpp"
-#include "tracker/expected.hpp"
 
 namespace riftlab::app::platform {
 

@@ -12,7 +12,7 @@
 
 #include "app/common/keys.hpp"
 #include "render/gl_loader.hpp"
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app::platform {
 

@@ -8,8 +8,8 @@
 
 #include <imgui.h>
 
+#include "base/expected.hpp"
 #include "render/gl_objects.hpp"
-#include "tracker/expected.hpp"
 
 namespace riftlab::app::platform {
 

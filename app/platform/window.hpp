@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "app/platform/gl_context.hpp"
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app::platform {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app::plot {
 

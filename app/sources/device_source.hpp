@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "app/sources/sample_source.hpp"
+#include "base/expected.hpp"
 #include "render/optics.hpp"
 #include "tracker/dk1/dk1_stream.hpp"
-#include "tracker/expected.hpp"
 #include "tracker/hid/dk1_device.hpp"
 #include "tracker/hid/emulated_hid.hpp"
 #include "tracker/sim/sample_generator.hpp"

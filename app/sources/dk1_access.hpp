@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/hid/hid_api.hpp"
 
 namespace riftlab::app {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "app/sources/sample_source.hpp"
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/log/imu_log.hpp"
 
 namespace riftlab::app {

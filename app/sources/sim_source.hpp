@@ -6,7 +6,7 @@
 #include <string>
 
 #include "app/sources/sample_source.hpp"
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/sim/imu_model.hpp"
 
 namespace riftlab::app {

@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "app/sources/sample_source.hpp"
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app {
 

@@ -18,8 +18,8 @@
 
 #include "app/config/config.hpp"
 #include "app/sources/sample_source.hpp"
+#include "base/expected.hpp"
 #include "tracker/eval/prediction_eval.hpp"
-#include "tracker/expected.hpp"
 #include "tracker/log/imu_log.hpp"
 
 namespace riftlab::app::ui {

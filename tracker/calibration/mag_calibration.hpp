@@ -9,7 +9,7 @@
 #include <optional>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::tracker::calibration {
 

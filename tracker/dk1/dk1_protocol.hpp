@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::tracker::dk1 {
 

@@ -15,9 +15,9 @@
 #include <thread>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "tracker/dk1/dk1_protocol.hpp"
 #include "tracker/dk1/dk1_stream.hpp"
-#include "tracker/expected.hpp"
 #include "tracker/hid/hid_api.hpp"
 #include "tracker/hid/sample_queue.hpp"
 

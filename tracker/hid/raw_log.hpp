@@ -11,8 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "tracker/dk1/dk1_stream.hpp"
-#include "tracker/expected.hpp"
 #include "tracker/hid/dk1_device.hpp"
 
 namespace riftlab::tracker::hid {

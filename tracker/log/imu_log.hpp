@@ -14,7 +14,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/imu_sample.hpp"
 
 namespace riftlab::tracker::log {

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/log/imu_log.hpp"
 
 namespace riftlab::tracker::log {

@@ -4,7 +4,7 @@
 
 #include <cstddef>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/log/imu_log.hpp"
 
 namespace riftlab::tracker::log {

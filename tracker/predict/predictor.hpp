@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/predict/savitzky_golay.hpp"
 
 namespace riftlab::tracker {

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::tracker {
 

@@ -19,7 +19,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::tracker::sim {
 
