@@ -1,4 +1,4 @@
-# Test executables, one per area (tests/<area>/CMakeLists.txt). Labels: unit (fast, always), slow (long replays),
+# Test executables, one or more per folder (tests/<folder>/CMakeLists.txt). Labels: unit (fast, always), slow (long replays),
 # gl (OSMesa golden images), broad (needs ../shared/data/broad; registered only when it exists), headmotion (needs
 # ../shared/data/headmotion, likewise).
 find_package(Catch2 2.13 REQUIRED)
@@ -27,8 +27,8 @@ function(riftlab_add_tests name)
     catch_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" ${lock} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(area fusion log predict device render render_gl app reliability)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-        add_subdirectory(${area})
-    endif()
+# The test folders mirror the source folders (tests/tracker/fusion tests tracker/fusion, ...); reliability and fuzz
+# cut across them, support is the shared main and matchers.
+foreach(folder tracker/fusion tracker/log tracker/predict tracker/dk1 render app reliability)
+    add_subdirectory(${folder})
 endforeach()

@@ -5,7 +5,7 @@
 #      where it was unpacked), RIFTLAB_DATA_DIR unset;
 #   3. from an unrelated empty folder: the unpacked riftlab must report its data dir inside the unpacked tree (not
 #      the checkout), `render --headless --pose yaw=30,pitch=-10,roll=5` at the golden size (320x200) must match
-#      tests/render_gl/golden/ypr_30_-10_5.png within the golden tests' thresholds (riftlab_golden_compare), and
+#      tests/render/gl/golden/ypr_30_-10_5.png within the golden tests' thresholds (riftlab_golden_compare), and
 #      `demo --headless --frames 5` must write its 5 frames into a fresh riftlab-demo/<date>-<time>/ there;
 #   4. the man pages (with their FILES, ENVIRONMENT, EXAMPLES and SEE ALSO sections) and the udev rule are in the
 #      package; the rule's name sorts before systemd's 73-seat-late.rules (where TAG+="uaccess" is applied).
@@ -46,7 +46,7 @@ fi
 
 echo "--- riftlab render (unpacked) vs the golden image"
 "$bin" render --headless --pose yaw=30,pitch=-10,roll=5 --width 320 --height 200 --out f.png
-"$compare" f.png "$RIFTLAB_ROOT/tests/render_gl/golden/ypr_30_-10_5.png" "$tmp/diff.png"
+"$compare" f.png "$RIFTLAB_ROOT/tests/render/gl/golden/ypr_30_-10_5.png" "$tmp/diff.png"
 
 echo "--- riftlab demo --headless --frames 5 (unpacked)"
 "$bin" demo --headless --frames 5 --quiet

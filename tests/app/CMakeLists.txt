@@ -2,19 +2,19 @@
 # --source parsing. gl: `riftlab demo` headless (frames, CSV), the tuning UI golden image, and under Xvfb a real
 # window whose screenshot (imagemagick `import -window root`) must show the stereo scene and the panels.
 riftlab_add_tests(riftlab_app_tests LABELS "unit"
-    SOURCES test_config.cpp test_progress.cpp test_ui_model.cpp test_source.cpp test_parallel_eval.cpp
-        test_toasts.cpp test_live_comparison.cpp test_replay_transport.cpp test_hud.cpp test_dk1_access.cpp
-        test_keys.cpp test_plot_axes.cpp
+    SOURCES config/test_config.cpp common/test_progress.cpp ui/test_ui_model.cpp sources/test_source.cpp eval/test_parallel_eval.cpp
+        ui/test_toasts.cpp ui/test_live_comparison.cpp sources/test_replay_transport.cpp ui/test_hud.cpp sources/test_dk1_access.cpp
+        common/test_keys.cpp ui/test_plot_axes.cpp
     LIBS riftlab_app_cli)
-riftlab_add_tests(riftlab_sha256_tests LABELS "unit" SOURCES test_sha256.cpp LIBS riftlab_app_common)
+riftlab_add_tests(riftlab_sha256_tests LABELS "unit" SOURCES common/test_sha256.cpp LIBS riftlab_app_common)
 # Every field of the params structs in AppConfig has a row in the config table or a listed exclusion (issue 21).
-riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES test_config_fields.cpp LIBS riftlab_app_config)
+riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES config/test_config_fields.cpp LIBS riftlab_app_config)
 # Installed layout (issue 19): the data-dir lookup and the demo's output folder (unit); `riftlab --version` and the
 # error naming the folder tried when RIFTLAB_DATA_DIR points nowhere (gl: the error comes after the OSMesa context).
-riftlab_add_tests(riftlab_install_tests LABELS "unit" SOURCES test_install_layout.cpp LIBS riftlab_app_cli)
+riftlab_add_tests(riftlab_install_tests LABELS "unit" SOURCES demo/test_install_layout.cpp LIBS riftlab_app_cli)
 # The Rift's monitor from the monitor list and --hmd-monitor (issue 21; pure, no display).
-riftlab_add_tests(riftlab_hmd_monitor_tests LABELS "unit" SOURCES test_hmd_monitor.cpp LIBS riftlab_app_cli)
-riftlab_add_tests(riftlab_demo_script_tests LABELS "unit" SOURCES test_demo_script.cpp LIBS riftlab_app_cli)
+riftlab_add_tests(riftlab_hmd_monitor_tests LABELS "unit" SOURCES platform/test_hmd_monitor.cpp LIBS riftlab_app_cli)
+riftlab_add_tests(riftlab_demo_script_tests LABELS "unit" SOURCES demo/test_demo_script.cpp LIBS riftlab_app_cli)
 add_test(NAME riftlab_version_names_revision_and_data_dir
     COMMAND sh -c [=[out="$("$0" --version)" && printf '%s\n' "$out" &&
         printf '%s\n' "$out" | grep -Eq '^riftlab [0-9]+[.][0-9]+[.][0-9]+ [(]git [0-9a-z.-]+[)]$' &&
@@ -144,10 +144,10 @@ add_test(NAME riftlab_eval_stability_display_is_the_demos
 set_tests_properties(riftlab_eval_stability_display_is_the_demos PROPERTIES LABELS "gl" TIMEOUT 120)
 find_program(RIFTLAB_XVFB_RUN xvfb-run)
 find_program(RIFTLAB_IMPORT import)
-set(app_gl_sources test_demo_headless.cpp test_ui_golden.cpp test_hud_golden.cpp screenshot_checks.cpp
-    ../render_gl/image_compare.cpp)
+set(app_gl_sources demo/test_demo_headless.cpp ui/test_ui_golden.cpp ui/test_hud_golden.cpp screenshot_checks.cpp
+    ../render/gl/image_compare.cpp)
 if(RIFTLAB_XVFB_RUN AND RIFTLAB_IMPORT)
-    list(APPEND app_gl_sources test_demo_window.cpp)
+    list(APPEND app_gl_sources demo/test_demo_window.cpp)
 else()
     message(STATUS "riftlab: xvfb-run or import (imagemagick) missing: the windowed demo test is left out "
                    "(scripts/setup.sh installs both)")
@@ -166,7 +166,7 @@ target_compile_definitions(riftlab_app_gl_tests PRIVATE
 
 # The desktop window's drawing thread on two OSMesa contexts (no display needed); small, so that the TSan stage
 # (scripts/ci/tsan.sh) builds it alone.
-riftlab_add_tests(riftlab_desktop_thread_tests LABELS "gl" SOURCES test_desktop_thread.cpp LIBS riftlab_app_platform)
+riftlab_add_tests(riftlab_desktop_thread_tests LABELS "gl" SOURCES platform/test_desktop_thread.cpp LIBS riftlab_app_platform)
 
 # Two monitors (issue 21): scripts/x-two-monitors.sh starts Xorg with the dummy driver (which needs root here) and
 # stops it after; xdotool taps keys through it. The HMD and desktop windows' screenshots, and key taps that all act.
@@ -175,7 +175,7 @@ find_program(RIFTLAB_XDOTOOL xdotool)
 execute_process(COMMAND id -u OUTPUT_VARIABLE riftlab_uid OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(RIFTLAB_XORG AND RIFTLAB_XDOTOOL AND riftlab_uid STREQUAL "0")
     riftlab_add_tests(riftlab_app_two_windows_tests LABELS "gl" RESOURCE_LOCK x_server
-        SOURCES test_demo_two_windows.cpp screenshot_checks.cpp LIBS riftlab_app_cli)
+        SOURCES demo/test_demo_two_windows.cpp screenshot_checks.cpp LIBS riftlab_app_cli)
     add_dependencies(riftlab_app_two_windows_tests riftlab)
     target_compile_definitions(riftlab_app_two_windows_tests PRIVATE
         RIFTLAB_BIN="$<TARGET_FILE:riftlab>"

@@ -1,4 +1,4 @@
-#include "screenshot_checks.hpp"
+#include "tests/app/screenshot_checks.hpp"
 
 #include <algorithm>
 #include <cmath>

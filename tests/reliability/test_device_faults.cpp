@@ -6,9 +6,9 @@
 #include <memory>
 #include <vector>
 
-#include "tests/device/device_rig.hpp"
-#include "tests/device/test_generators.hpp"
 #include "tests/reliability/reliability_support.hpp"
+#include "tests/tracker/dk1/device_rig.hpp"
+#include "tests/tracker/dk1/test_generators.hpp"
 #include "tracker/hid/dk1_device.hpp"
 #include "tracker/hid/emulated_hid.hpp"
 #include "tracker/tracker.hpp"

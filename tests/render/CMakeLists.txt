@@ -10,3 +10,5 @@ riftlab_add_tests(render_display_tests
     LABELS "unit"
     SOURCES test_display_report.cpp
     LIBS riftlab_app_cli)
+# The OSMesa golden-image tests (label gl).
+add_subdirectory(gl)

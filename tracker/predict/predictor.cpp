@@ -50,7 +50,7 @@ double horizonFraction(double speed_rad_s, double full_speed_rad_s, double min_f
 Eigen::Vector3d constantAccelerationRotation(const Eigen::Vector3d& omega, const Eigen::Vector3d& alpha, double h) {
     // Magnus expansion of q' = q * (0, omega(s)/2) with omega(s) = omega + alpha s: the first term is the integral of
     // omega, the second the commutator term (h^3 / 12) omega x alpha (sign checked against numeric integration in
-    // tests/predict/test_predictor.cpp).
+    // tests/tracker/predict/test_predictor.cpp).
     return omega * h + alpha * (0.5 * h * h) + omega.cross(alpha) * (h * h * h / 12.0);
 }
 

@@ -1,7 +1,7 @@
 // The IMU log reader as it was before the block reader (commit b28426b), kept only as the reference that
 // test_imu_log_reference.cpp compares the reader with, bit for bit and message for message. Not built into riftlab.
 
-#include "tests/log/reference_imu_log.hpp"
+#include "tests/tracker/log/reference_imu_log.hpp"
 
 #include <zlib.h>
 

@@ -1,5 +1,5 @@
 // HudGLTest: the in-headset HUD drawn into both eye buffers before distortion (renderer's eye overlay), headless
-// (OSMesa, 1280 x 800, distortion and chroma on), compared with a golden PNG (tests/render_gl's thresholds), and
+// (OSMesa, 1280 x 800, distortion and chroma on), compared with a golden PNG (tests/render/gl's thresholds), and
 // checked: the HUD changes pixels in both eyes, below the centre, and nothing else.
 // RIFTLAB_UPDATE_GOLDEN=1 rewrites the golden (review the image before committing it; docs/hud.png is a copy).
 #include <imgui.h>
@@ -14,7 +14,7 @@
 #include "render/gl.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
-#include "ui_golden_check.hpp"
+#include "tests/app/ui/ui_golden_check.hpp"
 
 using namespace riftlab;
 

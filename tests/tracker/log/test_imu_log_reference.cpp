@@ -1,6 +1,6 @@
-// The block reader against the reader it replaced (tests/log/reference_imu_log.cpp, commit b28426b): on generated
-// logs of both formats, plain and gzip, whole and mutated, it must give the same log to the last bit or the same
-// error (code and message); fed in blocks of any size, the parser must give what it gives on the whole text.
+// The block reader against the reader it replaced (tests/tracker/log/reference_imu_log.cpp, commit b28426b): on
+// generated logs of both formats, plain and gzip, whole and mutated, it must give the same log to the last bit or the
+// same error (code and message); fed in blocks of any size, the parser must give what it gives on the whole text.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <charconv>
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "tests/log/gzip_for_tests.hpp"
-#include "tests/log/reference_imu_log.hpp"
+#include "tests/tracker/log/gzip_for_tests.hpp"
+#include "tests/tracker/log/reference_imu_log.hpp"
 #include "tracker/log/imu_log.hpp"
 #include "tracker/log/imu_log_parser.hpp"
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "tests/fusion/sim_imu.hpp"
+#include "tests/tracker/fusion/sim_imu.hpp"
 #include "tracker/calibration/gyro_calibration.hpp"
 #include "tracker/calibration/mag_calibration.hpp"
 #include "tracker/calibration/online_hard_iron.hpp"

@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <vector>
 
-#include "tests/device/test_generators.hpp"
+#include "tests/tracker/dk1/test_generators.hpp"
 #include "tracker/dk1/dk1_protocol.hpp"
 #include "tracker/emulator/dk1_firmware.hpp"
 

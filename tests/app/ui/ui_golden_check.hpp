@@ -1,4 +1,4 @@
-// The app's golden-image check (tuning UI, HUD): compare with tests/app/golden/NAME.png under tests/render_gl's
+// The app's golden-image check (tuning UI, HUD): compare with tests/app/golden/NAME.png under tests/render/gl's
 // thresholds (max 128 lets single flipped edge pixels through, mean 0.6 catches a moved panel or a changed value),
 // writing NAME.actual.png and NAME.diff.png to the test output folder on failure. RIFTLAB_UPDATE_GOLDEN=1 rewrites
 // the golden instead (review the image before committing it). Catch2 checks; needs RIFTLAB_APP_GOLDEN_DIR and
@@ -12,10 +12,10 @@
 #include <filesystem>
 #include <string>
 
-#include "../render_gl/image_compare.hpp"
 #include "app/platform/gl_context.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
+#include "tests/render/gl/image_compare.hpp"
 
 namespace riftlab::test {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "tests/device/test_generators.hpp"
+#include "tests/tracker/dk1/test_generators.hpp"
 #include "tracker/dk1/dk1_stream.hpp"
 #include "tracker/emulator/dk1_firmware.hpp"
 

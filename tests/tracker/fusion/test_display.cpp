@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "tests/fusion/sim_imu.hpp"
+#include "tests/tracker/fusion/sim_imu.hpp"
 #include "tracker/fusion/display_orientation.hpp"
 #include "tracker/fusion/fusion.hpp"
 #include "tracker/sim/head_motion.hpp"

@@ -1,5 +1,5 @@
 // TuningUiGLTest: the tuning overlay drawn headless (OSMesa) over the stereo scene, compared with a golden PNG
-// (thresholds of tests/render_gl: the same llvmpipe renders both), and checked by pixel statistics.
+// (thresholds of tests/render/gl: the same llvmpipe renders both), and checked by pixel statistics.
 // RIFTLAB_UPDATE_GOLDEN=1 rewrites the golden (review the image before committing it).
 #include <imgui.h>
 
@@ -19,10 +19,10 @@
 #include "render/gl_loader.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
-#include "screenshot_checks.hpp"
+#include "tests/app/screenshot_checks.hpp"
+#include "tests/app/ui/ui_golden_check.hpp"
 #include "tracker/tracker.hpp"
 #include "tracker/units.hpp"
-#include "ui_golden_check.hpp"
 
 using namespace riftlab;
 

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "render/image.hpp"
-#include "screenshot_checks.hpp"
+#include "tests/app/screenshot_checks.hpp"
 
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;

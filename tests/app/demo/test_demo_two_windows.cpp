@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "render/image.hpp"
-#include "run_command.hpp"
-#include "screenshot_checks.hpp"
+#include "tests/app/run_command.hpp"
+#include "tests/app/screenshot_checks.hpp"
 
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include "tests/fusion/sim_imu.hpp"
 #include "tests/support/matchers.hpp"
+#include "tests/tracker/fusion/sim_imu.hpp"
 #include "tracker/fusion/fusion.hpp"
 #include "tracker/sim/head_motion.hpp"
 #include "tracker/sim/imu_model.hpp"

@@ -1,5 +1,5 @@
 // riftlab_log on the BROAD files: every trial reads, with the sample and movement counts of trials_index.csv, and
-// exactly as the previous reader (tests/log/reference_imu_log.cpp) read it.
+// exactly as the previous reader (tests/tracker/log/reference_imu_log.cpp) read it.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/log/reference_imu_log.hpp"
+#include "tests/tracker/log/reference_imu_log.hpp"
 #include "tracker/log/imu_log.hpp"
 
 using namespace riftlab::tracker::log;

@@ -1,7 +1,7 @@
 // Every field of every params struct in AppConfig has a row in the parameter table (app/config_table.cpp) or is in
 // configFieldExclusions() with a reason: a field added to FusionParams, PredictionParams, StereoParams, ... without
-// either fails here, by name. The struct's fields come from the compiler (tests/app/aggregate_fields.hpp), so the
-// test needs no list to keep in step by hand; each row's `field` is the text of the member it reads and writes.
+// either fails here, by name. The struct's fields come from the compiler (tests/app/config/aggregate_fields.hpp), so
+// the test needs no list to keep in step by hand; each row's `field` is the text of the member it reads and writes.
 #include <catch2/catch.hpp>
 #include <map>
 #include <set>
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "app/config/config.hpp"
-#include "tests/app/aggregate_fields.hpp"
+#include "tests/app/config/aggregate_fields.hpp"
 
 using namespace riftlab;
 using namespace riftlab::app;

@@ -10,9 +10,9 @@
 #include <memory>
 #include <mutex>
 
-#include "tests/device/device_rig.hpp"
-#include "tests/device/test_generators.hpp"
 #include "tests/support/matchers.hpp"
+#include "tests/tracker/dk1/device_rig.hpp"
+#include "tests/tracker/dk1/test_generators.hpp"
 #include "tracker/fusion/fusion.hpp"
 #include "tracker/hid/dk1_device.hpp"
 #include "tracker/hid/emulated_hid.hpp"

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "tests/log/gzip_for_tests.hpp"
+#include "tests/tracker/log/gzip_for_tests.hpp"
 #include "tracker/log/imu_log.hpp"
 #include "tracker/log/log_cut.hpp"
 
