@@ -6,9 +6,7 @@ target_compile_features(riftlab_tracker PUBLIC cxx_std_20)
 target_link_libraries(riftlab_tracker PUBLIC riftlab_base Eigen3::Eigen PRIVATE riftlab_warnings)
 
 foreach(area fusion calibration eval predict body sim dk1 emulator)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-        add_subdirectory(${area})
-    endif()
+    add_subdirectory(${area})
 endforeach()
 
 # Edges: logs on disk (zlib) and the DK1 over hidapi (threads). Separate targets so the core stays pure.

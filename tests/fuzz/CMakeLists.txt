@@ -1,7 +1,7 @@
 # libFuzzer targets (clang, -DRIFTLAB_FUZZ=ON; see scripts/ci/fuzz.sh and docs/reliability.md). Each target is
 # fuzz_<name>: its harness (fuzz_<name>.cpp, a function of fuzz_targets.hpp) plus the shared entry point. The
 # libraries under test are built with coverage (fuzzer-no-link) and ASan+UBSan by cmake/riftlab_options.cmake.
-# A target whose code has not landed is left out; the list of built targets goes to fuzz_targets.txt.
+# The list of built targets goes to fuzz_targets.txt.
 
 set(RIFTLAB_FUZZ_TARGETS "")
 
@@ -17,15 +17,10 @@ function(riftlab_add_fuzzer name)
     set(RIFTLAB_FUZZ_TARGETS ${RIFTLAB_FUZZ_TARGETS} ${name} PARENT_SCOPE)
 endfunction()
 
-if(EXISTS ${PROJECT_SOURCE_DIR}/tracker/dk1/CMakeLists.txt)
-    riftlab_add_fuzzer(fuzz_dk1_input_report ENTRY fuzzDk1InputReport
-                       SOURCES fuzz_dk1_input_report.cpp LIBS riftlab_tracker)
-    riftlab_add_fuzzer(fuzz_dk1_feature_reports ENTRY fuzzDk1FeatureReports
-                       SOURCES fuzz_dk1_feature_reports.cpp LIBS riftlab_tracker)
-    riftlab_add_fuzzer(fuzz_raw_reports ENTRY fuzzRawReports SOURCES fuzz_raw_reports.cpp LIBS riftlab_hid)
-else()
-    message(STATUS "riftlab fuzz: no tracker/dk1 decoder yet: DK1 fuzz targets left out")
-endif()
+riftlab_add_fuzzer(fuzz_dk1_input_report ENTRY fuzzDk1InputReport SOURCES fuzz_dk1_input_report.cpp LIBS riftlab_tracker)
+riftlab_add_fuzzer(fuzz_dk1_feature_reports ENTRY fuzzDk1FeatureReports
+                   SOURCES fuzz_dk1_feature_reports.cpp LIBS riftlab_tracker)
+riftlab_add_fuzzer(fuzz_raw_reports ENTRY fuzzRawReports SOURCES fuzz_raw_reports.cpp LIBS riftlab_hid)
 
 riftlab_add_fuzzer(fuzz_imu_log ENTRY fuzzImuLog SOURCES fuzz_imu_log.cpp LIBS riftlab_log ZLIB::ZLIB)
 

@@ -97,7 +97,6 @@ TEST_CASE("fuzz corpus: config reader", "[reliability][fuzz]") {
     replay("fuzz_config", riftlab::fuzz::fuzzConfig, 200);
 }
 
-#ifdef RIFTLAB_HAVE_DK1
 TEST_CASE("fuzz corpus: DK1 input report decoder", "[reliability][fuzz]") {
     replay("fuzz_dk1_input_report", riftlab::fuzz::fuzzDk1InputReport, 300);
 }
@@ -109,10 +108,7 @@ TEST_CASE("fuzz corpus: DK1 feature report decoders", "[reliability][fuzz]") {
 TEST_CASE("fuzz corpus: raw report file reader", "[reliability][fuzz]") {
     replay("fuzz_raw_reports", riftlab::fuzz::fuzzRawReports, 200);
 }
-#endif
 
-#ifdef RIFTLAB_HAVE_CLI
 TEST_CASE("fuzz corpus: command-line option parser", "[reliability][fuzz]") {
     replay("fuzz_cli", riftlab::fuzz::fuzzCli, 100);
 }
-#endif
