@@ -1,4 +1,4 @@
-# Test executables, one or more per folder (tests/<folder>/CMakeLists.txt). Labels: unit (fast, always), slow (long replays),
+# Test executables, one or more per folder (tests/<folder>/CMakeLists.txt). Labels: unit (fast, always),
 # gl (OSMesa golden images), broad (needs ../shared/data/broad; registered only when it exists), headmotion (needs
 # ../shared/data/headmotion, likewise).
 find_package(Catch2 2.13 REQUIRED)
@@ -11,7 +11,6 @@ target_compile_definitions(riftlab_tests_main PUBLIC
     RIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RIFTLAB_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders"
     RIFTLAB_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
-    RIFTLAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     RIFTLAB_BROAD_DIR="${RIFTLAB_BROAD_DIR}")
 
 # riftlab_add_tests(NAME LABELS "unit;..." SOURCES ... LIBS ... [RESOURCE_LOCK name]): one Catch2 executable, each
