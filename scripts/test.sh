@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is needed, builds riftlab and runs the whole test suite, as CI does (.ci/run runs exactly this):
-#   1. Release build, every ctest label but `slow` (unit, gl = OSMesa golden images, broad = BROAD accuracy when
-#      ../shared/data/broad exists);
+#   1. Release build, every ctest test (labels unit, gl = OSMesa golden images, broad = BROAD accuracy when
+#      ../shared/data/broad exists, headmotion when ../shared/data/headmotion does);
 #   2. ASan + UBSan build, the `unit` label (scripts/ci/asan.sh);
 #   3. TSan build, the threaded tests: device reader thread and queue on the emulated hidapi (scripts/ci/tsan.sh);
 #   4. libFuzzer: a short run of every fuzz target but fuzz_cli (scripts/ci/fuzz.sh --light; RIFTLAB_FUZZ_SECONDS, default 45).
@@ -35,7 +35,7 @@ run_stage() {
 release_stage() {
     cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release &&
         cmake --build build -j"$jobs" &&
-        ctest --test-dir build --output-on-failure -j"$jobs" -LE slow 2>&1 | tee build/ctest-release.log
+        ctest --test-dir build --output-on-failure -j"$jobs" 2>&1 | tee build/ctest-release.log
 }
 
 run_stage "release build + tests" release_stage
