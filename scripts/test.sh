@@ -8,6 +8,10 @@
 #   5. package: the Debian package from the Release build, unpacked elsewhere and run from an unrelated folder; its
 #      frame must match the golden image (scripts/ci/package_check.sh).
 #   6. format: every tracked C/C++ file as .clang-format lays it out (scripts/ci/format_check.sh).
+#   7. include graph: every tracked C/C++ file's #include "..." read, files mapped to folders and targets; fails on an
+#      include loop (files, folders, targets), on an arrow from a lower layer to a higher one (the layer order is
+#      written in the script: base < tracker/* < render < app/common < ... < app/cli < bench < tests), and on more
+#      than 4 .cpp/.hpp files directly in app/ (scripts/ci/include_graph.py).
 # Every stage runs even when an earlier one failed; the exit code is non-zero if any failed.
 # Usage: bash scripts/test.sh [--quick]     (--quick: stage 1 only)
 set -uo pipefail
@@ -45,6 +49,7 @@ if [ $quick -eq 0 ]; then
     run_stage "fuzz" bash scripts/ci/fuzz.sh --light --seconds "${RIFTLAB_FUZZ_SECONDS:-45}"
     run_stage "package" bash scripts/ci/package_check.sh build
     run_stage "format" bash scripts/ci/format_check.sh
+    run_stage "include graph" python3 scripts/ci/include_graph.py
 fi
 
 echo "=============== summary ($(( $(date +%s) - t_start )) s in all)"
