@@ -91,7 +91,7 @@ int benchRender(const std::vector<std::string>& args) {
         }
     }
     // In memory (closed on every early return), written at the end through the output primitive
-    // (app/atomic_file.hpp).
+    // (app/common/atomic_file.hpp).
     char* csv_text = nullptr;
     std::size_t csv_size = 0;
     std::unique_ptr<char, void (*)(char*)> csv_text_owner(nullptr, [](char* p) { std::free(p); });

@@ -1,4 +1,4 @@
-// The riftlab command line (app/cli.hpp).
+// The riftlab command line (app/cli/cli.hpp).
 #include "app/cli/cli.hpp"
 
 #include <algorithm>

@@ -60,7 +60,7 @@ void addDemoCommand(CLI::App& app, CommandContext& ctx) {
     sub->add_option("--screenshot-dir", opts->screenshot_dir,
                     "After the last frame (--frames N) write hmd.png (the HMD view, read back from its window) and, "
                     "with two windows, desktop.png into this folder");
-    // The keys (app/keys.hpp, the table the windows' key handling uses); help2man puts them in the man page.
+    // The keys (app/common/keys.hpp, the table the windows' key handling uses); help2man puts them in the man page.
     sub->footer(keysHelp());
     // Diagnostic (tests of the key queue): every frame takes at least this long.
     sub->add_option("--min-frame-ms", opts->min_frame_ms)->check(finiteNumber(0.0, 10000.0))->group("");

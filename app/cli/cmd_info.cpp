@@ -1,7 +1,8 @@
 // riftlab info: what the DK1 reports (USB strings, serial, ranges, config, keep-alive, display info, factory
 // calibration) and the optics derived from it, after riftlab's open sequence, then the monitors and which one the
 // demo takes for the Rift's panel. --source emulator shows the emulator. First of all the DK1's hidraw node(s) and
-// whether this user can open them (app/dk1_access.hpp): permission denied (the udev step), busy, or no DK1 at all.
+// whether this user can open them (app/sources/dk1_access.hpp): permission denied (the udev step), busy, or no DK1 at
+// all.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>

@@ -1,4 +1,4 @@
-// `riftlab recover NAME.partial`: a recording that a killed `record` or `sim` left (app/atomic_file.hpp,
+// `riftlab recover NAME.partial`: a recording that a killed `record` or `sim` left (app/common/atomic_file.hpp,
 // StreamOutput) made into a valid log: the text up to its last complete line, checked with the reader of its kind
 // (a riftlab log or a raw report file), written to NAME (or --out) through the output primitive; the partial is
 // removed once NAME is written. Says how much it holds. An existing NAME is never replaced; a partial still being

@@ -1,4 +1,4 @@
-// `riftlab render`: its options; the command is app/demo/render_view.hpp (runRender).
+// `riftlab render`: its options; the command is app/commands/render.hpp (runRender).
 #include <memory>
 
 #include "app/cli/commands.hpp"

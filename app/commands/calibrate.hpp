@@ -1,5 +1,5 @@
 // `riftlab calibrate`: the magnetometer calibration (paper sec. 6) from a source or a whole log, stored in the
-// config file; app/cmd_calibrate.cpp declares the options.
+// config file; app/cli/cmd_calibrate.cpp declares the options.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 // `riftlab eval orientation`: the Fusion filter over logs with ground truth, scored with the BROAD metric
-// (tracker/eval/orientation_eval.hpp); app/cmd_eval_orientation.cpp declares the options.
+// (tracker/eval/orientation_eval.hpp); app/cli/cmd_eval_orientation.cpp declares the options.
 #pragma once
 
 #include <optional>

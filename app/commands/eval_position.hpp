@@ -1,5 +1,5 @@
 // `riftlab eval position`: position from the IMU alone (paper sec. 8, Fig. 11) on simulated logs, double integration
-// against the seated kinematic (torso) model (tracker/eval/position_eval.hpp); app/cmd_eval_position.cpp declares
+// against the seated kinematic (torso) model (tracker/eval/position_eval.hpp); app/cli/cmd_eval_position.cpp declares
 // the options.
 #pragma once
 

@@ -1,5 +1,5 @@
 // `riftlab eval prediction`: the paper's prediction protocol (sec. 7) for every predictor, pooled over the files
-// (tracker/eval/prediction_eval.hpp); app/cmd_eval_prediction.cpp declares the options.
+// (tracker/eval/prediction_eval.hpp); app/cli/cmd_eval_prediction.cpp declares the options.
 #pragma once
 
 #include <string>

@@ -1,6 +1,6 @@
 // `riftlab eval stability`: what the wearer sees, judged against the ground truth (the display error and the
 // apparent world motion against the bound of the true head speed), and the limiter's self-check, per input and
-// pooled (tracker/eval/stability_eval.hpp); app/cmd_eval_stability.cpp declares the options.
+// pooled (tracker/eval/stability_eval.hpp); app/cli/cmd_eval_stability.cpp declares the options.
 #pragma once
 
 #include <optional>

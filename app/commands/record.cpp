@@ -22,9 +22,9 @@ namespace riftlab::app {
 
 namespace {
 
-// The recorded CSV: streamed into OUT.partial (StreamOutput, app/atomic_file.hpp: a leftover OUT.partial is kept and
-// OUT.partial.N written instead; a second recorder to the same OUT is refused. ImuLogWriter flushes every line, so a
-// killed recorder leaves a readable partial) and renamed over OUT only when the recording ends or is interrupted; an
+// The recorded CSV: streamed into OUT.partial (StreamOutput, app/common/atomic_file.hpp: a leftover OUT.partial is kept
+// and OUT.partial.N written instead; a second recorder to the same OUT is refused. ImuLogWriter flushes every line, so
+// a killed recorder leaves a readable partial) and renamed over OUT only when the recording ends or is interrupted; an
 // existing OUT is untouched until then. Samples whose time is not after the previous one are dropped and counted: the
 // reader rejects a log whose time goes backwards.
 class Recording {

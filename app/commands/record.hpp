@@ -1,5 +1,5 @@
 // `riftlab record`: DK1 samples to a riftlab log (streaming ImuLogWriter), with --raw the raw input reports too;
-// app/cmd_record.cpp declares the options.
+// app/cli/cmd_record.cpp declares the options.
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// `riftlab render`'s body (app/demo/render_view.hpp): headless (OSMesa) one PNG for a fixed pose or a PNG sequence
+// `riftlab render`'s body (app/commands/render.hpp): headless (OSMesa) one PNG for a fixed pose or a PNG sequence
 // from a sample source, printing per frame the age of the newest sample behind each pose and the prediction horizon;
 // with a display a window. Times in s on the source's timeline.
 #include "app/commands/render.hpp"

@@ -134,7 +134,7 @@ int runSim(const SimOptions& o) {
     params.mag.magnet_enabled = o.magnet;
     sim::SimulatedImu imu(std::move(*motion), params, o.seed);
     tracker::log::ImuLogWriter writer;
-    // Into OUT.partial, renamed over OUT when complete (app/atomic_file.hpp).
+    // Into OUT.partial, renamed over OUT when complete (app/common/atomic_file.hpp).
     Expected<StreamOutput> stream = StreamOutput::open(o.out);
     if (auto r = stream ? writer.open(stream->fd(), stream->path(), "gauss", tracker::log::GroundTruthFrame::kWorld)
                         : Expected<void>(stream.error());

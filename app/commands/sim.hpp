@@ -1,4 +1,4 @@
-// `riftlab sim`: writes a simulated DK1 log (1 kHz, sensor errors on) with ground-truth columns; app/cmd_sim.cpp
+// `riftlab sim`: writes a simulated DK1 log (1 kHz, sensor errors on) with ground-truth columns; app/cli/cmd_sim.cpp
 // declares the options.
 #pragma once
 

@@ -42,7 +42,7 @@ constexpr bool keyTableComplete() {
     }
     return kDemoKeys.size() == static_cast<std::size_t>(Key::kSpace) + 1;
 }
-static_assert(keyTableComplete(), "app/keys.hpp: every Key needs exactly one row in kDemoKeys");
+static_assert(keyTableComplete(), "app/common/keys.hpp: every Key needs exactly one row in kDemoKeys");
 
 // The Key a GLFW key code stands for; none for keys the demo ignores.
 constexpr std::optional<Key> keyForGlfw(int glfw_key) {

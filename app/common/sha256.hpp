@@ -1,6 +1,6 @@
 // SHA-256 (FIPS 180-4) of bytes and of files, for the provenance of evaluation results (issue 29, point 3): no
 // library riftlab links provides it (zlib and libdeflate have only CRC-32 / Adler-32). Checked against the NIST
-// example vectors in tests/app/test_sha256.cpp.
+// example vectors in tests/app/common/test_sha256.cpp.
 #pragma once
 
 #include <array>

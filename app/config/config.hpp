@@ -1,7 +1,7 @@
 // The application's configuration: one AppConfig aggregate of the tracker, predictor, neck/torso, renderer and app
 // parameters, a single descriptor table (key, type, unit, default, range, one-line description) that the config
 // file, the tuning UI and `riftlab demo --print-config` all read, and JSON load/save with validation. The parts:
-// app/config_table.cpp (the table), config_validate.cpp (ranges, checks across fields, suggestions),
+// app/config/config_table.cpp (the table), config_validate.cpp (ranges, checks across fields, suggestions),
 // config_codec.cpp (JSON, --set text, the file) and config_printer.cpp (the table as text or Markdown).
 // Units: as in each params struct (SI; other units in the key names, e.g. `_ms`, `_deg`).
 #pragma once
@@ -14,11 +14,11 @@
 #include <variant>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "render/frame_timing.hpp"
 #include "render/stereo_math.hpp"
 #include "tracker/body/neck_model.hpp"
 #include "tracker/body/torso_model.hpp"
-#include "base/expected.hpp"
 #include "tracker/fusion/display_orientation.hpp"
 #include "tracker/fusion/fusion.hpp"
 #include "tracker/predict/predictor.hpp"
@@ -106,7 +106,7 @@ const std::vector<ParamDescriptor>& paramDescriptors();
 const ParamDescriptor* findParam(std::string_view key);
 
 // The AppConfig fields deliberately without a row, each with the reason (values the device or another row sets).
-// Every other field of the params structs has a row: tests/app/test_config_fields.cpp checks it field by field.
+// Every other field of the params structs has a row: tests/app/config/test_config_fields.cpp checks it field by field.
 struct ConfigFieldExclusion {
     std::string_view field;  // as ParamDescriptor::field, e.g. "stereo.optics"
     std::string_view reason;
@@ -145,7 +145,8 @@ inline constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
 // Loads `path` (a regular file of at most kMaxConfigBytes). A missing file gives the defaults when `missing_ok` (the
 // default path), an error otherwise.
 Expected<AppConfig> loadConfig(const std::string& path, bool missing_ok);
-// Writes atomically (app/atomic_file.hpp), creating the folder when needed; refuses a config validateConfig rejects.
+// Writes atomically (app/common/atomic_file.hpp), creating the folder when needed; refuses a config validateConfig
+// rejects.
 Expected<void> saveConfig(const std::string& path, const AppConfig& config);
 
 // The parameter table as text (aligned columns) or as a Markdown table (docs/app.md), with current values.

@@ -1,5 +1,6 @@
 // The config file: JSON to and from AppConfig through the descriptor table (every error reported with the key, the
-// value and what is allowed), `--set KEY=VALUE` text, and load/save of the file (saved through app/atomic_file).
+// value and what is allowed), `--set KEY=VALUE` text, and load/save of the file (saved through
+// app/common/atomic_file.hpp).
 #include <pwd.h>
 #include <unistd.h>
 

@@ -1,5 +1,5 @@
 // Helpers shared by the config's parts (config_table, config_validate, config_codec, config_printer); not for the
-// config's users, who include app/config.hpp.
+// config's users, who include app/config/config.hpp.
 #pragma once
 
 #include <string>

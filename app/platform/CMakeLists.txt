@@ -14,6 +14,6 @@ if(RIFTLAB_WITH_GLFW)
     find_package(glfw3 3.3 REQUIRED)
     target_link_libraries(riftlab_app_platform PUBLIC glfw)
     target_compile_definitions(riftlab_app_platform PUBLIC RIFTLAB_HAVE_GLFW)
-    # app/keys.hpp's GLFW codes against GLFW's own (compile-time checks only).
+    # app/common/keys.hpp's GLFW codes against GLFW's own (compile-time checks only).
     target_sources(riftlab_app_platform PRIVATE keys_glfw.cpp)
 endif()

@@ -11,13 +11,13 @@
 #include <vector>
 
 #include "app/common/keys.hpp"
-#include "render/gl_loader.hpp"
 #include "base/expected.hpp"
+#include "render/gl_loader.hpp"
 
 namespace riftlab::app::platform {
 
-// The keys the demo acts on: app/keys.hpp's table (names, GLFW codes, what each does). A window queues every press
-// (GLFW's key callback), so a tap shorter than a frame is never lost; key repeat is not queued.
+// The keys the demo acts on: app/common/keys.hpp's table (names, GLFW codes, what each does). A window queues every
+// press (GLFW's key callback), so a tap shorter than a frame is never lost; key repeat is not queued.
 using ::riftlab::app::Key;
 struct KeyEvent {
     Key key = Key::kF1;

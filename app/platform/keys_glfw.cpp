@@ -1,6 +1,6 @@
-// app/keys.hpp names the GLFW key code of every key the demo acts on without including GLFW (the UI and the command
-// line read the table too); here each code is checked against GLFW's header, and the window's key callback can map
-// a GLFW key through keyForGlfw().
+// app/common/keys.hpp names the GLFW key code of every key the demo acts on without including GLFW (the UI and the
+// command line read the table too); here each code is checked against GLFW's header, and the window's key callback can
+// map a GLFW key through keyForGlfw().
 #include <GLFW/glfw3.h>
 
 #include "app/common/keys.hpp"

@@ -203,7 +203,7 @@ private:
     static void onKey(GLFWwindow* w, int key, int, int action, int) {
         if (action != GLFW_PRESS) return;
         auto* self = static_cast<GlfwWindow*>(glfwGetWindowUserPointer(w));
-        if (const std::optional<Key> k = keyForGlfw(key)) self->keys_.push_back({*k});  // app/keys.hpp's table
+        if (const std::optional<Key> k = keyForGlfw(key)) self->keys_.push_back({*k});  // app/common/keys.hpp's table
     }
 
     // Iconified, or moved off its monitor (a window manager's doing): full screen on its monitor again, at most twice

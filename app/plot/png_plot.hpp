@@ -43,8 +43,8 @@ struct Panel {
 };
 Expected<void> writeStackedLinePlots(const std::string& path, const std::vector<Panel>& panels);
 
-// An 8-bit RGB image (rows top first) as PNG through AtomicFile (app/atomic_file.hpp): the target is replaced only
-// by a complete file; kIo naming the path and the reason (e.g. no space left) otherwise.
+// An 8-bit RGB image (rows top first) as PNG through AtomicFile (app/common/atomic_file.hpp): the target is replaced
+// only by a complete file; kIo naming the path and the reason (e.g. no space left) otherwise.
 Expected<void> writePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb);
 
 }  // namespace riftlab::app::plot

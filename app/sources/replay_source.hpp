@@ -29,7 +29,7 @@ inline constexpr double kMaxLogGapS = 3600.0;            // s between two sample
 Expected<void> checkLogSamples(const tracker::log::ImuLog& log, const std::string& path);
 // The same checks over the column form: the same first error, with the same message, as over toImuLog(log).
 Expected<void> checkLogSamples(const tracker::log::ImuLogColumns& log, const std::string& path);
-// What every command that reads a log uses: a regular file (app/atomic_file.hpp), readImuLog, checkLogSamples.
+// What every command that reads a log uses: a regular file (app/common/atomic_file.hpp), readImuLog, checkLogSamples.
 // split_parse_min_bytes: as readImuLog's (callers reading several files at once pass std::size_t(-1)).
 Expected<tracker::log::ImuLog> readCheckedLog(const std::string& path,
                                               std::size_t split_parse_min_bytes = tracker::log::kSplitParseMinBytes);

@@ -37,8 +37,8 @@ struct HudFigures {
     double sample_age_ms = std::numeric_limits<double>::quiet_NaN();  // ms
     double fps = std::numeric_limits<double>::quiet_NaN();
     std::string note;  // an extra line ("end of log", "paused"), "" for none
-    // The key help below the figures (app/keys.hpp's table: "F1 UI  H HUD", ...): the tuning UI's checkbox "keys on
-    // the HUD" (TuningUi::hudKeysVisible()); the loop sets it with the other figures.
+    // The key help below the figures (app/common/keys.hpp's table: "F1 UI  H HUD", ...): the tuning UI's checkbox "keys
+    // on the HUD" (TuningUi::hudKeysVisible()); the loop sets it with the other figures.
     bool show_keys = false;
 };
 

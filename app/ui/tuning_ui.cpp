@@ -277,7 +277,7 @@ UiActions TuningUi::draw(float display_w_px, float display_h_px) {
         ImGui::Text("frame %ld, %.1f fps", status_.frame, status_.fps);
         ImGui::SameLine();
         ImGui::Checkbox("HUD in the headset", &hud_visible_);
-        ImGui::TextWrapped("%s", keysLine().c_str());  // app/keys.hpp: the keys the windows act on
+        ImGui::TextWrapped("%s", keysLine().c_str());  // app/common/keys.hpp: the keys the windows act on
         ImGui::Checkbox("keys on the HUD", &hud_keys_visible_);
         if (std::isfinite(status_.age_max_ms)) {
             ImGui::Text("sample age p50 %.2f / p99 %.2f / max %.2f ms", status_.age_p50_ms, status_.age_p99_ms,

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Issue 28 item 4: every generated man page (help2man, cmake/riftlab_manpages.cmake) has FILES, ENVIRONMENT,
 # EXAMPLES, SEE ALSO and DEVICE ACCESS sections, names RIFTLAB_DATA_DIR, the installed udev rule and udevadm, and
-# riftlab-demo.1 lists the demo's keys (from `riftlab demo --help`, i.e. app/keys.hpp's table).
+# riftlab-demo.1 lists the demo's keys (from `riftlab demo --help`, i.e. app/common/keys.hpp's table).
 # Usage: check_man_pages.sh MAN_DIR UDEV_RULE
 set -u
 dir="$1"

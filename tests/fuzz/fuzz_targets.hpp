@@ -1,6 +1,6 @@
 // The fuzz harnesses: one function per input boundary, bytes in, 0 out, aborting (through fuzzCheck) when an
 // invariant that must hold for every input is broken. libFuzzer calls them through fuzz_main.cpp; the regression
-// test tests/reliability/fuzz_corpus_test.cpp calls them on every file of tests/fuzz/corpus/<target>/.
+// test tests/reliability/test_fuzz_corpus.cpp calls them on every file of tests/fuzz/corpus/<target>/.
 #pragma once
 
 #include <cstddef>

@@ -1,7 +1,7 @@
 // The bad-input suite (issue 18, docs/reliability.md): the real riftlab binary run over bad inputs and faults made at
 // test time -- logs, raw report files, configs, options, a full disk (RLIMIT_FSIZE always; a 64 kB tmpfs when mount
 // is permitted), signals. Each row states the exit code and a fragment of the output it expects; after every row no
-// temporary file of app/atomic_file.hpp may be left, no crash (a signal) and no hang (a 60 s limit). Files a row
+// temporary file of app/common/atomic_file.hpp may be left, no crash (a signal) and no hang (a 60 s limit). Files a row
 // marks precious must be byte-identical afterwards. Each group prints its case count.
 #include <fcntl.h>
 #include <signal.h>

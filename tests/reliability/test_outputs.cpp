@@ -1,7 +1,7 @@
 // Outputs no one can hijack, tear or lose (issue 27; docs/reliability.md, "Outputs"): the output primitive
-// (app/atomic_file.hpp) over generated paths -- missing, regular, symlinked, dangling, device, FIFO, folder, read-only
-// folder, names up to NAME_MAX -- as this user and, when run as root, as `nobody`; then the real binary: planted
-// links, leftover and locked partials, `riftlab recover`, stdout on a full device, signals.
+// (app/common/atomic_file.hpp) over generated paths -- missing, regular, symlinked, dangling, device, FIFO, folder,
+// read-only folder, names up to NAME_MAX -- as this user and, when run as root, as `nobody`; then the real binary:
+// planted links, leftover and locked partials, `riftlab recover`, stdout on a full device, signals.
 #include <fcntl.h>
 #include <grp.h>
 #include <pwd.h>

@@ -1,7 +1,7 @@
 // Crash-safe recording: `riftlab record --source emulator` is killed with SIGKILL in the middle of a run, several
-// times at different moments. The recording streams into OUT.partial (app/atomic_file.hpp): after the kill OUT is
-// still the file that was there before, and everything up to the last completed sample in OUT.partial must read
-// back (the reader drops at most the one line the kill cut), with finite samples in strictly increasing time.
+// times at different moments. The recording streams into OUT.partial (app/common/atomic_file.hpp): after the kill OUT
+// is still the file that was there before, and everything up to the last completed sample in OUT.partial must read back
+// (the reader drops at most the one line the kill cut), with finite samples in strictly increasing time.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>

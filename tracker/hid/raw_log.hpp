@@ -20,7 +20,7 @@ namespace riftlab::tracker::hid {
 class RawReportWriter {
 public:
     static Expected<std::unique_ptr<RawReportWriter>> open(const std::string& path);
-    // The same into an open descriptor (app/atomic_file.hpp's StreamOutput; the writer works on a dup() of it).
+    // The same into an open descriptor (app/common/atomic_file.hpp's StreamOutput; the writer works on a dup() of it).
     static Expected<std::unique_ptr<RawReportWriter>> open(int fd, const std::string& name);
     ~RawReportWriter();
     Expected<void> write(const RawReport& r);

@@ -1,5 +1,5 @@
-// The demo's keys come from one table (app/keys.hpp): `riftlab demo --help` lists every row, the tuning UI's and the
-// HUD's lines are made from it, and the GLFW codes map back to the keys (checked against GLFW at compile time in
+// The demo's keys come from one table (app/common/keys.hpp): `riftlab demo --help` lists every row, the tuning UI's and
+// the HUD's lines are made from it, and the GLFW codes map back to the keys (checked against GLFW at compile time in
 // app/platform/keys_glfw.cpp).
 #include <catch2/catch.hpp>
 #include <sstream>

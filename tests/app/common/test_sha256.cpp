@@ -1,4 +1,4 @@
-// app/sha256.*: the FIPS 180-4 / NIST example vectors, and pieces fed in any split give the same digest.
+// app/common/sha256.*: the FIPS 180-4 / NIST example vectors, and pieces fed in any split give the same digest.
 #include <catch2/catch.hpp>
 #include <string>
 

@@ -1,5 +1,5 @@
-// Every field of every params struct in AppConfig has a row in the parameter table (app/config_table.cpp) or is in
-// configFieldExclusions() with a reason: a field added to FusionParams, PredictionParams, StereoParams, ... without
+// Every field of every params struct in AppConfig has a row in the parameter table (app/config/config_table.cpp) or is
+// in configFieldExclusions() with a reason: a field added to FusionParams, PredictionParams, StereoParams, ... without
 // either fails here, by name. The struct's fields come from the compiler (tests/app/config/aggregate_fields.hpp), so
 // the test needs no list to keep in step by hand; each row's `field` is the text of the member it reads and writes.
 #include <catch2/catch.hpp>
@@ -109,7 +109,8 @@ TEST_CASE("config table: every field of every params struct has a row or a liste
             if (covered.count(path)) {
                 ++have;
             } else {
-                FAIL_CHECK(s.type << "::" << name << " (AppConfig." << path << ") has no row in app/config_table.cpp"
+                FAIL_CHECK(s.type << "::" << name << " (AppConfig." << path
+                                  << ") has no row in app/config/config_table.cpp"
                                   << " and is not in configFieldExclusions(): add a row (key, type, unit, range, "
                                   << "description) or an exclusion with its reason");
             }

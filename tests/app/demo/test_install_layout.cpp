@@ -1,5 +1,5 @@
 // Run-time data lookup (render/data_dir.hpp: RIFTLAB_DATA_DIR, else <exe>/../share/riftlab) and the demo's output
-// folder (app/demo_output.hpp: a fresh folder per run, an earlier run's frames removed, others' files refused).
+// folder (app/demo/demo_output.hpp: a fresh folder per run, an earlier run's frames removed, others' files refused).
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>

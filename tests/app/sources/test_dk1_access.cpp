@@ -1,4 +1,4 @@
-// riftlab info's access check (app/dk1_access.hpp) on the emulated hidapi: the DK1's node opens, is refused
+// riftlab info's access check (app/sources/dk1_access.hpp) on the emulated hidapi: the DK1's node opens, is refused
 // (EACCES: the udev step, naming the installed rule), is busy (EBUSY), or there is no DK1 on the bus.
 #include <catch2/catch.hpp>
 #include <cerrno>

@@ -1,6 +1,6 @@
 // LiveComparison: every predictor on the tracker's samples. With the simulated head, the selected predictor's errors
-// are the demo's (the loop of app/cmd_demo.cpp: predict at the frame's target, score once the newest sample passes
-// it), to the last bit; on a turning head no prediction is worse than constant velocity.
+// are the demo's (the loop of app/demo/demo_session.cpp: predict at the frame's target, score once the newest sample
+// passes it), to the last bit; on a turning head no prediction is worse than constant velocity.
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
