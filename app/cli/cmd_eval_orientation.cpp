@@ -1,6 +1,6 @@
 // `riftlab eval orientation FILE... [--mag on|off] [--correction none|tilt|tilt+yaw] [--json]`: runs the Fusion
-// filter with default parameters over recorded logs with ground truth (BROAD or riftlab CSV) and prints the BROAD
-// error metric per file and as the mean (tracker/eval/orientation_eval.hpp).
+// filter (default parameters, or --config / --set) over recorded logs with ground truth (BROAD or riftlab CSV) and
+// prints the BROAD error metric per file and as the mean (tracker/eval/orientation_eval.hpp).
 #include <memory>
 
 #include "app/cli/commands.hpp"

@@ -7,17 +7,11 @@
 // (2.2 deg, about 13 DK1 panel pixels there, the size ProggyClean is drawn for) is explained in docs/app.md.
 // Builds an ImDrawData with ImGui's font atlas; knows nothing of GL (the platform's backend draws it).
 //
-// How to wire (the demo loop):
-//   after ImGui::CreateContext():  ui::Hud hud;        // adds its font to the atlas (the backend's newFrame()
-//                                                      // rebuilds the font texture before the first frame)
-//   once: renderer->setEyeOverlay([&](const render::EyeOverlayTarget& t) {
-//       if (!tuning.hudVisible()) return;
-//       const ImDrawData* d = hud.build(ui::HudEyeView{static_cast<int>(t.eye), t.viewport_px.z, t.viewport_px.w,
-//                                                      t.clip_from_view, t.head_from_eye});
-//       imgui_backend.render(d, t.viewport_px.x, t.viewport_px.y); });
-//   per frame, before renderFrame:  hud.setFigures({predictor, horizon_ms, error_deg, sample_age_ms, fps, note});
-// Needs the backend to have built the font texture once (backend.newFrame() or init() after the Hud exists);
-// build() returns nullptr before that.
+// How the demo loop wires it (app/demo/demo_session.cpp): a Hud made after ImGui::CreateContext() (it adds its font
+// to the atlas); the renderer's per-eye hook (render::StereoRenderer::setEyeOverlay) calls build() with the eye's
+// HudEyeView and hands the draw data, when not nullptr, to the display's HMD overlay (DemoDisplay::drawHmdOverlay);
+// once per frame, before renderFrame, setFigures() and DemoDisplay::prepareHmdOverlay() (which rebuilds the font
+// texture when the atlas changed). build() returns nullptr until the font texture is built.
 #pragma once
 
 #include <imgui.h>
