@@ -2,13 +2,15 @@
 # --source parsing. gl: `riftlab demo` headless (frames, CSV), the tuning UI golden image, and under Xvfb a real
 # window whose screenshot (imagemagick `import -window root`) must show the stereo scene and the panels.
 riftlab_add_tests(riftlab_app_tests LABELS "unit"
-    SOURCES config/test_config.cpp common/test_progress.cpp ui/test_ui_model.cpp sources/test_source.cpp eval/test_parallel_eval.cpp
-        ui/test_toasts.cpp ui/test_live_comparison.cpp sources/test_replay_transport.cpp ui/test_hud.cpp sources/test_dk1_access.cpp
-        common/test_keys.cpp ui/test_plot_axes.cpp
+    SOURCES config/test_config.cpp common/test_progress.cpp common/test_keys.cpp sources/test_source.cpp
+        sources/test_replay_source.cpp sources/test_replay_transport.cpp sources/test_dk1_access.cpp
+        eval/test_parallel_eval.cpp ui/test_ui_model.cpp ui/test_toasts.cpp ui/test_live_comparison.cpp ui/test_hud.cpp
+        ui/test_plot_axes.cpp
     LIBS riftlab_app_cli)
 riftlab_add_tests(riftlab_sha256_tests LABELS "unit" SOURCES common/test_sha256.cpp LIBS riftlab_app_common)
 # Every field of the params structs in AppConfig has a row in the config table or a listed exclusion (issue 21).
-riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES config/test_config_fields.cpp LIBS riftlab_app_config)
+riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES config/test_config_fields.cpp
+    LIBS riftlab_app_config)
 # Installed layout (issue 19): the data-dir lookup and the demo's output folder (unit); `riftlab --version` and the
 # error naming the folder tried when RIFTLAB_DATA_DIR points nowhere (gl: the error comes after the OSMesa context).
 riftlab_add_tests(riftlab_install_tests LABELS "unit" SOURCES demo/test_install_layout.cpp LIBS riftlab_app_cli)
@@ -166,7 +168,8 @@ target_compile_definitions(riftlab_app_gl_tests PRIVATE
 
 # The desktop window's drawing thread on two OSMesa contexts (no display needed); small, so that the TSan stage
 # (scripts/ci/tsan.sh) builds it alone.
-riftlab_add_tests(riftlab_desktop_thread_tests LABELS "gl" SOURCES platform/test_desktop_thread.cpp LIBS riftlab_app_platform)
+riftlab_add_tests(riftlab_desktop_thread_tests LABELS "gl" SOURCES platform/test_desktop_thread.cpp
+    LIBS riftlab_app_platform)
 
 # Two monitors (issue 21): scripts/x-two-monitors.sh starts Xorg with the dummy driver (which needs root here) and
 # stops it after; xdotool taps keys through it. The HMD and desktop windows' screenshots, and key taps that all act.

@@ -17,7 +17,8 @@ function(riftlab_add_fuzzer name)
     set(RIFTLAB_FUZZ_TARGETS ${RIFTLAB_FUZZ_TARGETS} ${name} PARENT_SCOPE)
 endfunction()
 
-riftlab_add_fuzzer(fuzz_dk1_input_report ENTRY fuzzDk1InputReport SOURCES fuzz_dk1_input_report.cpp LIBS riftlab_tracker)
+riftlab_add_fuzzer(fuzz_dk1_input_report ENTRY fuzzDk1InputReport
+                   SOURCES fuzz_dk1_input_report.cpp LIBS riftlab_tracker)
 riftlab_add_fuzzer(fuzz_dk1_feature_reports ENTRY fuzzDk1FeatureReports
                    SOURCES fuzz_dk1_feature_reports.cpp LIBS riftlab_tracker)
 riftlab_add_fuzzer(fuzz_raw_reports ENTRY fuzzRawReports SOURCES fuzz_raw_reports.cpp LIBS riftlab_hid)

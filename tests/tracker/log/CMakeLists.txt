@@ -1,6 +1,4 @@
-riftlab_add_tests(riftlab_log_tests LABELS "unit"
-    SOURCES test_imu_log.cpp test_replay_source.cpp
-    LIBS riftlab_log riftlab_app_sources ZLIB::ZLIB)
+riftlab_add_tests(riftlab_log_tests LABELS "unit" SOURCES test_imu_log.cpp LIBS riftlab_log ZLIB::ZLIB)
 # The reader before the block reader, kept only to compare the reader with (tests/tracker/log/reference_imu_log.cpp).
 add_library(riftlab_log_reference STATIC reference_imu_log.cpp)
 target_include_directories(riftlab_log_reference PUBLIC ${PROJECT_SOURCE_DIR})
