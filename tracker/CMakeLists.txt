@@ -3,7 +3,7 @@
 function(riftlab_tracker_defaults target)
     target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
     target_compile_features(${target} PUBLIC cxx_std_20)
-    target_link_libraries(${target} PUBLIC Eigen3::Eigen PRIVATE riftlab_warnings)
+    target_link_libraries(${target} PUBLIC riftlab_base Eigen3::Eigen PRIVATE riftlab_warnings)
 endfunction()
 
 foreach(area body calibration dk1 emulator fusion predict sim)

@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "app/config.hpp"
-#include "tracker/expected.hpp"
+#include "app/config/config.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app::ui {
 class ReplayPanel;

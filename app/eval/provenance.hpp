@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "app/config.hpp"
-#include "app/run_identity.hpp"
-#include "tracker/expected.hpp"
+#include "app/common/run_identity.hpp"
+#include "app/config/config.hpp"
+#include "base/expected.hpp"
 
 namespace riftlab::app {
 

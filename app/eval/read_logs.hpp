@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "app/parallel_eval.hpp"
+#include "app/eval/parallel_eval.hpp"
 #include "app/sources/replay_source.hpp"
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/log/log_reader.hpp"
 
 namespace riftlab::app {

@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "app/config.hpp"
+#include "app/config/config.hpp"
 #include "app/sources/sample_source.hpp"
+#include "base/expected.hpp"
 #include "tracker/eval/prediction_eval.hpp"
-#include "tracker/expected.hpp"
 #include "tracker/log/imu_log.hpp"
 
 namespace riftlab::app::ui {

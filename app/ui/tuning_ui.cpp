@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "app/keys.hpp"
+#include "app/common/keys.hpp"
 #include "app/ui/live_comparison.hpp"
 #include "app/ui/plot_widget.hpp"
 #include "app/ui/replay_panel.hpp"
@@ -311,7 +311,7 @@ UiActions TuningUi::draw(float display_w_px, float display_h_px) {
         ImGui::Text("frame %ld, %.1f fps", status_.frame, status_.fps);
         ImGui::SameLine();
         ImGui::Checkbox("HUD in the headset", &hud_visible_);
-        ImGui::TextWrapped("%s", keysLine().c_str());  // app/keys.hpp: the keys the windows act on
+        ImGui::TextWrapped("%s", keysLine().c_str());  // app/common/keys.hpp: the keys the windows act on
         ImGui::Checkbox("keys on the HUD", &hud_keys_visible_);
         if (std::isfinite(status_.age_max_ms)) {
             ImGui::Text("sample age p50 %.2f / p99 %.2f / max %.2f ms", status_.age_p50_ms, status_.age_p99_ms,

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/log/imu_log.hpp"
 
 namespace riftlab::tracker::log {

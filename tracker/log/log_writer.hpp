@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "tracker/expected.hpp"
+#include "base/expected.hpp"
 #include "tracker/log/imu_log.hpp"
 
 namespace riftlab::tracker::log {
@@ -28,7 +28,7 @@ public:
     // file cannot be created, kInvalidArgument when already open.
     Expected<void> open(const std::string& path, const std::string& mag_unit = "gauss",
                         GroundTruthFrame gt_frame = GroundTruthFrame::kWorld);
-    // The same into an open descriptor (the app's StreamOutput, app/atomic_file.hpp): the writer works on its own
+    // The same into an open descriptor (the app's StreamOutput, app/common/atomic_file.hpp): the writer works on its own
     // dup() of `fd`; `name` is the path its messages give.
     Expected<void> open(int fd, const std::string& name, const std::string& mag_unit = "gauss",
                         GroundTruthFrame gt_frame = GroundTruthFrame::kWorld);
