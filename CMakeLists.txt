@@ -29,8 +29,8 @@ find_package(PkgConfig REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
-# The DK1 udev rule (assets/udev/): numbered below 73 because systemd applies TAG+="uaccess" in 73-seat-late.rules
-# (issue 28 item 3). Installed under this name; riftlab info and the permission error name it.
+# The DK1 udev rule (assets/udev/): numbered below 73 because systemd applies TAG+="uaccess" in 73-seat-late.rules.
+# Installed under this name; riftlab info and the permission error name it.
 set(RIFTLAB_UDEV_RULE 70-riftlab-dk1.rules)
 if(NOT EXISTS ${PROJECT_SOURCE_DIR}/assets/udev/${RIFTLAB_UDEV_RULE})
     message(FATAL_ERROR "riftlab: assets/udev/${RIFTLAB_UDEV_RULE} is missing")

@@ -1,4 +1,4 @@
-# The man pages' sections beyond --help (issue 28 item 4), included by cmake/riftlab_manpages.cmake: FILES,
+# The man pages' sections beyond --help, included by cmake/riftlab_manpages.cmake: FILES,
 # ENVIRONMENT, the DK1 udev step (DEVICE ACCESS), EXAMPLES per page, and SEE ALSO (every other page, made there).
 # help2man --include format: "[SECTION]" lines, then roff. %UDEV_RULE% is replaced by the installed rule's name.
 # ENVIRONMENT lists every variable riftlab's code reads (grep getenv in app/ render/ bench/).

@@ -32,5 +32,5 @@ function(riftlab_find_data have_var dir what)
     endif()
 endfunction()
 riftlab_find_data(RIFTLAB_HAVE_BROAD "${RIFTLAB_BROAD_DIR}" "BROAD data")
-# The head-orientation traces for `sim --trajectory` (issue 29).
+# The head-orientation traces for `sim --trajectory`.
 riftlab_find_data(RIFTLAB_HAVE_HEADMOTION "${RIFTLAB_HEADMOTION_DIR}" "head-motion traces")

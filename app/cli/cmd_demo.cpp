@@ -3,6 +3,7 @@
 #include <string>
 
 #include "app/cli/commands.hpp"
+#include "app/commands/demo.hpp"
 #include "app/common/keys.hpp"
 #include "app/demo/demo_output.hpp"
 #include "app/demo/demo_session.hpp"
@@ -69,7 +70,7 @@ void addDemoCommand(CLI::App& app, CommandContext& ctx) {
     sub->callback([opts, &ctx] {
         if (ctx.parse_only) return;
         if (opts->out.empty()) opts->out = defaultDemoOutDir();
-        ctx.exit_code = demo::runDemo(*opts);
+        ctx.exit_code = runDemo(*opts);
     });
 }
 

@@ -1,7 +1,7 @@
-# riftlab_app_commands: the subcommands' bodies, one file each (render, record, sim, info, calibrate, recover, eval
-# orientation | prediction | position | stability), run with their options struct; the demo's is app/demo's
-# runDemo. The command line that fills the options is app/cli.
-add_library(riftlab_app_commands STATIC render.cpp record.cpp sim.cpp info.cpp calibrate.cpp recover.cpp
+# riftlab_app_commands: the subcommands' bodies, one file each (demo, render, record, sim, info, calibrate, recover,
+# eval orientation | prediction | position | stability), run with their options struct. The command line that fills
+# the options is app/cli.
+add_library(riftlab_app_commands STATIC demo.cpp render.cpp record.cpp sim.cpp info.cpp calibrate.cpp recover.cpp
             eval_orientation.cpp eval_position.cpp eval_prediction.cpp eval_stability.cpp)
 target_include_directories(riftlab_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riftlab_app_commands PUBLIC riftlab_app_demo riftlab_app_eval riftlab_app_ui riftlab_app_platform

@@ -12,6 +12,7 @@
 
 #include "app/common/atomic_file.hpp"
 #include "app/common/exit_codes.hpp"
+#include "app/common/progress.hpp"
 #include "app/config/config.hpp"
 #include "app/eval/provenance.hpp"
 #include "app/plot/png_plot.hpp"

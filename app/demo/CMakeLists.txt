@@ -1,4 +1,4 @@
-# riftlab_app_demo: the demo loop (DemoSession, runDemo), its display (headless, one window, HMD + desktop window),
+# riftlab_app_demo: the demo loop (DemoSession), its display (headless, one window, HMD + desktop window),
 # its output folder and frames.csv, and replay mode's set-up.
 add_library(riftlab_app_demo STATIC demo_session.cpp demo_display.cpp frame_log.cpp replay_setup.cpp demo_output.cpp)
 target_include_directories(riftlab_app_demo PUBLIC ${PROJECT_SOURCE_DIR})

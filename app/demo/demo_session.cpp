@@ -56,10 +56,7 @@ Error failure(const Error& e, const std::string& prefix = "") {
     return Error{e.code == ErrorCode::kInvalidArgument ? ErrorCode::kIo : e.code, prefix + e.message};
 }
 
-struct LoadedConfig {
-    AppConfig config;
-    std::string path;
-};
+}  // namespace
 
 Expected<LoadedConfig> loadDemoConfig(const DemoOptions& o) {
     const bool explicit_config = !o.config_path.empty();
@@ -73,27 +70,6 @@ Expected<LoadedConfig> loadDemoConfig(const DemoOptions& o) {
     }
     return c;
 }
-
-// --print-config / --save-config: the configuration only, no demo.
-int configOnly(const DemoOptions& o) {
-    auto c = loadDemoConfig(o);
-    if (!c) {
-        std::cerr << "riftlab demo: " << c.error().message << "\n";
-        return kExitUsage;
-    }
-    if (o.print_config) {
-        std::cout << formatConfigTable(c->config, o.print_format == "markdown");
-        return kExitOk;
-    }
-    if (auto ok = saveConfig(c->path, c->config); !ok) {
-        std::cerr << "riftlab demo: " << ok.error().message << "\n";
-        return kExitFailure;
-    }
-    std::cout << "saved the configuration to " << c->path << "\n";
-    return kExitOk;
-}
-
-}  // namespace
 
 Expected<std::vector<ScriptStep>> parseDemoScript(const std::string& script) {
     std::vector<ScriptStep> steps;
@@ -735,22 +711,6 @@ int DemoSession::finish() {
         return interruptExitCode();
     }
     return kExitOk;
-}
-
-int runDemo(const DemoOptions& options) {
-    if (options.print_config || options.save_config) return configOnly(options);
-    auto session = DemoSession::open(options);
-    if (!session) {
-        std::cerr << "riftlab demo: " << session.error().message << "\n";
-        return session.error().code == ErrorCode::kInvalidArgument ? kExitUsage : kExitFailure;
-    }
-    StepResult r = StepResult::kContinue;
-    while (r == StepResult::kContinue) r = (*session)->step();
-    if (r == StepResult::kFailed) {  // no CSV and no summary: the run did not finish
-        std::cerr << "riftlab demo: " << (*session)->error() << "\n";
-        return kExitFailure;
-    }
-    return (*session)->finish();
 }
 
 }  // namespace riftlab::app::demo

@@ -1,7 +1,7 @@
 // `riftlab demo` as an object: open(options) builds the configuration, the sample source, the display (headless,
 // one window or two: app/demo/demo_display.hpp), the renderer, the tracker and the tuning UI; step() runs one frame
-// (samples in, pose, render, UI, keys and actions, PNG); finish() writes frames.csv and prints the summary. runDemo
-// is the whole command: --print-config / --save-config, then open, step until done, finish.
+// (samples in, pose, render, UI, keys and actions, PNG); finish() writes frames.csv and prints the summary. The whole
+// command (--print-config / --save-config, then open, step until done, finish) is app/commands/demo.hpp's runDemo.
 // Times in s on the source's timeline (the source starts at 0).
 #pragma once
 
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/config/config.hpp"
 #include "base/expected.hpp"
 
 namespace riftlab::app::demo {
@@ -80,6 +81,12 @@ private:
     std::unique_ptr<State> s_;
 };
 
-int runDemo(const DemoOptions& options);
+// The config a demo runs with: the file (--config, else the default path) and then --set; kInvalidArgument on a bad
+// file or value.
+struct LoadedConfig {
+    AppConfig config;
+    std::string path;  // the file read (and where --save-config writes)
+};
+Expected<LoadedConfig> loadDemoConfig(const DemoOptions& o);
 
 }  // namespace riftlab::app::demo

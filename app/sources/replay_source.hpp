@@ -38,9 +38,9 @@ Expected<tracker::log::ImuLogColumns> readCheckedLogColumns(
     const std::string& path, std::size_t split_parse_min_bytes = tracker::log::kSplitParseMinBytes);
 
 struct ReplayOptions {
-    double speed = 1.0;       // replay speed factor (2 = twice as fast), > 0; default 1
-    bool rebase_time = true;  // shift times so the first sample is at 0 s; default true
-    bool loop = false;        // start again at the end (times keep increasing); default false
+    double speed = 1.0;       // replay speed factor (2 = twice as fast), > 0
+    bool rebase_time = true;  // shift times so the first sample is at 0 s
+    bool loop = false;        // start again at the end (times keep increasing)
 };
 
 class ReplaySource final : public SampleSource, public ReplayTransport {

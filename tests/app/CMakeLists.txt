@@ -8,14 +8,14 @@ riftlab_add_tests(riftlab_app_tests LABELS "unit"
         ui/test_plot_axes.cpp
     LIBS riftlab_app_cli)
 riftlab_add_tests(riftlab_sha256_tests LABELS "unit" SOURCES common/test_sha256.cpp LIBS riftlab_app_common)
-# Every field of the params structs in AppConfig has a row in the config table or a listed exclusion (issue 21).
+# Every field of the params structs in AppConfig has a row in the config table or a listed exclusion.
 # every row a config key, a docs/app.md row and a UI panel.
 riftlab_add_tests(riftlab_config_fields_tests LABELS "unit" SOURCES config/test_config_fields.cpp
     LIBS riftlab_app_config riftlab_app_ui)
-# Installed layout (issue 19): the data-dir lookup and the demo's output folder (unit); `riftlab --version` and the
+# Installed layout: the data-dir lookup and the demo's output folder (unit); `riftlab --version` and the
 # error naming the folder tried when RIFTLAB_DATA_DIR points nowhere (gl: the error comes after the OSMesa context).
 riftlab_add_tests(riftlab_install_tests LABELS "unit" SOURCES demo/test_install_layout.cpp LIBS riftlab_app_cli)
-# The Rift's monitor from the monitor list and --hmd-monitor (issue 21; pure, no display).
+# The Rift's monitor from the monitor list and --hmd-monitor (pure, no display).
 riftlab_add_tests(riftlab_hmd_monitor_tests LABELS "unit" SOURCES platform/test_hmd_monitor.cpp LIBS riftlab_app_cli)
 riftlab_add_tests(riftlab_demo_script_tests LABELS "unit" SOURCES demo/test_demo_script.cpp LIBS riftlab_app_cli)
 add_test(NAME riftlab_version_names_revision_and_data_dir
@@ -28,7 +28,7 @@ add_test(NAME riftlab_missing_data_dir_is_a_clear_error
         printf '%s\n' "$err" | grep -q 'tried RIFTLAB_DATA_DIR=/nonexistent/riftlab-data (no such folder)']=]
         $<TARGET_FILE:riftlab> ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(riftlab_version_names_revision_and_data_dir PROPERTIES LABELS "unit" TIMEOUT 60)
-# Issue 28 item 3: `cmake --install` puts the udev rule under a name that sorts before systemd's 73-seat-late.rules
+# `cmake --install` puts the udev rule under a name that sorts before systemd's 73-seat-late.rules
 # (where TAG+="uaccess" is applied), and only that one.
 add_test(NAME riftlab_install_udev_rule_before_73
     COMMAND sh -c [=[p="$1/udev-install" && rm -rf "$p" && "$0" --install "$2" --prefix "$p" >/dev/null &&
@@ -37,14 +37,14 @@ add_test(NAME riftlab_install_udev_rule_before_73
         test "$n" != 73-seat-late.rules && grep -q 'TAG+="uaccess"' "$n" && grep -q 'GROUP="plugdev"' "$n"]=]
         ${CMAKE_COMMAND} ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(riftlab_install_udev_rule_before_73 PROPERTIES LABELS "unit" TIMEOUT 120)
-# Issue 28 item 3: `riftlab info` names the DK1's hidraw node(s) and whether they open; with no DK1 it says so.
+# `riftlab info` names the DK1's hidraw node(s) and whether they open; with no DK1 it says so.
 add_test(NAME riftlab_info_names_the_hidraw_node
     COMMAND sh -c [=[out="$(env -u DISPLAY -u WAYLAND_DISPLAY "$0" info 2>&1)"; rc=$?; printf '%s\n' "$out" &&
         printf '%s\n' "$out" | grep -q '^hidraw node: ' &&
         if printf '%s\n' "$out" | grep -q '^hidraw node: *none: no DK1 on the USB bus'; then test $rc = 1; fi]=]
         $<TARGET_FILE:riftlab>)
 set_tests_properties(riftlab_info_names_the_hidraw_node PROPERTIES LABELS "unit" TIMEOUT 60)
-# Issue 28 item 6: `riftlab record` with stderr not a terminal writes a plain progress line every 10 s of recording
+# `riftlab record` with stderr not a terminal writes a plain progress line every 10 s of recording
 # (elapsed, samples/s, samples, lost, size) and no carriage return; the first line says Ctrl-C keeps the data.
 add_test(NAME riftlab_record_progress_lines_when_not_a_terminal
     COMMAND sh -c [=[d="$1/record_progress" && rm -rf "$d" && mkdir -p "$d" &&
@@ -55,14 +55,14 @@ add_test(NAME riftlab_record_progress_lines_when_not_a_terminal
         grep -q '^record  20[.]0 s / 25 s' "$d/err" && test "$(tr -cd '\r' <"$d/err" | wc -c)" = 0 &&
         grep -q '^recorded ' "$d/out" && test -s "$d/take.csv"]=] $<TARGET_FILE:riftlab> ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(riftlab_record_progress_lines_when_not_a_terminal PROPERTIES LABELS "unit" TIMEOUT 120)
-# Issue 28 item 4: every generated man page has FILES, ENVIRONMENT (RIFTLAB_DATA_DIR), EXAMPLES, SEE ALSO and the
+# every generated man page has FILES, ENVIRONMENT (RIFTLAB_DATA_DIR), EXAMPLES, SEE ALSO and the
 # udev step; riftlab-demo's lists the keys (from `demo --help`, i.e. app/common/keys.hpp's table).
 if(TARGET riftlab_man)
     add_test(NAME riftlab_man_pages_have_the_sections
         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_man_pages.sh ${RIFTLAB_MAN_DIR} ${RIFTLAB_UDEV_RULE})
     set_tests_properties(riftlab_man_pages_have_the_sections PROPERTIES LABELS "unit" TIMEOUT 60)
 endif()
-# Issue 26: `riftlab eval stability` judges the displayed orientation against the truth; the tests assert
+# `riftlab eval stability` judges the displayed orientation against the truth; the tests assert
 # properties, not the filter's accuracy. Each script runs under sh -c with vals KEY defined: the KEY's values in the
 # JSON in $out, one a line (the files' in order, then the pooled one).
 function(riftlab_add_stability_test name labels timeout script)
@@ -133,7 +133,7 @@ if(NOT RIFTLAB_GL_TESTS)
     message(STATUS "riftlab: RIFTLAB_GL_TESTS is OFF: the demo and UI screenshot tests are left out")
     return()
 endif()
-# eval stability measures what the wearer sees (issue 26): its display orientation per sample (--csv) is the one
+# eval stability measures what the wearer sees: its display orientation per sample (--csv) is the one
 # `riftlab demo --headless --replay` writes to frames.csv (pose_t_s, q_w..q_z), at every frame's sample time.
 add_test(NAME riftlab_eval_stability_display_is_the_demos
     COMMAND sh -c [=[d="$1/stab_demo" && rm -rf "$d" && mkdir -p "$d/config" &&
@@ -172,7 +172,7 @@ target_compile_definitions(riftlab_app_gl_tests PRIVATE
 riftlab_add_tests(riftlab_desktop_thread_tests LABELS "gl" SOURCES platform/test_desktop_thread.cpp
     LIBS riftlab_app_platform)
 
-# Two monitors (issue 21): scripts/x-two-monitors.sh starts Xorg with the dummy driver (which needs root here) and
+# Two monitors: scripts/x-two-monitors.sh starts Xorg with the dummy driver (which needs root here) and
 # stops it after; xdotool taps keys through it. The HMD and desktop windows' screenshots, and key taps that all act.
 find_program(RIFTLAB_XORG Xorg)
 find_program(RIFTLAB_XDOTOOL xdotool)
@@ -190,7 +190,7 @@ else()
     message(STATUS "riftlab: Xorg, xdotool or root missing: the two-monitor demo tests are left out")
 endif()
 
-# On a desktop (issue 28): the same two monitors with openbox as window manager. demo: root-window screenshots show the
+# On a desktop: the same two monitors with openbox as window manager. demo: root-window screenshots show the
 # stereo view on the Rift's monitor 10 s after start, after the desktop window was activated, after a key press and
 # after it was minimised, and after the Rift's monitor was switched off and on; replay: the UI redrawn through pause,
 # backward seek, end of log and play from start. Registered always: without Xorg's dummy driver, openbox, xdotool,

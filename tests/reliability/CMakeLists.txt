@@ -14,11 +14,11 @@ target_compile_definitions(riftlab_reliability_tests PRIVATE RIFTLAB_FUZZ_CORPUS
 riftlab_add_tests(riftlab_reliability_record_tests LABELS "unit" SOURCES test_record_kill.cpp LIBS riftlab_log)
 target_compile_definitions(riftlab_reliability_record_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
 add_dependencies(riftlab_reliability_record_tests riftlab)
-# The bad-input suite: the real binary over generated bad inputs, full disks and signals (issue 18).
+# The bad-input suite: the real binary over generated bad inputs, full disks and signals.
 riftlab_add_tests(riftlab_bad_input_tests LABELS "unit" SOURCES test_bad_inputs.cpp LIBS riftlab_log)
 target_compile_definitions(riftlab_bad_input_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
 add_dependencies(riftlab_bad_input_tests riftlab)
-# Outputs no one can hijack, tear or lose (issue 27): the output primitive over generated paths, then the binary.
+# Outputs no one can hijack, tear or lose: the output primitive over generated paths, then the binary.
 riftlab_add_tests(riftlab_output_tests LABELS "unit" SOURCES test_outputs.cpp
                   LIBS riftlab_app_common riftlab_log ZLIB::ZLIB)
 target_compile_definitions(riftlab_output_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>"
@@ -28,7 +28,7 @@ if(TARGET riftlab-bench)  # riftlab-bench io's temporary folder (item 11)
     target_compile_definitions(riftlab_output_tests PRIVATE RIFTLAB_BENCH_EXE="$<TARGET_FILE:riftlab-bench>")
     add_dependencies(riftlab_output_tests riftlab-bench)
 endif()
-# `sim --trajectory` through the binary (issue 29, point 1).
+# `sim --trajectory` through the binary.
 riftlab_add_tests(riftlab_sim_trajectory_tests LABELS "unit" SOURCES test_sim_trajectory.cpp LIBS riftlab_log)
 target_compile_definitions(riftlab_sim_trajectory_tests PRIVATE RIFTLAB_APP_EXE="$<TARGET_FILE:riftlab>")
 add_dependencies(riftlab_sim_trajectory_tests riftlab)

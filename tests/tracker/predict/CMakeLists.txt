@@ -1,4 +1,4 @@
-# Prediction, sim, neck/torso and Tracker tests (issue 3). Unit tests are fast; the BROAD acceptance bounds carry
+# Prediction, sim, neck/torso and Tracker tests. Unit tests are fast; the BROAD acceptance bounds carry
 # the label broad and are registered only when the data is there.
 riftlab_add_tests(predict_tests LABELS "unit"
     SOURCES test_savitzky_golay.cpp test_pose_history.cpp test_predictor.cpp test_body.cpp test_sim.cpp test_trajectory.cpp
