@@ -11,11 +11,11 @@
 
 #include "app/common/atomic_file.hpp"
 #include "app/common/exit_codes.hpp"
+#include "app/common/progress.hpp"
 #include "app/config/config.hpp"
 #include "app/eval/provenance.hpp"
 #include "app/eval/read_logs.hpp"
 #include "app/plot/png_plot.hpp"
-#include "app/common/progress.hpp"
 #include "tracker/eval/orientation_eval.hpp"
 #include "tracker/log/imu_log.hpp"
 #include "tracker/log/log_cut.hpp"

@@ -40,9 +40,9 @@ std::string partPath(const std::string& path, long index, long parts) {
     return (p.parent_path() / (name.substr(0, name.size() - ext.size()) + "." + number + ext)).string();
 }
 
-// The recorded CSV: streamed into OUT.partial (StreamOutput, app/common/atomic_file.hpp: a leftover OUT.partial is kept and
-// OUT.partial.N written instead; a second recorder to the same OUT is refused. ImuLogWriter flushes every line, so a
-// killed recorder leaves a readable partial) and renamed over OUT only when the recording ends or is interrupted; an
+// The recorded CSV: streamed into OUT.partial (StreamOutput, app/common/atomic_file.hpp: a leftover OUT.partial is kept
+// and OUT.partial.N written instead; a second recorder to the same OUT is refused. ImuLogWriter flushes every line, so
+// a killed recorder leaves a readable partial) and renamed over OUT only when the recording ends or is interrupted; an
 // existing OUT is untouched until then. Samples whose time is not after the previous one are dropped and counted: the
 // reader rejects a log whose time goes backwards. A take longer than one part is written as parts (partPath), each
 // renamed when the next one starts, so every file written is a log the reader takes.

@@ -28,8 +28,8 @@ public:
     // file cannot be created, kInvalidArgument when already open.
     Expected<void> open(const std::string& path, const std::string& mag_unit = "gauss",
                         GroundTruthFrame gt_frame = GroundTruthFrame::kWorld);
-    // The same into an open descriptor (the app's StreamOutput, app/common/atomic_file.hpp): the writer works on its own
-    // dup() of `fd`; `name` is the path its messages give.
+    // The same into an open descriptor (the app's StreamOutput, app/common/atomic_file.hpp): the writer works on its
+    // own dup() of `fd`; `name` is the path its messages give.
     Expected<void> open(int fd, const std::string& name, const std::string& mag_unit = "gauss",
                         GroundTruthFrame gt_frame = GroundTruthFrame::kWorld);
     // Writes one record as one line and flushes. kIo on a write failure, kInvalidArgument when not open.

@@ -1,7 +1,7 @@
-// Every field of every params struct in AppConfig has a row in the parameter table (app/config/config_table.cpp) or is in
-// configFieldExclusions() with a reason: a field added to FusionParams, PredictionParams, StereoParams, ... without
-// either fails here, by name. The struct's fields come from the compiler (tests/app/config/aggregate_fields.hpp), so the
-// test needs no list to keep in step by hand; each row's key is the text of the member it reads and writes. And
+// Every field of every params struct in AppConfig has a row in the parameter table (app/config/config_table.cpp) or is
+// in configFieldExclusions() with a reason: a field added to FusionParams, PredictionParams, StereoParams, ... without
+// either fails here, by name. The struct's fields come from the compiler (tests/app/config/aggregate_fields.hpp), so
+// the test needs no list to keep in step by hand; each row's key is the text of the member it reads and writes. And
 // every row has what a parameter needs besides (issue 30): a key of the config file and --set that round-trips, a
 // row of docs/app.md's table equal to --print-config's, and a widget in the tuning UI's panels.
 #include <catch2/catch.hpp>
