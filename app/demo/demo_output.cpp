@@ -58,6 +58,14 @@ Expected<int> prepareDemoOutDir(const std::string& dir) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) return makeError(ErrorCode::kIo, "cannot create the output folder " + dir + ": " + ec.message());
+    // A link planted at DIR/.riftlab-demo: the primitive would write through it to the file it names (issue 27 item
+    // 2), so it is refused before anything in DIR is touched.
+    const std::string marker = (fs::path(dir) / kDemoOutMarker).string();
+    if (fs::is_symlink(fs::symlink_status(marker, ec))) {
+        return makeError(ErrorCode::kIo,
+                         marker + " is a symbolic link (to " + fs::read_symlink(marker, ec).string() +
+                             "): refusing to write through it; remove it or choose another --out folder");
+    }
     std::vector<fs::path> frames;
     for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
         if (e.is_regular_file(ec) && isFrameFile(e.path().filename().string())) frames.push_back(e.path());
@@ -74,8 +82,7 @@ Expected<int> prepareDemoOutDir(const std::string& dir) {
         }
     }
     fs::remove(fs::path(dir) / "frames.csv", ec);
-    // Through the output primitive: a link planted at DIR/.riftlab-demo is never followed (issue 27 item 2).
-    const std::string marker = (fs::path(dir) / kDemoOutMarker).string();
+    // Through the output primitive (a link planted there is refused above).
     if (auto ok = writeFileAtomic(
             marker, "riftlab output folder: frame_NNNN.png and frames.csv here are replaced by the next run\n");
         !ok) {
