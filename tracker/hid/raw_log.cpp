@@ -106,6 +106,8 @@ Expected<std::vector<RawReport>> parseRawReports(std::string_view content, const
             return makeError(ErrorCode::kParse, path + ":" + std::to_string(line_no) + ": " + why);
         };
         if (line_no == 1) {
+            // A byte-order mark that another program wrote before the first line, as the log reader takes it.
+            if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
             if (line != kMagic) return fail("not a riftlab raw report file (expected '" + std::string(kMagic) + "')");
             magic_seen = true;
             continue;
