@@ -463,6 +463,11 @@ TEST_CASE("bad inputs: config files and --set (items 1, 8, 11)", "[reliability][
          "app.headless_frames"},
         {"--set wrong array size", {"demo", "--set", "mag_calibration.offset=1,2", "--print-config"}, 2, "needs 3"},
         {"--save-config to a folder", {"demo", "--config", "{D}", "--save-config"}, 2, "a folder"},
+        {"issue 27: a config another program wrote (byte-order mark, CRLF) reads",
+         {"demo", "--config", "w.json", "--print-config"},
+         0,
+         "37 Hz",
+         writes("w.json", [] { return "\xEF\xBB\xBF{\r\n  \"app\": {\"frame_rate_hz\": 37}\r\n}\r\n"; })},
         {"--save-config keeps the old file when the write fails",
          {"demo", "--config", "keep.json", "--set", "app.frame_rate_hz=30", "--save-config"},
          1,
@@ -558,6 +563,16 @@ TEST_CASE("bad inputs: logs (items 3, 6, 7, 15)", "[reliability][bad-inputs]") {
                      1,
                      "h.csv",
                      writes("h.csv", header_only)});
+    // Issue 27: a log another program wrote with Windows line endings reads, every sample scored.
+    cases.push_back({"issue 27: a log with CRLF line endings",
+                     {"eval", "orientation", "crlf.csv", "--json"},
+                     0,
+                     "\"samples\": 3000",
+                     writes("crlf.csv", [] {
+                         std::string text;
+                         for (const char ch : goodLog()) text += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
+                         return text;
+                     })});
     // Item 3: an old results.csv survives a failed evaluation.
     cases.push_back({"item 3: old results.csv kept",
                      {"eval", "prediction", "--out", "ep", "one.csv"},
@@ -627,6 +642,16 @@ TEST_CASE("bad inputs: raw report files and record (items 3, 4, 5, 8, 13)", "[re
                         ? ""
                         : std::to_string(log->records.size()) + " samples from " + std::to_string(reports) + " reports";
          }},
+        {"issue 27: a raw file another program wrote with CRLF line endings records", rec, 0, "recorded",
+         writes("in.raw",
+                [] {
+                    std::string text;
+                    for (const auto& l : rawLines()) text += l + "\r\n";
+                    return text;
+                }),
+         exists("out.csv", true)},
+        {"issue 27: a raw file with a byte-order mark records", rec, 0, "recorded",
+         writes("in.raw", [] { return "\xEF\xBB\xBF" + joinLines(rawLines()); }), exists("out.csv", true)},
         {"item 13: all device timestamps zero",
          rec,
          1,
@@ -950,7 +975,22 @@ TEST_CASE("bad inputs: SIGINT / SIGTERM keep the data (item 10) and calibrate in
         if (out.find("hard iron offset: 0.2") == std::string::npos) return "offset not 0.2 gauss (20 uT)";
         return "";
     };
-    report(runCases("signals", {demo_int, demo_term, render_int, record_term, calibrate}));
+    // Issue 27, low items: calibrate into a symlinked config writes through to the file it names, link and mode kept.
+    Case calibrate_link = calibrate;
+    calibrate_link.name = "low item: calibrate through a symlinked config keeps the link and the mode";
+    calibrate_link.args = {"calibrate", "--log", "{F}/ut.csv", "--config", "link.json", "--quiet"};
+    calibrate_link.setup = [](const fs::path& d) {
+        spit(d / "real.json", "{}\n");
+        ::chmod((d / "real.json").c_str(), 0600);
+        fs::create_symlink("real.json", d / "link.json");
+    };
+    calibrate_link.check = [](const fs::path& d, const std::string&) -> std::string {
+        struct stat st {};
+        if (!fs::is_symlink(d / "link.json")) return "the link was replaced by a file";
+        if (::stat((d / "real.json").c_str(), &st) != 0 || (st.st_mode & 0777) != 0600) return "mode widened";
+        return slurp(d / "real.json").find("mag_calibration") == std::string::npos ? "not written through" : "";
+    };
+    report(runCases("signals", {demo_int, demo_term, render_int, record_term, calibrate, calibrate_link}));
 }
 
 TEST_CASE("sim --gap: nothing in the gap, the truth goes on, every reader takes the log, bad gaps refused",

@@ -428,6 +428,14 @@ TEST_CASE("outputs: --out through links, devices and planted partials (items 1, 
     CHECK_THAT(r.out, Catch::Contains("symbolic link"));
     CHECK(slurp(t.path / "victim") == "precious\n");
     CHECK_FALSE(fs::exists(t.path / "o.csv"));
+    // The same planted at OUT.raw.partial (record --raw): refused, its target untouched, no log either.
+    fs::create_symlink(t.path / "victim", t.path / "rr.csv.raw.partial");
+    r = runApp({"record", "--source", "emulator", "--seconds", "0.2", "--raw", "--out", "rr.csv"}, t.path);
+    CHECK(r.rc == 1);
+    CHECK_THAT(r.out, Catch::Contains("rr.csv.raw.partial") && Catch::Contains("symbolic link"));
+    CHECK(slurp(t.path / "victim") == "precious\n");
+    CHECK_FALSE(fs::exists(t.path / "rr.csv"));
+    CHECK_FALSE(fs::exists(t.path / "rr.csv.raw"));
     // A dangling link as --out: refused, nothing created through it.
     fs::create_symlink(t.path / "made_by_link.csv", t.path / "d.csv");
     r = runApp({"sim", "--seconds", "0.2", "--out", "d.csv"}, t.path);
@@ -575,6 +583,221 @@ TEST_CASE("outputs: the same as an unprivileged user in a folder it may not writ
     }
     CHECK(rc == 0);
     CHECK(leftoverTemp(t.path).empty());
+}
+
+// Where permissions matter (issue 27 items 2, 3, 4, 12 and the low --save-config item): a case folder shared like
+// /tmp (mode 1777, sticky), files in it made by root, riftlab run as `nobody` -- or, for the demo's folder, the
+// other way round: a folder `nobody` made, riftlab run as root.
+TEST_CASE("outputs: shared and read-only folders, other users' files, as nobody (items 2, 3, 4, 12, low)",
+          "[reliability][outputs]") {
+    if (!isRoot()) {
+        WARN("not root: the runs as nobody are skipped");
+        return;
+    }
+    const passwd* pw = ::getpwnam("nobody");
+    REQUIRE(pw != nullptr);
+    const uid_t nobody = pw->pw_uid;
+    const gid_t nogroup = pw->pw_gid;
+    TempDir t("app_shared");
+    struct Row {
+        std::string name;
+        std::vector<std::string> args;
+        int rc;
+        std::string text;
+        std::function<void(const fs::path&)> setup;  // as root
+        std::function<std::string(const fs::path&)> check;
+        bool as_root = false;  // the run as root, in a folder nobody prepared
+    };
+    const std::string leftover = "# riftlab_log_version=1 a killed run's\n";
+    const auto readonly = [](const fs::path& d) {
+        fs::create_directory(d / "ro");
+        ::chmod((d / "ro").c_str(), 0555);
+    };
+    const auto unchanged = [](const std::string& file, const std::string& want) {
+        return [file, want](const fs::path& d) { return slurp(d / file) == want ? "" : file + " changed"; };
+    };
+    int held = -1;  // a lock a running writer holds (row "item 3")
+    const std::vector<Row> rows = {
+        {"item 4: root's leftover partial in a sticky folder is kept, the run writes NAME.partial.1",
+         {"sim", "--seconds", "0.2", "--out", "x.csv"},
+         0,
+         "x.csv.partial.1",
+         [&](const fs::path& d) {
+             spit(d / "x.csv.partial", leftover);
+             ::chmod((d / "x.csv.partial").c_str(), 0666);  // writable by nobody: only the code keeps it
+         },
+         [&](const fs::path& d) -> std::string {
+             if (slurp(d / "x.csv.partial") != leftover) return "the leftover was written over";
+             return readsAsLog(d / "x.csv") ? "" : "x.csv is not a log";
+         }},
+        {"item 4: a leftover partial nobody can read is refused with the reason, not written over",
+         {"sim", "--seconds", "0.2", "--out", "x.csv"},
+         1,
+         "cannot be opened (Permission denied)",
+         [&](const fs::path& d) {
+             spit(d / "x.csv.partial", leftover);
+             ::chmod((d / "x.csv.partial").c_str(), 0600);
+         },
+         [&](const fs::path& d) -> std::string {
+             if (slurp(d / "x.csv.partial") != leftover) return "the leftover changed";
+             return fs::exists(d / "x.csv") ? "x.csv written" : "";
+         }},
+        {"item 3: a partial root's running writer holds: nobody's record is refused",
+         {"record", "--source", "emulator", "--seconds", "0.2", "--out", "x.csv"},
+         1,
+         "another process is writing",
+         [&](const fs::path& d) {
+             spit(d / "x.csv.partial", leftover);
+             held = ::open((d / "x.csv.partial").c_str(), O_RDONLY);
+             ::flock(held, LOCK_EX);
+         },
+         [&](const fs::path& d) -> std::string {
+             ::close(held);
+             if (slurp(d / "x.csv.partial") != leftover) return "the locked partial changed";
+             return fs::exists(d / "x.csv") || fs::exists(d / "x.csv.partial.1") ? "written beside the lock" : "";
+         }},
+        {"item 4: a leftover partial in a folder nobody cannot write: refused, kept",
+         {"sim", "--seconds", "0.2", "--out", "ro/x.csv"},
+         1,
+         "ro/x.csv.partial.1: Permission denied",
+         [&](const fs::path& d) {
+             fs::create_directory(d / "ro");
+             spit(d / "ro" / "x.csv.partial", leftover);
+             ::chmod((d / "ro").c_str(), 0555);
+         },
+         unchanged("ro/x.csv.partial", leftover)},
+        {"record --out into a read-only folder",
+         {"record", "--source", "emulator", "--seconds", "0.2", "--out", "ro/r.csv"},
+         1,
+         "Permission denied",
+         readonly,
+         [](const fs::path& d) { return fs::is_empty(d / "ro") ? "" : "something written in ro"; }},
+        {"record --raw --out into a read-only folder",
+         {"record", "--source", "emulator", "--seconds", "0.2", "--raw", "--out", "ro/r.csv"},
+         1,
+         "Permission denied",
+         readonly,
+         [](const fs::path& d) { return fs::is_empty(d / "ro") ? "" : "something written in ro"; }},
+        {"record --raw-out into a read-only folder, --out in a writable one",
+         {"record", "--source", "emulator", "--seconds", "0.2", "--raw", "--raw-out", "ro/r.raw", "--out", "r.csv"},
+         1,
+         "Permission denied",
+         readonly,
+         [](const fs::path& d) { return fs::is_empty(d / "ro") ? "" : "something written in ro"; }},
+        {"low: --save-config to nobody's config in a read-only folder: exit 1, the file kept",
+         {"demo", "--config", "ro/keep.json", "--set", "app.frame_rate_hz=30", "--save-config"},
+         1,
+         "ro/keep.json",
+         [&](const fs::path& d) {
+             fs::create_directory(d / "ro");
+             spit(d / "ro" / "keep.json", "{\"app\": {\"frame_rate_hz\": 50}}\n");
+             REQUIRE(::chown((d / "ro" / "keep.json").c_str(), nobody, nogroup) == 0);
+             ::chmod((d / "ro").c_str(), 0555);
+         },
+         unchanged("ro/keep.json", "{\"app\": {\"frame_rate_hz\": 50}}\n")},
+        {"low: --save-config through nobody's link to root's config in a sticky folder: refused, link and file kept",
+         {"demo", "--config", "link.json", "--set", "app.frame_rate_hz=30", "--save-config"},
+         1,
+         "Operation not permitted",
+         [&](const fs::path& d) {
+             spit(d / "real.json", "{}\n");
+             ::chmod((d / "real.json").c_str(), 0644);
+             fs::create_symlink("real.json", d / "link.json");
+             REQUIRE(::lchown((d / "link.json").c_str(), nobody, nogroup) == 0);
+         },
+         [](const fs::path& d) -> std::string {
+             struct stat st {};
+             if (!fs::is_symlink(d / "link.json")) return "the link was replaced";
+             if (::stat((d / "real.json").c_str(), &st) != 0 || st.st_uid != 0) return "real.json is not root's";
+             return slurp(d / "real.json") == "{}\n" ? "" : "real.json changed";
+         }},
+        {"item 12: demo without --out in a sticky folder where root's riftlab-demo/ is: exit 1 naming it",
+         {"demo", "--headless", "--frames", "1", "--png-every", "0", "--quiet"},
+         1,
+         "riftlab-demo",
+         [](const fs::path& d) {
+             fs::create_directory(d / "riftlab-demo");
+             ::chmod((d / "riftlab-demo").c_str(), 0755);
+         },
+         [](const fs::path& d) { return fs::is_empty(d / "riftlab-demo") ? "" : "written in root's riftlab-demo"; }},
+        {"item 12: demo without --out in a sticky folder: nobody's own random folder",
+         {"demo", "--headless", "--frames", "1", "--png-every", "0", "--quiet"},
+         0,
+         "",
+         {},
+         [&](const fs::path& d) -> std::string {
+             int n = 0;
+             for (const auto& e : fs::directory_iterator(d / "riftlab-demo")) {
+                 struct stat st {};
+                 if (::lstat(e.path().c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || st.st_uid != nobody) {
+                     return e.path().string() + " is not nobody's folder";
+                 }
+                 if (e.path().filename().string().size() != std::string("20260101-120000-XXXXXX").size()) {
+                     return e.path().string() + " has no random suffix";
+                 }
+                 ++n;
+             }
+             return n == 1 ? "" : std::to_string(n) + " folders";
+         }},
+        {"item 2: root's demo into a folder nobody made, with a link planted at DIR/.riftlab-demo: refused",
+         {"demo", "--headless", "--frames", "1", "--png-every", "0", "--quiet", "--out", "dm"},
+         1,
+         "symbolic link",
+         [&](const fs::path& d) {
+             spit(d / "victim", "root's precious file\n");
+             ::chmod((d / "victim").c_str(), 0600);
+             fs::create_directory(d / "dm");
+             fs::create_symlink(d / "victim", d / "dm" / ".riftlab-demo");
+             REQUIRE(::lchown((d / "dm" / ".riftlab-demo").c_str(), nobody, nogroup) == 0);
+             REQUIRE(::chown((d / "dm").c_str(), nobody, nogroup) == 0);
+         },
+         unchanged("victim", "root's precious file\n"),
+         true},
+    };
+    int i = 0;
+    for (const Row& row : rows) {
+        const fs::path d = t.path / ("s" + std::to_string(i++));
+        fs::create_directories(d / "xdg");
+        ::chmod(d.c_str(), 01777);  // a shared folder, like /tmp
+        ::chmod((d / "xdg").c_str(), 0777);
+        if (row.setup) row.setup(d);
+        int rc = 0;
+        if (row.as_root) {
+            rc = runApp(row.args, d).rc;
+        } else {
+            rc = asNobody([&] { return ::access(RIFTLAB_APP_EXE, X_OK) != 0 ? 98 : runApp(row.args, d).rc; });
+            if (rc == 99 || rc == 98 || rc == -1) {
+                WARN("cannot run the binary as nobody: skipped");
+                return;
+            }
+        }
+        const std::string out = slurp(d / ".captured");
+        INFO(row.name << "\n" << out.substr(0, 800));
+        CHECK(rc == row.rc);
+        CHECK_THAT(out, Catch::Contains(row.text));
+        CHECK(leftoverTemp(d).empty());
+        if (row.check) CHECK(row.check(d) == "");
+    }
+    // Low item: with HOME and XDG_CONFIG_HOME unset the config goes to the user's home from the password database
+    // (nobody's: one it cannot write here), never to ./.config in the folder the command runs in.
+    const fs::path d = t.path / "no_home";
+    fs::create_directories(d / "xdg");
+    ::chmod(d.c_str(), 01777);
+    const int rc = asNobody([&] {
+        const pid_t pid = riftlab::test::spawnInDir(
+            {RIFTLAB_APP_EXE, "demo", "--set", "app.frame_rate_hz=30", "--save-config"}, d, d / ".captured", "", [] {
+                ::unsetenv("HOME");
+                ::unsetenv("XDG_CONFIG_HOME");
+            });
+        int status = 0;
+        ::waitpid(pid, &status, 0);
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    });
+    const std::string out = slurp(d / ".captured");
+    INFO(out);
+    CHECK(rc == 1);
+    CHECK_THAT(out, Catch::Contains(std::string(pw->pw_dir) + "/.config/riftlab/config.json"));
+    CHECK_FALSE(fs::exists(d / ".config"));
 }
 
 TEST_CASE("outputs: inputs within limits, writers within the reader's (items 7, 8, 9, 10, low)",
