@@ -251,7 +251,7 @@ int renderSequence(const RenderOptions& o, render::StereoRenderer& renderer, GLu
         }
         if (!o.out.empty()) {
             const render::Image img = render::readPixels(target, o.width, o.height);
-            if (auto ok = plot::writePngFile(framePath(o.out, k), img.width, img.height, img.rgb.data()); !ok) {
+            if (auto ok = plot::writeFramePng(framePath(o.out, k), img.width, img.height, img.rgb.data()); !ok) {
                 std::cerr << "riftlab render: " << ok.error().message << "\n";
                 return kExitFailure;
             }

@@ -656,4 +656,43 @@ bool samePath(const std::string& a, const std::string& b) {
     return pa == pb;
 }
 
+Expected<void> replaceFileName(const std::string& path, std::string_view content) {
+    const std::filesystem::path p(path);
+    const std::string dir = p.has_parent_path() ? p.parent_path().string() : std::string(".");
+    const std::string name = p.filename().string();
+    const auto fail = [&](const std::string& what) {
+        return makeError(ErrorCode::kIo, what + " " + path + ": " + std::strerror(errno));
+    };
+    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0) return fail("cannot open the folder of");
+    const std::string tmp = name.substr(0, 200) + ".tmp-" + randomName(12);  // within NAME_MAX
+    const int fd = ::openat(dfd, tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd < 0) {
+        const Error e = fail("cannot create a file for");
+        ::close(dfd);
+        return e;
+    }
+    int slot = addSlot(dfd, tmp, dir + "/" + tmp, false);  // removed if a signal ends the process meanwhile
+    std::size_t done = 0;
+    while (done < content.size()) {
+        const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        done += static_cast<std::size_t>(n);
+    }
+    const bool written = done == content.size() && ::fsync(fd) == 0;
+    const bool closed = ::close(fd) == 0;
+    if (!written || !closed || ::renameat(dfd, tmp.c_str(), dfd, name.c_str()) != 0) {
+        const Error e = fail("cannot write");
+        ::unlinkat(dfd, tmp.c_str(), 0);
+        dropSlot(slot);
+        ::close(dfd);
+        return e;
+    }
+    dropSlot(slot);
+    ::fsync(dfd);
+    ::close(dfd);
+    return {};
+}
+
 }  // namespace riftlab::app

@@ -85,6 +85,12 @@ private:
 // The whole content in one go, through AtomicFile.
 Expected<void> writeFileAtomic(const std::string& path, std::string_view content);
 
+// For riftlab's own names inside an output folder (the demo's marker and frame_NNNN.png): `content` into a new file
+// of a random name beside `path` (O_EXCL | O_NOFOLLOW, 0666 less the umask), fsync, renamed over `path`. The name is
+// replaced whatever is there -- a link planted there, even after any check, is replaced, never followed -- so no file
+// outside the folder can be written through it. kIo naming the file.
+Expected<void> replaceFileName(const std::string& path, std::string_view content);
+
 // A recording streamed into NAME.partial (see above) and renamed over NAME by commit().
 class StreamOutput {
 public:

@@ -82,8 +82,9 @@ Expected<int> prepareDemoOutDir(const std::string& dir) {
         }
     }
     fs::remove(fs::path(dir) / "frames.csv", ec);
-    // Through the output primitive (a link planted there is refused above).
-    if (auto ok = writeFileAtomic(
+    // The marker's name is replaced, never followed: a link swapped in after the check above is replaced, not
+    // written through.
+    if (auto ok = replaceFileName(
             marker, "riftlab output folder: frame_NNNN.png and frames.csv here are replaced by the next run\n");
         !ok) {
         return ok.error();

@@ -658,7 +658,7 @@ StepResult DemoSession::step() {
     if (!s.timing.first_frame) s.timing.first_frame = Clock::now();
     if (s.views.headless && s.o.png_every > 0 && s.timing.k % s.o.png_every == 0) {
         const render::Image img = s.views.display->readHmd();
-        if (auto ok = plot::writePngFile(framePngPath(s.o.out, s.timing.k), img.width, img.height, img.rgb.data());
+        if (auto ok = plot::writeFramePng(framePngPath(s.o.out, s.timing.k), img.width, img.height, img.rgb.data());
             !ok) {
             s.error = ok.error().message;
             return StepResult::kFailed;

@@ -233,7 +233,9 @@ Expected<void> writeStackedLinePlots(const std::string& path, const std::vector<
     return writePngFile(path, width, height, rgb.data());
 }
 
-Expected<void> writePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb) {
+namespace {
+
+Expected<std::string> encodePng(const std::string& path, int width, int height, const std::uint8_t* rgb) {
     if (width <= 0 || height <= 0 || rgb == nullptr) {
         return makeError(ErrorCode::kInvalidArgument, path + ": image to write is empty");
     }
@@ -244,7 +246,21 @@ Expected<void> writePngFile(const std::string& path, int width, int height, cons
     if (stbi_write_png_to_func(append, &png, width, height, 3, rgb, width * 3) == 0 || png.empty()) {
         return makeError(ErrorCode::kInternal, path + ": PNG encoding failed");
     }
-    return writeFileAtomic(path, png);
+    return png;
+}
+
+}  // namespace
+
+Expected<void> writePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb) {
+    Expected<std::string> png = encodePng(path, width, height, rgb);
+    if (!png) return png.error();
+    return writeFileAtomic(path, *png);
+}
+
+Expected<void> writeFramePng(const std::string& path, int width, int height, const std::uint8_t* rgb) {
+    Expected<std::string> png = encodePng(path, width, height, rgb);
+    if (!png) return png.error();
+    return replaceFileName(path, *png);
 }
 
 }  // namespace riftlab::app::plot

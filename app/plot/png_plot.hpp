@@ -46,5 +46,8 @@ Expected<void> writeStackedLinePlots(const std::string& path, const std::vector<
 // An 8-bit RGB image (rows top first) as PNG through AtomicFile (app/common/atomic_file.hpp): the target is replaced
 // only by a complete file; kIo naming the path and the reason (e.g. no space left) otherwise.
 Expected<void> writePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb);
+// The same for riftlab's own frame_NNNN.png in an output folder: through replaceFileName (a link at `path` is
+// replaced, never written through).
+Expected<void> writeFramePng(const std::string& path, int width, int height, const std::uint8_t* rgb);
 
 }  // namespace riftlab::app::plot

@@ -15,6 +15,7 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -1098,3 +1099,48 @@ TEST_CASE("outputs: riftlab-bench io in an unusable TMPDIR is an error, in a usa
 #endif
 
 #endif
+
+// Item 2 for the frames: links planted at frame_NNNN.png while the demo runs (after its folder was checked) are
+// replaced by the frames, never written through.
+TEST_CASE("outputs: links planted at the next frames while the demo writes them are replaced, not followed (item 2)",
+          "[reliability][outputs]") {
+    TempDir t("frame_links");
+    spit(t.path / "victim.txt", "victim");
+    const fs::path cap = t.path / ".captured";
+    const pid_t pid = riftlab::test::spawnInDir(
+        {RIFTLAB_APP_EXE, "demo", "--headless", "--source", "sim", "--frames", "40", "--png-every", "1", "--out", "o"},
+        t.path, cap, "");
+    int planted = 0, status = 0;
+    const auto start = std::chrono::steady_clock::now();
+    bool exited = false;
+    while (!exited && std::chrono::steady_clock::now() - start < std::chrono::seconds(60)) {
+        exited = ::waitpid(pid, &status, WNOHANG) == pid;
+        std::error_code ec;
+        if (planted == 0 && fs::exists(t.path / "o" / "frame_0000.png", ec)) {
+            for (int k = 10; k < 40; ++k) {
+                char name[32];
+                std::snprintf(name, sizeof(name), "frame_%04d.png", k);
+                if (::symlink((t.path / "victim.txt").c_str(), (t.path / "o" / name).c_str()) == 0) ++planted;
+            }
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (!exited) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+    }
+    INFO(slurp(cap));
+    REQUIRE(exited);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);
+    REQUIRE(planted > 0);  // the demo had frames left to write when the links were planted
+    CHECK(slurp(t.path / "victim.txt") == "victim");
+    for (int k = 10; k < 40; ++k) {
+        char name[32];
+        std::snprintf(name, sizeof(name), "frame_%04d.png", k);
+        const fs::path f = t.path / "o" / name;
+        INFO(f.string());
+        CHECK_FALSE(fs::is_symlink(f));
+        CHECK(fs::is_regular_file(f));
+    }
+}
