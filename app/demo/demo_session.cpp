@@ -447,11 +447,19 @@ void DemoSession::State::setHudFigures() {
 
 // The scene for the newest samples, distorted into the HMD view; the row of the CSV it gives.
 FrameRow DemoSession::State::renderHmd(double now_s) {
+    setHudFigures();
+    FrameRow row;
+    if (auto ok = views.renderer->setOutputSize(views.display->hmdWidth(), views.display->hmdHeight()); !ok) {
+        error = ok.error().message;
+        return row;
+    }
+    // In a window, the samples that came while the overlay was prepared (GL work, which can wait for a CPU
+    // rasterizer shared with the desktop window): the poses are taken right after, from the newest samples.
+    if (!views.headless) drain(kWarmupS + wallS());
     const double newest = sources.tracker->diagnostics().newest_t_s;
     const render::FrameTimingParams& timing_params = config.timing;
     const render::FrameTiming frame_timing =
         render::frameTiming(timing_params, render::nextVsync(timing_params, now_s));
-    FrameRow row;
     row.frame = timing.k;
     row.t_s = now_s;
     row.newest_sample_t_s = newest;
@@ -482,11 +490,6 @@ FrameRow DemoSession::State::renderHmd(double now_s) {
         }
         return p;
     };
-    setHudFigures();
-    if (auto ok = views.renderer->setOutputSize(views.display->hmdWidth(), views.display->hmdHeight()); !ok) {
-        error = ok.error().message;
-        return row;
-    }
     const render::FrameReport report =
         views.renderer->renderFrame(poses, frame_timing, views.display->hmdFramebuffer(), [&] {
             if (!views.headless) drain(kWarmupS + wallS());  // timewarp sees the newest samples

@@ -15,7 +15,9 @@ namespace riftlab::app {
 using tracker::hid::Dk1Device;
 
 Expected<std::unique_ptr<DeviceSource>> DeviceSource::openDevice(const tracker::hid::DeviceParams& params) {
-    auto dev = Dk1Device::open(tracker::hid::realHidApi(), params);
+    tracker::hid::DeviceParams dp = params;
+    dp.realtime_reader = true;  // a live headset: its samples must not wait for a core
+    auto dev = Dk1Device::open(tracker::hid::realHidApi(), dp);
     if (!dev) return withUdevAccessHelp(dev.error());  // the help names the rule riftlab installs
     std::unique_ptr<DeviceSource> s(new DeviceSource());
     s->device_ = std::move(*dev);
@@ -37,7 +39,8 @@ Expected<std::unique_ptr<DeviceSource>> DeviceSource::openEmulator(
     s->bus_ = std::make_unique<tracker::hid::EmulatedBus>(std::move(generator), bp);
     tracker::hid::EmulatedBus::install(s->bus_.get());
     tracker::hid::DeviceParams dp = params;
-    dp.host_epoch_s = 0.0;  // emulated time 0 = the generator's t = 0
+    dp.host_epoch_s = 0.0;          // emulated time 0 = the generator's t = 0
+    dp.realtime_reader = realtime;  // in real time it stands for a headset (stepped: driven by the loop)
     auto dev = Dk1Device::open(tracker::hid::emulatedHidApi(), dp);
     if (!dev) {
         tracker::hid::EmulatedBus::install(nullptr);
@@ -78,12 +81,14 @@ void DeviceSource::read(double now_s, std::vector<tracker::ImuSample>& out) {
 
 std::string DeviceSource::description() const {
     const auto& i = device_->info();
+    const std::string& note = device_->schedulingNote();
+    const std::string reader = note.empty() ? "" : "; reader thread " + note;
     if (bus_) {
         return std::string("DK1 emulator (") + (live_ ? "real time" : "stepped") + ", serial " + i.serial +
-               ") through the emulated hidapi";
+               ") through the emulated hidapi" + reader;
     }
     return "Oculus Rift DK1 " + i.serial + " at " + i.path + " (" + std::to_string(device_->params().report_rate_hz) +
-           " Hz reports)";
+           " Hz reports)" + reader;
 }
 
 SourceStats DeviceSource::stats() const {

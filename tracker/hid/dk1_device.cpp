@@ -1,5 +1,7 @@
 #include "tracker/hid/dk1_device.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -223,6 +225,16 @@ void Dk1Device::start() {
     if (thread_.joinable()) return;
     stop_ = false;
     thread_ = std::thread([this] { run(); });
+    scheduling_note_.clear();
+    if (!params_.realtime_reader) return;
+    sched_param sp{};
+    sp.sched_priority = kReaderRtPriority;
+    const int rc = pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &sp);
+    scheduling_note_ = rc == 0 ? "real-time (SCHED_FIFO " + std::to_string(kReaderRtPriority) + ")"
+                               : std::string("normal (real-time scheduling refused: ") + std::strerror(rc) +
+                                     "; a real-time limit allows it: `ulimit -r` at least " +
+                                     std::to_string(kReaderRtPriority) + ", e.g. a line `USER - rtprio " +
+                                     std::to_string(kReaderRtPriority) + "` in /etc/security/limits.d/riftlab.conf)";
 }
 
 void Dk1Device::stop() {

@@ -33,9 +33,17 @@ struct DeviceParams {
     int read_timeout_ms = 20;                     // hid_read_timeout per loop, ms; bounds stop() latency
     std::size_t queue_capacity = 8192;            // samples held for the tracker before the oldest is dropped
     bool capture_raw = false;                     // also queue each raw report (riftlab record --raw)
+    // Ask for real-time scheduling (SCHED_FIFO, priority kReaderRtPriority) for the reader thread, so that a busy
+    // machine (a CPU rasterizer's threads on every core) does not hold the samples back; refused without the
+    // permission (RLIMIT_RTPRIO, CAP_SYS_NICE), then the thread runs as before (Dk1Device::schedulingNote() says).
+    bool realtime_reader = false;
     double host_epoch_s = std::numeric_limits<double>::quiet_NaN();  // host time that is t = 0; NaN: at open
     dk1::StreamParams stream;                                        // decoder parameters (gap bridging, clock filter)
 };
+
+// SCHED_FIFO priority of the reader thread: above every normal thread, below the kernel's interrupt threads (50) and
+// audio servers (PipeWire asks for 88 or less).
+inline constexpr int kReaderRtPriority = 10;
 
 struct DeviceCounters {
     std::int64_t packets = 0;         // input reports read
@@ -116,6 +124,9 @@ public:
     std::string lastEvent() const;  // e.g. "unplugged: ...", "reconnected"; thread-safe
     double hostEpochS() const { return epoch_s_; }
     double nowS() const { return api_->now_s() - epoch_s_; }  // the device's host clock, s since the epoch
+    // How the reader thread is scheduled, set by start(): "" (realtime_reader off), "real-time (SCHED_FIFO 10)" or
+    // "normal (real-time scheduling refused: WHY)".
+    const std::string& schedulingNote() const { return scheduling_note_; }
 
 private:
     Dk1Device(const HidApi& api, const DeviceParams& params);
@@ -140,6 +151,7 @@ private:
     BoundedQueue<dk1::Dk1Sample> queue_;
     BoundedQueue<RawReport> raw_queue_;
     std::thread thread_;
+    std::string scheduling_note_;
     std::atomic<bool> stop_{false};
     std::atomic<LinkState> state_{LinkState::kStopped};
 

@@ -3,12 +3,19 @@
 // with the tracker fed the emulator's source samples directly: the samples the emulated sensor produced, in the
 // firmware's fixed units (Dk1Firmware's on_converted_sample hook), and, as an extra figure, the unquantised generator
 // samples (which lack the DK1's own 1e-4 steps and 220 Hz magnetometer hold).
+#include <pthread.h>
+#include <sched.h>
+
 #include <catch2/catch.hpp>
 #include <cerrno>
 #include <cmath>
 #include <deque>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <thread>
 
 #include "tests/support/matchers.hpp"
 #include "tests/tracker/dk1/device_rig.hpp"
@@ -565,4 +572,63 @@ TEST_CASE("a 0.4 s USB stall: the firmware's 254-sample reset never reaches the 
         ticks += s.span_ms;
     }
     CHECK(ticks == std::lround((batch.back().sample.t_s - batch.front().sample.t_s) * 1000.0) + 1);
+}
+
+namespace {
+
+// SCHED_FIFO threads of this process, read from /proc (policy 1 in /proc/self/task/TID/sched).
+int fifoThreads() {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+        std::ifstream in(task.path() / "sched");
+        std::string line;
+        while (std::getline(in, line)) {
+            if (line.rfind("policy", 0) == 0) n += std::stoi(line.substr(line.find(':') + 1)) == SCHED_FIFO;
+        }
+    }
+    return n;
+}
+
+// Whether this process may make a thread SCHED_FIFO at the reader's priority (root, CAP_SYS_NICE, RLIMIT_RTPRIO).
+bool realtimeAllowed() {
+    bool ok = false;
+    std::thread probe([&] {
+        sched_param sp{};
+        sp.sched_priority = kReaderRtPriority;
+        ok = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+    });
+    probe.join();
+    return ok;
+}
+
+}  // namespace
+
+TEST_CASE("the reader thread is made real-time only when asked, and says what it got", "[device]") {
+    const int before = fifoThreads();
+    const bool allowed = realtimeAllowed();
+    {
+        Rig rig;
+        makeRig(rig, EmulatedBusParams{});
+        rig.device->start();
+        CHECK(rig.device->schedulingNote().empty());
+        CHECK(fifoThreads() == before);
+    }
+    Rig rig;
+    DeviceParams dp;
+    dp.realtime_reader = true;
+    makeRig(rig, EmulatedBusParams{}, dp);
+    rig.device->start();
+    INFO("note: " << rig.device->schedulingNote() << "; real-time allowed here: " << allowed);
+    if (allowed) {
+        CHECK(rig.device->schedulingNote() == "real-time (SCHED_FIFO " + std::to_string(kReaderRtPriority) + ")");
+        CHECK(fifoThreads() == before + 1);
+    } else {
+        CHECK_THAT(rig.device->schedulingNote(), Catch::StartsWith("normal (real-time scheduling refused: "));
+        CHECK(fifoThreads() == before);
+    }
+    for (int k = 1; k <= 20; ++k) rig.bus->advanceTo(k * 0.01);  // it reads as before
+    std::vector<dk1::Dk1Sample> batch;
+    rig.device->drain(batch);
+    CHECK(batch.size() > 100);
 }
