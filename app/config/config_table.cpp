@@ -261,6 +261,9 @@ void displayRows(Table& t) {
                              "added to it: this fraction of the head's angular speed while it turns"),
               RIFTLAB_DOUBLE(display.correction_max_deg_s, "deg/s", 0, 30,
                              "cap on the correction speed of the shown orientation"),
+              RIFTLAB_DOUBLE(display.correction_gyro_margin, "", 0, 0.1,
+                             "taken off it: this fraction of the head's angular speed, left for the gyro's own "
+                             "scale error"),
               advanced(
                   RIFTLAB_DOUBLE(display.settle_s, "s", 0, 1,
                                  "after the first sample the shown orientation follows the filter exactly this long")),
@@ -400,9 +403,10 @@ void fusionYawRows(Table& t) {
                 "the first north's readings: their turn is the frame's choice (the display's heading origin)")),
             advanced(RIFTLAB_DOUBLE(fusion.max_dt_s, "s", 0.001, 1,
                                     "a longer gap in the samples is a reconnect: the orientation is taken again")),
-            advanced(RIFTLAB_DOUBLE(
-                fusion.gap_reacquire_s, "s", 0, 60,
-                "after a reconnect, the display keeps its offset to the filter this long (the re-acquisition)")),
+            advanced(
+                RIFTLAB_DOUBLE(fusion.gap_reacquire_s, "s", 0, 60,
+                               "after a reconnect, the display keeps its offset to the filter this long (0: for the "
+                               "reconnect's sample only)")),
             advanced(RIFTLAB_DOUBLE(
                 fusion.correction_interval_s, "s", 0, 1,
                 "the tilt and yaw corrections run at most this often, on the summed interval (0: every sample)")),

@@ -177,7 +177,7 @@ StabilityResult evaluateStability(const std::string& name, const std::vector<Imu
         const Eigen::Vector3d omega = tracker.fusion().angularVelocityImu();
         const Eigen::Quaterniond integrated = before * quatFromRotationVector(omega * dt);
         const double c = rotationAngle(tracker.display().worldFromImu() * integrated.conjugate());
-        const double b = DisplayOrientation::boundRadS(params.display, omega.norm()) * dt;
+        const double b = DisplayOrientation::correctionBoundRadS(params.display, omega.norm()) * dt;
         window.push_back({t, dt, c, b});
         sum_c += c;
         sum_b += b;

@@ -29,6 +29,11 @@ double DisplayOrientation::boundRadS(const DisplayParams& p, double speed_rad_s)
     return std::min(cap, still + std::max(0.0, p.correction_speed_fraction) * speed);
 }
 
+double DisplayOrientation::correctionBoundRadS(const DisplayParams& p, double speed_rad_s) {
+    const double speed = std::isfinite(speed_rad_s) ? std::abs(speed_rad_s) : 0.0;
+    return std::max(0.0, boundRadS(p, speed) - std::max(0.0, p.correction_gyro_margin) * speed);
+}
+
 Eigen::Quaterniond DisplayOrientation::targetWorldFromImu(const Eigen::Quaterniond& filter_world_from_imu) const {
     return quatFromAxisAngle(kUpWorld, heading_offset_rad_) * filter_world_from_imu;
 }
@@ -36,7 +41,7 @@ Eigen::Quaterniond DisplayOrientation::targetWorldFromImu(const Eigen::Quaternio
 void DisplayOrientation::update(double dt, const Eigen::Vector3d& omega_imu, const Eigen::Quaterniond& filter_q,
                                 double yaw_north_rad, bool reacquiring) {
     last_correction_rad_ = 0.0;
-    last_bound_rad_s_ = boundRadS(params_, omega_imu.norm());
+    last_bound_rad_s_ = correctionBoundRadS(params_, omega_imu.norm());
     // Finding north turns the filter's world about up; the display's heading origin takes the turn instead.
     if (std::isfinite(yaw_north_rad))
         heading_offset_rad_ = std::remainder(heading_offset_rad_ - yaw_north_rad, 2.0 * kPi);

@@ -5,8 +5,9 @@
 //    FusionDiagnostics::yaw_north_rad) moves the heading origin, not the view;
 //  - it is levelled before it is first shown (it follows the filter exactly during the first settle_s);
 //  - every other correction (tilt, yaw drift, hard-iron re-fits, new references) turns it at most at
-//    min(correction_max_deg_s, correction_still_deg_s + correction_speed_fraction * |omega|), the angle between it and
-//    the absolute estimate (with the heading origin) closing over seconds of head motion.
+//    min(correction_max_deg_s, correction_still_deg_s + correction_speed_fraction * |omega|) less
+//    correction_gyro_margin * |omega|, the angle between it and the absolute estimate (with the heading origin)
+//    closing over seconds of head motion.
 // Frames: world_from_imu (frames.hpp); the world of the display differs from the filter's by a rotation about up
 // (headingOffsetRad). Units: s, rad, rad/s. Pure and deterministic.
 #pragma once
@@ -22,6 +23,11 @@ struct DisplayParams {
     double correction_still_deg_s = 0.5;
     double correction_speed_fraction = 0.05;
     double correction_max_deg_s = 3.0;
+    // The share of the head's angular speed the limiter leaves unused (fraction): the display integrates the gyro,
+    // whose residual scale and cross-axis error turns the shown world by about that share of the speed by itself,
+    // so corrections use at most bound - correction_gyro_margin * |omega| and the two together stay within the
+    // bound (docs/orientation.md, "Two orientations").
+    double correction_gyro_margin = 0.003;
     double settle_s = 0.05;  // s after the first sample during which the display follows the filter exactly. 0.05
 };
 
@@ -49,13 +55,17 @@ public:
     double headingOffsetRad() const { return heading_offset_rad_; }
     // Angle between the display and its target after the last update, rad (what is still to be corrected).
     double pendingErrorRad() const { return pending_error_rad_; }
-    // Rotation applied to the display beyond the gyro integration in the last update, rad, and its bound, rad/s.
+    // Rotation applied to the display beyond the gyro integration in the last update, rad, and its bound
+    // (correctionBoundRadS), rad/s.
     double lastCorrectionRad() const { return last_correction_rad_; }
     double lastBoundRadS() const { return last_bound_rad_s_; }
     bool initialized() const { return initialized_; }
 
-    // Bound on the correction speed for a head turning at speed_rad_s, rad/s.
+    // The perception bound for a head turning at speed_rad_s, rad/s: how fast the shown world may turn against the
+    // real one (what eval stability judges by).
     static double boundRadS(const DisplayParams& p, double speed_rad_s);
+    // What the limiter applies, rad/s: the bound less correction_gyro_margin * speed (at least 0).
+    static double correctionBoundRadS(const DisplayParams& p, double speed_rad_s);
 
 private:
     DisplayParams params_;

@@ -141,11 +141,12 @@ struct FusionParams {
     // A gap in the samples longer than max_dt_s (s; an unplug and replug, a stalled reader) is a
     // reconnect: the head may have turned any amount, so the orientation is taken again (tilt from the accelerometer,
     // its average restarted; the heading re-found from the magnetometer with the 1/n gains from n = 1 once north is
-    // known); the bias, calibration and field are kept. For gap_reacquire_s after it (s; the re-taken
-    // tilt and the first reading's heading; the 1/n mean after it is a correction) the corrections are the
-    // re-acquisition (FusionDiagnostics::reacquiring), not drift.
+    // known); the bias, calibration and field are kept. The reconnect's sample (the re-taken tilt and that
+    // sample's heading), and the samples of gap_reacquire_s after it (s), are the re-acquisition
+    // (FusionDiagnostics::reacquiring), not drift; every later correction, the 1/n mean going on and the restarted
+    // tilt average included, reaches the view through the display's bound.
     double max_dt_s = 0.1;
-    double gap_reacquire_s = 0.02;
+    double gap_reacquire_s = 0.0;
     // s, the tilt and yaw corrections run at most this often (on the accumulated dt; the accel average is updated
     // every sample); 0 = every sample. Saves most of their cost at 1 kHz.
     double correction_interval_s = 0.01;

@@ -41,6 +41,28 @@ TEST_CASE("the bound is the still rate plus a fraction of the head speed, capped
     CHECK(DisplayOrientation::boundRadS(p, std::nan("")) == Approx(0.5 * kDegToRad));
 }
 
+TEST_CASE("the limiter leaves the gyro's share of the bound unused", "[display]") {
+    const DisplayParams p;  // margin 0.003 of the speed
+    CHECK(DisplayOrientation::correctionBoundRadS(p, 0.0) == Approx(0.5 * kDegToRad));
+    CHECK(DisplayOrientation::correctionBoundRadS(p, 20.0 * kDegToRad) == Approx((1.5 - 0.06) * kDegToRad));
+    CHECK(DisplayOrientation::correctionBoundRadS(p, 200.0 * kDegToRad) == Approx((3.0 - 0.6) * kDegToRad));
+    CHECK(DisplayOrientation::correctionBoundRadS(p, 2000.0 * kDegToRad) == 0.0);  // never negative
+    CHECK(DisplayOrientation::correctionBoundRadS(p, std::nan("")) == Approx(0.5 * kDegToRad));
+    // What one update applies: turning at 200 deg/s with a large error pending, exactly that bound per step.
+    DisplayOrientation d(p);
+    const double dt = 1e-3;
+    for (int i = 0; i < 100; ++i) d.update(dt, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), 0.0);
+    const Eigen::Vector3d omega(0.0, 200.0 * kDegToRad, 0.0);
+    const Eigen::Quaterniond before = d.worldFromImu();
+    const Eigen::Quaterniond filter =
+        quatFromAxisAngle(Eigen::Vector3d::UnitX(), 0.2) * before * quatFromRotationVector(omega * dt);
+    d.update(dt, omega, filter, 0.0);
+    CHECK(d.lastBoundRadS() == Approx(2.4 * kDegToRad));
+    CHECK(d.lastCorrectionRad() == Approx(2.4 * kDegToRad * dt));
+    CHECK(rotationAngle(d.worldFromImu() * (before * quatFromRotationVector(omega * dt)).conjugate()) ==
+          Approx(2.4 * kDegToRad * dt));
+}
+
 TEST_CASE("a start facing away from north produces no display step", "[display]") {
     for (const double yaw : {2.0, -2.8, 1.2}) {  // 115, -160 and 69 deg from north
         SimImu sim;
@@ -83,7 +105,8 @@ TEST_CASE("a 30 deg heading error is removed no faster than the bound", "[displa
     }
     CHECK(watch.worst_ratio <= 1.0 + 1e-9);
     CHECK(angleBetween(d.worldFromImu(), corrected) == Approx(20.0 * kDegToRad).margin(1e-6));
-    // Turning at 60 deg/s about up (the filter turns the same way): 3.5 deg/s, capped at 3 deg/s.
+    // Turning at 60 deg/s about up (the filter turns the same way): 3.5 deg/s, capped at 3 deg/s, less the gyro's
+    // 0.003 of the speed: 2.82 deg/s for 3 s.
     const Eigen::Vector3d omega(0.0, 60.0 * kDegToRad, 0.0);
     Eigen::Quaterniond filter = corrected;
     for (int i = 0; i < 3000; ++i) {
@@ -93,7 +116,7 @@ TEST_CASE("a 30 deg heading error is removed no faster than the bound", "[displa
         watch.add(before, omega, dt, d.worldFromImu(), p);
     }
     CHECK(watch.worst_ratio <= 1.0 + 1e-9);
-    CHECK(angleBetween(d.worldFromImu(), filter) == Approx(11.0 * kDegToRad).margin(1e-4));
+    CHECK(angleBetween(d.worldFromImu(), filter) == Approx((20.0 - 3.0 * 2.82) * kDegToRad).margin(1e-4));
     // And it does close: still for another 30 s.
     for (int i = 0; i < 30000; ++i) d.update(dt, Eigen::Vector3d::Zero(), filter, 0.0);
     CHECK(angleBetween(d.worldFromImu(), filter) < 1e-9);

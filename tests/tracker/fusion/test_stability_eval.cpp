@@ -165,6 +165,33 @@ TEST_CASE("stability eval: a loosened display bound shows as world motion over t
     CHECK(truthOf(loose).windows_over_margin > truthOf(def).windows_over_margin);
     CHECK(loose.limiter.windows_over_bound == 0);
     CHECK(truthOf(def).windows_skipped > 0);  // the windows across the gap are not scored
+    // At the defaults nothing after the gap is over the bound + 0.5 deg/s: the re-acquisition is the reconnect's
+    // sample alone (the windows with it start in the gap), and the corrections leave the gyro's share of the bound.
+    CHECK(truthOf(def).windows_over_margin == 0);
+    // A re-acquisition over 20 ms after it lets the restarted tilt average and the 1/n heading reach the view
+    // unbounded, in windows that start after the gap.
+    TrackerParams long_reacquire;
+    long_reacquire.fusion.gap_reacquire_s = 0.02;
+    const eval::StabilityResult lr = eval::evaluateStability("20 ms", run.samples, run.truth, long_reacquire);
+    INFO("re-acquisition 20 ms: over +0.5 " << truthOf(lr).windows_over_margin << ", max "
+                                            << truthOf(lr).world_motion_max_deg_s);
+    CHECK(truthOf(lr).windows_over_margin > 0);
+}
+
+TEST_CASE("stability eval: the gyro's share of the bound keeps fast turns within it", "[eval][stability]") {
+    // Fast turns with the DK1's default errors: the display integrates the gyro, whose scale and cross-axis error
+    // turns the shown world by a fraction of the speed; corrections at the full bound on top of it go over.
+    const SimRun run = simulate("fast_back_and_forth", 60.0, 2, false);
+    TrackerParams no_margin;
+    no_margin.display.correction_gyro_margin = 0.0;
+    const eval::TruthCheck def = truthOf(eval::evaluateStability("default", run.samples, run.truth, TrackerParams{}));
+    const eval::TruthCheck none = truthOf(eval::evaluateStability("no margin", run.samples, run.truth, no_margin));
+    INFO("default: over +0.5 " << def.windows_over_margin << " max " << def.world_motion_max_deg_s
+                               << "; no margin: over +0.5 " << none.windows_over_margin << " max "
+                               << none.world_motion_max_deg_s);
+    CHECK(none.windows_over_margin > 0);
+    CHECK(def.windows_over_margin == 0);
+    CHECK(def.mean_err_after_deg <= none.mean_err_after_deg + 0.05);  // the slower corrections cost no accuracy
 }
 
 TEST_CASE("stability eval: a wrong gyro bias raises the display error", "[eval][stability]") {
