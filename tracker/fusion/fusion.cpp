@@ -361,6 +361,7 @@ void Fusion::reconnect(const ImuSample& s) {
     st.mag_pending_dt_s = 0.0;
     st.mag_skipped_dt_s = 0.0;
     if (st.mag_north_defined) st.mag_init_k = 1.0;  // the first reading sets the heading, then the 1/n mean
+    st.mag_online_gap_watch_s = st.mag_model_fits ? params_.mag_online.min_time_s : 0.0;
     st.reacquire_left_s = params_.gap_reacquire_s;
     diag_.reacquiring = true;
     omega_imu_ = gyro_cal_.apply(s.gyro_imu, s.temperature_c) - st.gyro_bias_imu;
@@ -773,7 +774,13 @@ Eigen::Vector3d Fusion::onlineHardIronStep(const Eigen::Vector3d& m, double dt) 
         const bool misfit = st.mag_online.time_s >= p.mag_online.min_time_s &&
                             e.residual_rel > p.mag_online.max_residual_rel && !st.mag_disturbed;
         st.mag_online_misfit_s = misfit ? st.mag_online_misfit_s + p.mag_online_solve_interval_s : 0.0;
-        if (st.mag_online_misfit_s > 0.5 * p.mag_online.tau_s) {
+        // After a reconnect the head's unseen turn is known only as well as the model gives the heading at the new
+        // orientation, so the readings after the gap may sit a few degrees about up off those before: if the
+        // model that fitted the window before the gap stops fitting it, the window starts afresh (the offset kept).
+        const bool gap_misfit = st.mag_online_gap_watch_s > 0.0 && !st.mag_model_fits;
+        st.mag_online_gap_watch_s = std::max(0.0, st.mag_online_gap_watch_s - p.mag_online_solve_interval_s);
+        if (gap_misfit) st.mag_online_gap_watch_s = 0.0;
+        if (gap_misfit || st.mag_online_misfit_s > 0.5 * p.mag_online.tau_s) {
             st.mag_online = calibration::OnlineHardIronState{};
             st.mag_online_misfit_s = 0.0;
             ++diag_.mag_online_restarts;
@@ -1042,7 +1049,11 @@ void Fusion::headingCorrectionStep(MagReference& ref, const Eigen::Vector3d& m_w
     diag_.yaw_correction_rad = k * err;
     const Eigen::Quaterniond corr = yawRotation(k * err);
     // Both about up, so they commute; mag_fit_from_world is a product of yaw rotations (its x and z exact zeros).
-    st.mag_fit_from_world = yawTimes(st.mag_fit_from_world, corr.conjugate());
+    // Not a re-acquisition's turn: that is the head's turn the gyro did not see while no samples came, not a
+    // correction of the estimate, so the world-to-fit map stays as it was and the on-line fit's readings after the
+    // gap agree with those before it (with the turn booked the window's model stopped fitting for its whole length,
+    // and the bias about up went unlearned after every reconnect).
+    if (!diag_.reacquiring) st.mag_fit_from_world = yawTimes(st.mag_fit_from_world, corr.conjugate());
     rotateWorldYaw(corr);
 }
 

@@ -257,7 +257,10 @@ struct FusionState {
     calibration::OnlineHardIronState mag_online;                     // sums of the on-line hard-iron fit
     Eigen::Vector3d mag_online_hard_iron = Eigen::Vector3d::Zero();  // mag unit, the applied on-line offset
     bool mag_online_applied = false;
-    double mag_online_misfit_s = 0.0;      // s the on-line fit's window has not fitted the readings
+    double mag_online_misfit_s = 0.0;  // s the on-line fit's window has not fitted the readings
+    // s left after a reconnect in which the window is started afresh if the applied model stops fitting it (the
+    // readings after an unseen turn may sit a few degrees off those before; 0: none)
+    double mag_online_gap_watch_s = 0.0;
     bool mag_model_fits = false;           // the last on-line solve found the readings consistent with one earth field
                                            // under the applied offset
     bool mag_startup_done = false;         // the start-up 1/n heading is complete

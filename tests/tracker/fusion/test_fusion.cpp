@@ -369,6 +369,45 @@ TEST_CASE("a field that flickers across the disturbance tests now and then is st
     CHECK(worst < 1.0 * kDegToRad);
 }
 
+TEST_CASE("after a gap while the head turns the on-line model still fits and the bias about up is learned",
+          "[fusion]") {
+    // The simulated DK1 (uncalibrated board field, default errors) looking around, no samples from 20 s for 2 s: the
+    // heading re-found after the gap is the head's unseen turn, not a correction, so the on-line fit's readings after
+    // the gap agree with those before, the applied model keeps fitting them, and the heading residual goes on
+    // feeding the bias about up. (With the turn booked in the fit's frame the model stopped fitting from the gap to
+    // the end of the run in every seed, and no slope was taken after it.) After an unseen turn the heading is as
+    // good as the model at the new orientation (seed 1 turns 82 deg unseen, and its readings after the gap sit a
+    // few degrees off those before): a window the model stops fitting within its minimum time after the gap is
+    // started afresh (without that, seeds 1 and 4 never fitted again and seed 5 in 10 of the 29 checks).
+    for (const std::uint64_t seed : {1, 2, 3, 4, 5}) {
+        auto motion = sim::makeScenario("look_around", 60.0, seed);
+        REQUIRE(motion.ok());
+        sim::SimulatedImu imu(*motion, sim::ImuModelParams{}, seed);
+        Fusion f;
+        long fits_after = 0, checks_after = 0, slopes_after = 0;
+        double last_slope = std::numeric_limits<double>::quiet_NaN();
+        for (long i = 1; i <= 60000; ++i) {
+            const ImuSample s = imu.next();
+            if (s.t_s >= 20.0 && s.t_s < 22.0) continue;
+            f.update(s);
+            if (s.t_s < 32.0) continue;  // the fit's window holds 10 s of readings after the gap
+            if (i % 1000 == 0) {
+                ++checks_after;
+                fits_after += f.state().mag_model_fits;
+            }
+            if (f.state().yaw_slope_rad_s != last_slope) {
+                last_slope = f.state().yaw_slope_rad_s;
+                ++slopes_after;
+            }
+        }
+        INFO("seed " << seed << ": model fits in " << fits_after << " of " << checks_after
+                     << " checks from 32 s; heading slopes taken " << slopes_after);
+        CHECK(f.diagnostics().reconnects == 1);
+        CHECK(fits_after >= checks_after / 2);
+        CHECK(slopes_after >= 5);
+    }
+}
+
 TEST_CASE("the on-line hard-iron fit applies again after a magnet pass", "[fusion]") {
     // The simulated DK1 (board field about 30 % of the earth's, uncalibrated) with a magnet carried past at 10 s,
     // before the first fit: a window the readings no longer fit is started afresh once the field is undisturbed, so
